@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(sparsecoord VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# Eigen comes from PyPI (cmeel-eigen), whose prefix CMake does not search by itself.
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
+  OUTPUT_VARIABLE SPARSECOORD_CMEEL_PREFIX
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(SPARSECOORD_CMEEL_PREFIX)
+  list(APPEND CMAKE_PREFIX_PATH "${SPARSECOORD_CMEEL_PREFIX}")
+endif()
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+# --- the core: a plain C++ library, usable without Python -----------------------------
+set(SPARSECOORD_CORE_SOURCES
+  cpp/src/interrupt.cpp
+  cpp/src/layout.cpp
+  cpp/src/game.cpp
+  cpp/src/solo_model.cpp
+  cpp/src/rollout.cpp
+)
+add_library(sparsecoord_core STATIC ${SPARSECOORD_CORE_SOURCES})
+add_library(sparsecoord::core ALIAS sparsecoord_core)
+target_include_directories(sparsecoord_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(sparsecoord_core PUBLIC Eigen3::Eigen)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(sparsecoord_core PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+# --- the Python module ------------------------------------------------------------------
+if(SKBUILD)
+  find_package(nanobind CONFIG REQUIRED)
+  set(SPARSECOORD_BINDING_SOURCES
+    cpp/bindings/module.cpp
+    cpp/bindings/bind_layout.cpp
+    cpp/bindings/bind_game.cpp
+  )
+  nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE sparsecoord_core)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(_core PRIVATE -Wall -Wextra)
+  endif()
+  install(TARGETS _core LIBRARY DESTINATION sparsecoord)
+  nanobind_add_stub(_core_stub
+    MODULE _core
+    OUTPUT _core.pyi
+    PYTHON_PATH $<TARGET_FILE_DIR:_core>
+    DEPENDS _core
+    MARKER_FILE py.typed)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed
+          DESTINATION sparsecoord)
+  set(SPARSECOORD_INSTALL_ROOT sparsecoord/)
+else()
+  set(SPARSECOORD_INSTALL_ROOT "")
+endif()
+
+# --- a CMake package, so C++ tools can find_package(sparsecoord) and link the core ------
+include(CMakePackageConfigHelpers)
+install(TARGETS sparsecoord_core EXPORT sparsecoordTargets
+        ARCHIVE DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib)
+install(DIRECTORY cpp/include/sparsecoord DESTINATION ${SPARSECOORD_INSTALL_ROOT}include)
+install(EXPORT sparsecoordTargets NAMESPACE sparsecoord::
+        DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord)
+configure_package_config_file(cmake/sparsecoordConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfig.cmake
+  INSTALL_DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfigVersion.cmake
+        DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord)

@@ -1,0 +1,7 @@
+// One bind_* function per concept of the core; module.cpp calls them all.
+#pragma once
+
+#include <nanobind/nanobind.h>
+
+void bind_layout(nanobind::module_& m);
+void bind_game(nanobind::module_& m);

@@ -1,0 +1,84 @@
+// The grid-world Markov game: N agents (1-8) on one layout, stepping together.
+//
+// Dynamics (paper §4.1; docs/dynamics.md has the full rules):
+// - each active agent's move succeeds with probability rho, otherwise it stays;
+// - a successful move into a wall, a thin wall or off the map: stay, reward -1;
+// - entering its goal: reward goal_reward, and the agent is absorbed (no more actions,
+//   rewards or collisions);
+// - collision: two agents ending in the same cell, or swapping cells, where collisions count
+//   (anywhere, or only in shaded cells): both get sigma and go back to the reset target;
+//   resets can cause further collisions, which are resolved the same way;
+// - unilateral: only agent 0 is penalised and bounced; the others move as if alone.
+#pragma once
+
+#include "sparsecoord/layout.hpp"
+#include "sparsecoord/rng.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace sparsecoord {
+
+enum class ResetTarget { Previous, Start };
+
+struct GameOptions {
+  double rho = 1.0;       // probability that a move succeeds, in [0, 1]
+  double sigma = -10.0;   // collision reward, finite
+  double goal_reward = std::numeric_limits<double>::quiet_NaN();  // NaN: the layout's
+  int collision_scope = -1;  // -1: the layout's; else a CollisionScope value
+  ResetTarget reset = ResetTarget::Previous;
+  bool unilateral = false;
+  std::int64_t max_steps = 50000;  // step limit per episode, >= 1
+};
+
+// Throws InputError naming the option when a value is out of range.
+void validate(const GameOptions& options);
+
+class Game {
+ public:
+  Game(std::shared_ptr<const Layout> layout, GameOptions options);
+
+  void reset(std::uint64_t seed);
+  // Advances one step with one action per agent (absorbed agents' actions are ignored).
+  void step(const int* actions);
+
+  const Layout& layout() const { return *layout_; }
+  const GameOptions& options() const { return options_; }
+  int n_agents() const { return layout_->n_agents(); }
+  int n_states() const { return layout_->n_states(); }
+  double goal_reward() const { return goal_reward_; }
+  CollisionScope collision_scope() const { return scope_; }
+
+  const std::vector<int>& states() const { return position_; }
+  const std::vector<int>& previous_states() const { return previous_; }
+  const std::vector<double>& rewards() const { return reward_; }
+  const std::vector<std::uint8_t>& collided() const { return collided_; }
+  const std::vector<std::uint8_t>& absorbed() const { return absorbed_; }
+  bool done() const { return n_active_ == 0; }
+  bool truncated() const { return !done() && steps_ >= options_.max_steps; }
+  bool over() const { return done() || truncated(); }
+  std::int64_t steps() const { return steps_; }
+  Rng& rng() { return rng_; }
+
+ private:
+  void propose_moves(const int* actions);
+  void resolve_collisions();
+  bool collides(int i, int j) const;
+  bool counts_here(int cell_state) const;
+  void absorb_arrivals();
+
+  std::shared_ptr<const Layout> layout_;
+  GameOptions options_;
+  double goal_reward_;
+  CollisionScope scope_;
+  Rng rng_;
+  std::vector<int> position_, previous_, proposed_;
+  std::vector<double> reward_;
+  std::vector<std::uint8_t> collided_, absorbed_, arriving_;
+  int n_active_ = 0;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace sparsecoord

@@ -1,0 +1,18 @@
+// Shared numeric types of the core. NumPy arrays are row-major, so are ours.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+
+namespace sparsecoord {
+
+using MatrixRM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Vector = Eigen::VectorXd;
+
+// Actions of every grid-world agent, in this order.
+enum Action : int { Up = 0, Down = 1, Left = 2, Right = 3 };
+inline constexpr int kNumActions = 4;
+inline constexpr int kMaxAgents = 8;
+
+}  // namespace sparsecoord

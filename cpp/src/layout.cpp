@@ -1,0 +1,351 @@
+#include "sparsecoord/layout.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <optional>
+#include <queue>
+#include <sstream>
+
+namespace sparsecoord {
+namespace {
+
+constexpr const char* kMapChars = "'#' wall, '.' free, '*' shaded, '1'-'8' start, 'G' shared goal, 'a'-'h' goal of agent 1-8";
+constexpr const char* kKeys = "name, provenance, faithful, goal_reward, collisions, agents, goals, goal N, thin_wall";
+
+struct Location {
+  int line = 0;
+  int col = 0;
+};
+
+struct GoalSpec {
+  Cell cell;
+  Location where;
+};
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Builds a Layout from text, keeping line/column context for error messages.
+class Parser {
+ public:
+  Parser(const std::string& text, std::string source) : source_(std::move(source)) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) lines_.push_back(line);
+    layout_.source = source_;
+  }
+
+  Layout run() {
+    std::size_t i = parse_header();
+    parse_map(i);
+    index_states();
+    apply_thin_walls();
+    assign_goals();
+    check_reachability();
+    return std::move(layout_);
+  }
+
+ private:
+  [[noreturn]] void fail(Location at, const std::string& what) const {
+    std::ostringstream msg;
+    msg << source_ << ":" << at.line << ":" << at.col << ": " << what;
+    throw LayoutError(msg.str());
+  }
+
+  // Header: `key: value` lines (and `#` comments) up to the line `map:`.
+  std::size_t parse_header() {
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      const std::string line = trim(lines_[i]);
+      const int number = static_cast<int>(i) + 1;
+      if (line.empty() || line[0] == '#') continue;
+      const auto colon = line.find(':');
+      if (colon == std::string::npos)
+        fail({number, 1}, "expected 'key: value' or 'map:', got '" + line + "'");
+      const std::string key = lower(trim(line.substr(0, colon)));
+      const std::string value = trim(line.substr(colon + 1));
+      const auto value_start = lines_[i].find_first_not_of(" \t", lines_[i].find(':') + 1);
+      const int value_col = static_cast<int>(value_start == std::string::npos ? lines_[i].size() : value_start) + 1;
+      if (key == "map") {
+        if (!value.empty()) fail({number, value_col}, "expected nothing after 'map:'");
+        return i + 1;
+      }
+      header_entry(key, value, {number, value_col});
+    }
+    fail({static_cast<int>(lines_.size()) + 1, 1}, "expected a 'map:' line followed by the map rows");
+  }
+
+  void header_entry(const std::string& key, const std::string& value, Location at) {
+    if (key == "name") {
+      if (value.empty()) fail(at, "expected a non-empty name");
+      layout_.name = value;
+    } else if (key == "provenance") {
+      layout_.provenance = value;
+    } else if (key == "faithful") {
+      const std::string v = lower(value);
+      if (v == "yes" || v == "true") layout_.faithful = true;
+      else if (v == "no" || v == "false") layout_.faithful = false;
+      else fail(at, "expected 'yes' or 'no' for faithful, got '" + value + "'");
+    } else if (key == "goal_reward") {
+      layout_.goal_reward = parse_number(value, at, "goal_reward");
+    } else if (key == "collisions") {
+      const std::string v = lower(value);
+      if (v == "anywhere") layout_.collisions = CollisionScope::Anywhere;
+      else if (v == "shaded") layout_.collisions = CollisionScope::Shaded;
+      else fail(at, "expected 'anywhere' or 'shaded' for collisions, got '" + value + "'");
+    } else if (key == "agents") {
+      declared_agents_ = static_cast<int>(parse_number(value, at, "agents"));
+      declared_agents_at_ = at;
+    } else if (key == "goals") {
+      if (lower(value) != "swapped") fail(at, "expected 'swapped' for goals, got '" + value + "'");
+      goals_swapped_ = true;
+      goals_swapped_at_ = at;
+    } else if (key.rfind("goal ", 0) == 0) {
+      const std::string agent_text = trim(key.substr(5));
+      if (agent_text.size() != 1 || agent_text[0] < '1' || agent_text[0] > '8')
+        fail(at, "expected 'goal N' with N in 1..8, got 'goal " + agent_text + "'");
+      explicit_goals_[agent_text[0] - '1'] = GoalSpec{parse_cell(value, at), at};
+    } else if (key == "thin_wall") {
+      std::istringstream parts(value);
+      std::string a, b, extra;
+      parts >> a >> b >> extra;
+      if (a.empty() || b.empty() || !extra.empty())
+        fail(at, "expected 'thin_wall: ROW,COL ROW,COL' (two adjacent cells)");
+      thin_walls_.push_back({parse_cell(a, at), parse_cell(b, at), at});
+    } else {
+      fail(at, "unknown key '" + key + "'; expected one of: " + kKeys);
+    }
+  }
+
+  double parse_number(const std::string& value, Location at, const std::string& what) const {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(value, &used);
+      if (used == value.size()) return x;
+    } catch (const std::exception&) {
+    }
+    fail(at, "expected a number for " + what + ", got '" + value + "'");
+  }
+
+  Cell parse_cell(const std::string& value, Location at) const {
+    int row = 0, col = 0;
+    char comma = 0, rest = 0;
+    std::istringstream in(value);
+    if (!(in >> row >> comma >> col) || comma != ',' || (in >> rest))
+      fail(at, "expected a cell as 'ROW,COL', got '" + value + "'");
+    return {row, col};
+  }
+
+  void parse_map(std::size_t first) {
+    std::size_t last = lines_.size();
+    while (last > first && trim(lines_[last - 1]).empty()) --last;
+    if (last == first) fail({static_cast<int>(first) + 1, 1}, "expected map rows after 'map:'");
+    map_first_line_ = static_cast<int>(first) + 1;
+    layout_.rows = static_cast<int>(last - first);
+    for (std::size_t i = first; i < last; ++i) {
+      std::string row = lines_[i];
+      while (!row.empty() && (row.back() == '\r' || row.back() == ' ' || row.back() == '\t')) row.pop_back();
+      const int number = static_cast<int>(i) + 1;
+      if (i == first) layout_.cols = static_cast<int>(row.size());
+      if (static_cast<int>(row.size()) != layout_.cols) {
+        std::ostringstream what;
+        what << "ragged map: expected " << layout_.cols << " columns like the first row, got "
+             << row.size();
+        fail({number, static_cast<int>(std::min(row.size(), static_cast<std::size_t>(layout_.cols))) + 1},
+             what.str());
+      }
+      map_.push_back(row);
+    }
+    read_map_chars();
+  }
+
+  void read_map_chars() {
+    kind_.assign(static_cast<std::size_t>(layout_.rows) * layout_.cols, 0);
+    for (int r = 0; r < layout_.rows; ++r) {
+      for (int c = 0; c < layout_.cols; ++c) {
+        const char ch = map_[r][c];
+        const Location at{map_first_line_ + r, c + 1};
+        char& kind = kind_[static_cast<std::size_t>(r) * layout_.cols + c];
+        if (ch == '#') continue;
+        kind = (ch == '*') ? 2 : 1;
+        if (ch == '.' || ch == '*') continue;
+        if (ch >= '1' && ch <= '9') {
+          add_start(ch - '1', {r, c}, at);
+        } else if (ch == 'G') {
+          shared_goals_.push_back({{r, c}, at});
+        } else if (ch >= 'a' && ch <= 'h') {
+          const int agent = ch - 'a';
+          if (map_goals_[agent]) fail(at, std::string("duplicate goal '") + ch + "' of agent " + std::to_string(agent + 1));
+          map_goals_[agent] = GoalSpec{{r, c}, at};
+        } else {
+          fail(at, std::string("unknown map character '") + ch + "'; expected " + kMapChars);
+        }
+      }
+    }
+  }
+
+  void add_start(int agent, Cell cell, Location at) {
+    if (agent >= kMaxAgents) fail(at, "more than 8 agents: start '9' found; at most 8 agents ('1'-'8')");
+    if (start_cells_[agent]) fail(at, "duplicate start of agent " + std::to_string(agent + 1));
+    start_cells_[agent] = cell;
+    start_at_[agent] = at;
+  }
+
+  void index_states() {
+    layout_.state_of_cell.assign(kind_.size(), -1);
+    for (int r = 0; r < layout_.rows; ++r)
+      for (int c = 0; c < layout_.cols; ++c)
+        if (kind_[static_cast<std::size_t>(r) * layout_.cols + c] != 0) {
+          layout_.state_of_cell[static_cast<std::size_t>(r) * layout_.cols + c] = layout_.n_states();
+          layout_.cells.push_back({r, c});
+          layout_.shaded.push_back(kind_[static_cast<std::size_t>(r) * layout_.cols + c] == 2);
+        }
+    static constexpr int dr[kNumActions] = {-1, 1, 0, 0};
+    static constexpr int dc[kNumActions] = {0, 0, -1, 1};
+    for (const Cell& cell : layout_.cells) {
+      std::array<int, kNumActions> next{};
+      for (int a = 0; a < kNumActions; ++a) next[a] = layout_.state_at(cell.row + dr[a], cell.col + dc[a]);
+      layout_.neighbour.push_back(next);
+    }
+    collect_starts();
+  }
+
+  void collect_starts() {
+    int count = 0;
+    while (count < kMaxAgents && start_cells_[count]) ++count;
+    for (int a = count; a < kMaxAgents; ++a)
+      if (start_cells_[a])
+        fail(start_at_[a], "missing start of agent " + std::to_string(count + 1) + " (agents are numbered 1..N without gaps)");
+    if (count == 0) fail({map_first_line_, 1}, "no agents: the map has no start cell '1'-'8'");
+    if (declared_agents_ && *declared_agents_ != count)
+      fail(declared_agents_at_, "agents: " + std::to_string(*declared_agents_) + " declared but the map has " + std::to_string(count) + " starts");
+    for (int a = 0; a < count; ++a) layout_.starts.push_back(layout_.state_at(start_cells_[a]->row, start_cells_[a]->col));
+  }
+
+  void apply_thin_walls() {
+    for (const auto& wall : thin_walls_) {
+      const int s = layout_.state_at(wall.a.row, wall.a.col);
+      const int t = layout_.state_at(wall.b.row, wall.b.col);
+      if (s < 0 || t < 0) fail(wall.where, "a thin wall must separate two free cells inside the map");
+      bool adjacent = false;
+      for (int a = 0; a < kNumActions; ++a) {
+        if (layout_.neighbour[s][a] == t) { layout_.neighbour[s][a] = -1; adjacent = true; }
+        if (layout_.neighbour[t][a] == s) layout_.neighbour[t][a] = -1;
+      }
+      if (!adjacent) fail(wall.where, "a thin wall must separate two adjacent cells");
+    }
+  }
+
+  // Goal of each agent, by precedence: 'goal N:' line, 'a'-'h' on the map, 'goals: swapped', 'G'.
+  void assign_goals() {
+    const int n = layout_.n_agents();
+    if (shared_goals_.size() > 1) fail(shared_goals_[1].where, "more than one shared goal 'G'");
+    if (goals_swapped_ && n != 2) fail(goals_swapped_at_, "'goals: swapped' needs exactly 2 agents, the map has " + std::to_string(n));
+    for (int a = 0; a < kMaxAgents; ++a) {
+      if (a >= n && (explicit_goals_[a] || map_goals_[a]))
+        fail((explicit_goals_[a] ? explicit_goals_[a] : map_goals_[a])->where, "goal given for agent " + std::to_string(a + 1) + " but the map has " + std::to_string(n) + " agents");
+    }
+    for (int a = 0; a < n; ++a) {
+      std::optional<GoalSpec> spec = explicit_goals_[a] ? explicit_goals_[a] : map_goals_[a];
+      if (!spec && goals_swapped_) spec = GoalSpec{*start_cells_[1 - a], goals_swapped_at_};
+      if (!spec && !shared_goals_.empty()) spec = shared_goals_[0];
+      if (!spec) fail({map_first_line_, 1}, "no goal for agent " + std::to_string(a + 1) + "; expected 'goal " + std::to_string(a + 1) + ": ROW,COL', a map letter, 'goals: swapped' or a shared 'G'");
+      const int state = layout_.state_at(spec->cell.row, spec->cell.col);
+      if (state < 0) fail(spec->where, "goal of agent " + std::to_string(a + 1) + " at " + describe(spec->cell) + " is on a wall or outside the map");
+      layout_.goals.push_back(state);
+      goal_at_.push_back(spec->where);
+    }
+  }
+
+  void check_reachability() {
+    for (int a = 0; a < layout_.n_agents(); ++a) {
+      if (bfs_distances(layout_, layout_.starts[a])[layout_.goals[a]] < 0)
+        fail(goal_at_[a], "goal of agent " + std::to_string(a + 1) + " at " + describe(layout_.cells[layout_.goals[a]]) +
+                              " is unreachable from its start " + describe(layout_.cells[layout_.starts[a]]));
+    }
+  }
+
+  static std::string describe(Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; }
+
+  struct ThinWall {
+    Cell a, b;
+    Location where;
+  };
+
+  std::string source_;
+  std::vector<std::string> lines_;
+  std::vector<std::string> map_;
+  std::vector<char> kind_;  // 0 wall, 1 free, 2 shaded
+  int map_first_line_ = 1;
+  Layout layout_;
+  std::optional<int> declared_agents_;
+  Location declared_agents_at_;
+  bool goals_swapped_ = false;
+  Location goals_swapped_at_;
+  std::array<std::optional<Cell>, kMaxAgents> start_cells_{};
+  std::array<Location, kMaxAgents> start_at_{};
+  std::array<std::optional<GoalSpec>, kMaxAgents> explicit_goals_{};
+  std::array<std::optional<GoalSpec>, kMaxAgents> map_goals_{};
+  std::vector<GoalSpec> shared_goals_;
+  std::vector<Location> goal_at_;
+  std::vector<ThinWall> thin_walls_;
+};
+
+}  // namespace
+
+int Layout::state_at(int row, int col) const {
+  if (row < 0 || row >= rows || col < 0 || col >= cols) return -1;
+  return state_of_cell[static_cast<std::size_t>(row) * cols + col];
+}
+
+Layout parse_layout(const std::string& text, const std::string& source) {
+  Layout layout = Parser(text, source).run();
+  if (layout.name.empty()) layout.name = source;
+  return layout;
+}
+
+Layout load_layout(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read layout file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_layout(text.str(), path);
+}
+
+std::vector<int> bfs_distances(const Layout& layout, int from) {
+  std::vector<int> dist(layout.n_states(), -1);
+  std::queue<int> frontier;
+  dist[from] = 0;
+  frontier.push(from);
+  while (!frontier.empty()) {
+    const int s = frontier.front();
+    frontier.pop();
+    for (int t : layout.neighbour[s])
+      if (t >= 0 && dist[t] < 0) {
+        dist[t] = dist[s] + 1;
+        frontier.push(t);
+      }
+  }
+  return dist;
+}
+
+MatrixRM all_pairs_distances(const Layout& layout) {
+  const int n = layout.n_states();
+  MatrixRM d(n, n);
+  for (int s = 0; s < n; ++s) {
+    const std::vector<int> row = bfs_distances(layout, s);
+    for (int t = 0; t < n; ++t) d(s, t) = row[t];
+  }
+  return d;
+}
+
+}  // namespace sparsecoord

@@ -1,0 +1,43 @@
+#include "sparsecoord/solo_model.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/layout.hpp"
+
+#include <string>
+
+namespace sparsecoord {
+
+SoloModel build_solo_model(const Layout& layout, int agent, double rho, double goal_reward) {
+  if (agent < 0 || agent >= layout.n_agents())
+    throw InputError("agent must be in 0.." + std::to_string(layout.n_agents() - 1) + ", got " + std::to_string(agent));
+  SoloModel model;
+  model.n_states = layout.n_states();
+  model.n_actions = kNumActions;
+  const auto S = static_cast<std::size_t>(model.n_states);
+  model.transition.assign(S * kNumActions * S, 0.0);
+  model.reward = MatrixRM::Zero(model.n_states, kNumActions);
+  model.terminal.assign(S, 0);
+  const int goal = layout.goals[agent];
+  model.terminal[goal] = 1;
+  auto at = [&](int s, int a, int t) -> double& { return model.transition[(static_cast<std::size_t>(s) * kNumActions + a) * S + t]; };
+  for (int s = 0; s < model.n_states; ++s) {
+    for (int a = 0; a < kNumActions; ++a) {
+      if (s == goal) {
+        at(s, a, s) = 1.0;
+        continue;
+      }
+      const int target = layout.neighbour[s][a];
+      if (target < 0) {
+        at(s, a, s) = 1.0;
+        model.reward(s, a) = -rho;
+      } else {
+        at(s, a, target) += rho;
+        at(s, a, s) += 1.0 - rho;
+        model.reward(s, a) = target == goal ? rho * goal_reward : 0.0;
+      }
+    }
+  }
+  return model;
+}
+
+}  // namespace sparsecoord

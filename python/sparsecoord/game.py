@@ -1,0 +1,228 @@
+"""The grid-world Markov game: ``make_game`` builds one from a registered name or a layout
+file, with every option checked. The stepping itself runs in the C++ core."""
+
+from __future__ import annotations
+
+import math
+import numbers
+from os import PathLike
+from pathlib import Path
+from typing import Any, Dict, List, NamedTuple, Optional, Union
+
+import numpy as np
+
+from sparsecoord import _core
+from sparsecoord.layout import Layout, load_layout
+
+ACTIONS = ("up", "down", "left", "right")
+MAX_SEED = 2**64 - 1
+
+
+class StepResult(NamedTuple):
+    states: np.ndarray  # next local state of each agent
+    rewards: np.ndarray
+    collisions: np.ndarray  # bool per agent: collided with another agent this step
+    done: bool  # every agent is at its goal
+    truncated: bool  # the step limit was reached first
+
+
+class SoloModel(NamedTuple):
+    transition: np.ndarray  # (S, A, S): P(t | s, a)
+    reward: np.ndarray  # (S, A): expected immediate reward
+    terminal: np.ndarray  # (S,): True at the agent's (absorbing) goal
+
+
+class Game:
+    """N agents on one layout. Local states are the layout's free cells (row-major)."""
+
+    def __init__(self, core: _core.Game, name: str):
+        self._core = core
+        self.name = name
+
+    # -- the episode -------------------------------------------------------------------
+    def reset(self, seed: int) -> np.ndarray:
+        """Starts an episode at the start cells; ``seed`` fixes every random draw in it."""
+        self._core.reset(check_seed(seed))
+        return self.states
+
+    def step(self, actions: Any) -> StepResult:
+        """Moves all agents at once; ``actions`` holds one action (0-3) per agent."""
+        array = np.ascontiguousarray(actions, dtype=np.int64)
+        if array.ndim != 1:
+            raise ValueError(f"actions must be a 1-d sequence of {self.n_agents} ints in 0..3")
+        states, rewards, collided, done, truncated = self._core.step(array)
+        return StepResult(states, rewards, collided.astype(bool), done, truncated)
+
+    @property
+    def states(self) -> np.ndarray:
+        return np.asarray(self._core.states, dtype=np.int64)
+
+    @property
+    def absorbed(self) -> List[bool]:
+        return list(self._core.absorbed)
+
+    @property
+    def steps(self) -> int:
+        return self._core.steps
+
+    # -- the map -----------------------------------------------------------------------
+    @property
+    def layout(self) -> Layout:
+        return self._core.layout
+
+    @property
+    def n_agents(self) -> int:
+        return self._core.n_agents
+
+    @property
+    def n_states(self) -> List[int]:
+        """Number of local states of each agent."""
+        return [self._core.n_states] * self.n_agents
+
+    def cells(self, agent: int = 0) -> np.ndarray:
+        """(row, col) of each local state of ``agent``, shape (n_states, 2)."""
+        self._check_agent(agent)
+        return self.layout.cells
+
+    def state_of(self, row: int, col: int) -> int:
+        """The local state at a cell, or -1 on walls and outside the map."""
+        return self.layout.state_at(row, col)
+
+    @property
+    def starts(self) -> List[int]:
+        return list(self.layout.starts)
+
+    @property
+    def goals(self) -> List[int]:
+        return list(self.layout.goals)
+
+    # -- exact knowledge of each agent alone ---------------------------------------------
+    def solo_model(self, agent: int) -> SoloModel:
+        """The agent's MDP when alone (same rho and goal reward as the game)."""
+        self._check_agent(agent)
+        transition, reward, terminal = self._core.solo_model(agent)
+        return SoloModel(transition, reward, terminal.astype(bool))
+
+    def distances(self) -> np.ndarray:
+        """Move distances between all pairs of local states (-1 where unreachable)."""
+        return _core.all_pairs_distances(self.layout)
+
+    def shortest_path(self, agent: int) -> int:
+        """Fewest moves from the agent's start to its goal."""
+        self._check_agent(agent)
+        return int(self.distances()[self.layout.starts[agent], self.layout.goals[agent]])
+
+    def random_rollouts(self, episodes: int, seed: int) -> Dict[str, int]:
+        """Plays episodes with uniform random actions in C++; returns step and collision counts."""
+        episodes = check_int("episodes", episodes, minimum=0)
+        return dict(self._core.random_rollouts(episodes, check_seed(seed)))
+
+    @property
+    def options(self) -> Dict[str, Any]:
+        c = self._core
+        return {"rho": c.rho, "sigma": c.sigma, "goal_reward": c.goal_reward, "collisions": c.collisions,
+                "reset": c.reset_target, "unilateral": c.unilateral, "max_steps": c.max_steps}
+
+    def _check_agent(self, agent: int) -> None:
+        check_int("agent", agent, minimum=0, maximum=self.n_agents - 1)
+
+    def __repr__(self) -> str:
+        opts = ", ".join(f"{k}={v!r}" for k, v in self.options.items())
+        return f"Game({self.name!r}, agents={self.n_agents}, states={self._core.n_states}, {opts})"
+
+
+# -- building a game -------------------------------------------------------------------
+OPTION_DEFAULTS: Dict[str, Any] = {
+    "goal_reward": None,  # None: the layout's default
+    "collisions": "default",  # or "anywhere", "shaded"
+    "reset": "previous",  # or "start"
+    "unilateral": False,
+    "max_steps": 50_000,
+}
+
+
+def make_game(name_or_path: Union[str, PathLike], *, rho: float = 1.0, sigma: float = -10.0,
+              **options: Any) -> Game:
+    """A game from a registered name (``sparsecoord list``) or a layout file's path.
+
+    Options: ``goal_reward`` (finite; default the layout's), ``collisions`` ('default',
+    'anywhere', 'shaded'), ``reset`` ('previous' or 'start': where a colliding agent goes),
+    ``unilateral`` (only agent 1 is affected by collisions), ``max_steps`` (>= 1).
+    """
+    unknown = sorted(set(options) - set(OPTION_DEFAULTS))
+    if unknown:
+        raise ValueError(f"unknown game option(s) {', '.join(unknown)}; allowed: rho, sigma, "
+                         f"{', '.join(OPTION_DEFAULTS)}")
+    opts = {**OPTION_DEFAULTS, **options}
+    goal_reward = opts["goal_reward"]
+    name, layout = resolve_layout(name_or_path)
+    core = _core.Game(
+        layout,
+        rho=check_real("rho", rho, low=0.0, high=1.0),
+        sigma=check_real("sigma", sigma),
+        goal_reward=math.nan if goal_reward is None else check_real("goal_reward", goal_reward),
+        collisions=check_choice("collisions", opts["collisions"], ("default", "anywhere", "shaded")),
+        reset=check_choice("reset", opts["reset"], ("previous", "start")),
+        unilateral=check_bool("unilateral", opts["unilateral"]),
+        max_steps=check_int("max_steps", opts["max_steps"], minimum=1),
+    )
+    return Game(core, name)
+
+
+def resolve_layout(name_or_path: Union[str, PathLike, Layout]) -> "tuple[str, Layout]":
+    """(name, Layout) for a registered game name, a layout file path, or a Layout."""
+    if isinstance(name_or_path, Layout):
+        return name_or_path.name, name_or_path
+    if not isinstance(name_or_path, (str, PathLike)):
+        raise TypeError(f"game must be a registered name or a layout file path, got {type(name_or_path).__name__}")
+    from sparsecoord.plugins import registry
+
+    games = registry().games
+    key = str(name_or_path).upper()
+    if key in games:
+        entry = games[key]
+        return entry.name, load_layout(entry.path)
+    path = Path(name_or_path)
+    if path.is_file():
+        layout = load_layout(path)
+        return layout.name, layout
+    known = ", ".join(sorted(entry.name for entry in games.values())) or "none"
+    raise ValueError(f"game {str(name_or_path)!r} is neither a registered game ({known}) nor a layout file")
+
+
+# -- argument checks shared by the public API ---------------------------------------------
+def check_real(name: str, value: Any, *, low: Optional[float] = None, high: Optional[float] = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    x = float(value)
+    allowed = f"[{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+    if not math.isfinite(x) or (low is not None and x < low) or (high is not None and x > high):
+        raise ValueError(f"{name} must be a finite number in {allowed}, got {value!r}")
+    return x
+
+
+def check_int(name: str, value: Any, *, minimum: Optional[int] = None, maximum: Optional[int] = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    x = int(value)
+    if (minimum is not None and x < minimum) or (maximum is not None and x > maximum):
+        low = minimum if minimum is not None else "-inf"
+        high = maximum if maximum is not None else "inf"
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {x}")
+    return x
+
+
+def check_bool(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def check_choice(name: str, value: Any, allowed: "tuple[str, ...]") -> str:
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
+def check_seed(seed: Any) -> int:
+    return check_int("seed", seed, minimum=0, maximum=MAX_SEED)

@@ -1,0 +1,34 @@
+"""The plugin hooks. A plugin is any module or object with functions marked ``@hookimpl``.
+
+Like llm's plugins, each hook receives a ``register`` callable::
+
+    from sparsecoord import hookimpl
+
+    @hookimpl
+    def register_games(register):
+        register("path/to/MYMAP.txt")           # a layout file (docs/layouts.md)
+
+    @hookimpl
+    def register_learners(register):
+        register(MyLearner)                     # a class with a ``name`` attribute
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import pluggy
+
+PROJECT = "sparsecoord"
+hookspec = pluggy.HookspecMarker(PROJECT)
+hookimpl = pluggy.HookimplMarker(PROJECT)
+
+
+@hookspec
+def register_games(register: Callable[..., Any]) -> None:
+    """Register game layouts: ``register(path)`` with the path of a layout file."""
+
+
+@hookspec
+def register_learners(register: Callable[..., Any]) -> None:
+    """Register learners: ``register(learner_class)``; the class has a unique ``name``."""

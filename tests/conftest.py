@@ -1,0 +1,21 @@
+import textwrap
+
+import pytest
+
+import sparsecoord
+
+
+def layout_text(map_rows: str, **header: str) -> str:
+    lines = [f"{key.replace('_N', ' ').replace('__', ' ')}: {value}" for key, value in header.items()]
+    return "\n".join(lines + ["map:", textwrap.dedent(map_rows).strip("\n")]) + "\n"
+
+
+@pytest.fixture
+def game_from():
+    """Builds a game from map rows and header lines: game_from(rows, goal_1='0,3', rho=1.0)."""
+
+    def build(map_rows: str, *, header: "dict | None" = None, **options):
+        layout = sparsecoord.parse_layout(layout_text(map_rows, **(header or {})), "test.txt")
+        return sparsecoord.make_game(layout, **options)
+
+    return build

@@ -1,0 +1,226 @@
+"""The game's dynamics, as a specification. Actions: 0 up, 1 down, 2 left, 3 right."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sparsecoord
+
+UP, DOWN, LEFT, RIGHT = range(4)
+
+
+def test_deterministic_walk_reaches_goal_and_is_absorbed(game_from):
+    game = game_from("1..a", rho=1.0)
+    game.reset(0)
+    for expected in (1, 2):
+        r = game.step([RIGHT])
+        assert r.states.tolist() == [expected] and r.rewards.tolist() == [0.0] and not r.done
+    r = game.step([RIGHT])
+    assert r.states.tolist() == [3] and r.rewards.tolist() == [20.0] and r.done
+    with pytest.raises(ValueError, match="episode is over"):
+        game.step([RIGHT])
+
+
+def test_wall_and_edge_bumps_cost_one_and_stay(game_from):
+    game = game_from("1#\n.a", rho=1.0)
+    game.reset(0)
+    for action in (UP, LEFT, RIGHT):
+        r = game.step([action])
+        assert r.states.tolist() == [0] and r.rewards.tolist() == [-1.0]
+
+
+def test_thin_wall_blocks_both_ways(game_from):
+    game = game_from("1.\na.", header={"thin_wall": "0,0 1,0"}, rho=1.0)
+    game.reset(0)
+    r = game.step([DOWN])
+    assert r.states.tolist() == [0] and r.rewards.tolist() == [-1.0]
+
+
+def test_same_target_collision_bounces_both_with_sigma(game_from):
+    game = game_from("1.2\nb.a", rho=1.0, sigma=-10.0)
+    game.reset(0)
+    r = game.step([RIGHT, LEFT])
+    assert r.collisions.tolist() == [True, True]
+    assert r.rewards.tolist() == [-10.0, -10.0]
+    assert r.states.tolist() == [0, 2]
+
+
+def test_swapping_cells_is_a_collision(game_from):
+    game = game_from("12\nba", rho=1.0, sigma=-5.0)
+    game.reset(0)
+    r = game.step([RIGHT, LEFT])
+    assert r.collisions.tolist() == [True, True] and r.states.tolist() == [0, 1]
+    assert r.rewards.tolist() == [-5.0, -5.0]
+
+
+def test_moving_into_an_agent_that_stays_is_a_collision(game_from):
+    game = game_from("12\nab", rho=1.0, sigma=-10.0)
+    game.reset(0)
+    r = game.step([RIGHT, UP])  # agent 2 bumps the edge and stays; agent 1 moves into it
+    assert r.collisions.tolist() == [True, True]
+    assert r.rewards.tolist() == [-10.0, -11.0]
+    assert r.states.tolist() == [0, 1]
+
+
+def test_following_into_a_vacated_cell_is_not_a_collision(game_from):
+    game = game_from("12.\nb.a", rho=1.0)
+    game.reset(0)
+    r = game.step([RIGHT, RIGHT])
+    assert not r.collisions.any() and r.states.tolist() == [1, 2]
+
+
+def test_bounces_cascade(game_from):
+    # 1 follows 2, 2 collides with 3 head-on: 2 goes back, so 1 now meets 2 and goes back too.
+    game = game_from("12.3\n....", header={"goal_N1": "1,0", "goal_N2": "1,3", "goal_N3": "1,1"},
+                     rho=1.0, sigma=-10.0)
+    game.reset(0)
+    r = game.step([RIGHT, RIGHT, LEFT])
+    assert r.collisions.tolist() == [True, True, True]
+    assert r.states.tolist() == [0, 1, 3]
+
+
+def test_collisions_only_in_shaded_cells_when_scoped(game_from):
+    header = {"collisions": "shaded"}
+    plain = game_from("1.2\nb.a", header=header, rho=1.0)
+    plain.reset(0)
+    r = plain.step([RIGHT, LEFT])
+    assert not r.collisions.any() and r.states.tolist() == [1, 1]
+    shaded = game_from("1*2\nb.a", header=header, rho=1.0)
+    shaded.reset(0)
+    assert shaded.step([RIGHT, LEFT]).collisions.tolist() == [True, True]
+    anywhere = game_from("1.2\nb.a", header=header, rho=1.0, collisions="anywhere")
+    anywhere.reset(0)
+    assert anywhere.step([RIGHT, LEFT]).collisions.all()
+
+
+def test_unilateral_only_agent_one_is_affected(game_from):
+    game = game_from("1.2\nb.a", rho=1.0, unilateral=True)
+    game.reset(0)
+    r = game.step([RIGHT, LEFT])
+    assert r.collisions.tolist() == [True, False]
+    assert r.rewards.tolist() == [-10.0, 0.0]
+    assert r.states.tolist() == [0, 1]
+
+
+def test_reset_to_start_cell_option(game_from):
+    game = game_from("1..2\nb..a", rho=1.0, reset="start")
+    game.reset(0)
+    game.step([RIGHT, UP])  # agent 1 to column 1, agent 2 bumps
+    r = game.step([RIGHT, LEFT])  # both into column 2
+    assert r.collisions.all() and r.states.tolist() == [0, 3]
+
+
+def test_absorbed_agents_no_longer_collide(game_from):
+    game = game_from("1a2", header={"goal_N2": "0,0"}, rho=1.0)
+    game.reset(0)
+    r = game.step([RIGHT, UP])
+    assert r.rewards.tolist() == [20.0, -1.0] and game.absorbed == [True, False]
+    r = game.step([0, LEFT])  # agent 2 walks through agent 1's goal cell
+    assert not r.collisions.any() and r.states.tolist() == [1, 1]
+
+
+def test_rewards_for_the_shared_goal(game_from):
+    game = game_from("1G2", rho=1.0)
+    game.reset(0)
+    r = game.step([RIGHT, LEFT])  # both arrive together: both absorbed, no collision
+    assert r.done and r.rewards.tolist() == [20.0, 20.0] and not r.collisions.any()
+
+
+def test_step_limit_truncates(game_from):
+    game = game_from("1.a", rho=1.0, max_steps=3)
+    game.reset(0)
+    for _ in range(3):
+        r = game.step([LEFT])
+    assert r.truncated and not r.done
+
+
+def test_success_probability_rho(game_from):
+    rho, n = 0.8, 20_000
+    game = game_from("1.a", rho=rho)
+    successes = 0
+    game.reset(123)
+    for _ in range(n):
+        before = game.states[0]
+        r = game.step([RIGHT if before == 0 else LEFT])
+        successes += int(r.states[0] != before)
+    bound = 4.5 * math.sqrt(rho * (1 - rho) / n)
+    assert abs(successes / n - rho) < bound
+
+
+def test_same_seed_same_episode_and_different_seeds_differ():
+    def trajectory(seed):
+        game = sparsecoord.make_game("ISR", rho=0.8)
+        game.reset(seed)
+        actions = np.random.default_rng(7)
+        states = []
+        while not game.absorbed[0] and game.steps < 300:
+            states.append(game.step(actions.integers(0, 4, size=2)).states.tolist())
+        return states
+
+    assert trajectory(5) == trajectory(5)
+    assert trajectory(5) != trajectory(6)
+
+
+def test_random_rollouts_in_cpp_are_reproducible():
+    game = sparsecoord.make_game("TTG", rho=0.8, max_steps=500)
+    a = game.random_rollouts(20, seed=3)
+    b = game.random_rollouts(20, seed=3)
+    assert a == b and a["episodes"] == 20 and a["steps"] > 0
+    assert game.random_rollouts(20, seed=4) != a
+
+
+@pytest.mark.parametrize("name, moves", [("TTG", 10), ("ISR", 4), ("CIT", 10), ("CMU", 31)])
+def test_shortest_paths_of_paper_games(name, moves):
+    game = sparsecoord.make_game(name)
+    assert [game.shortest_path(i) for i in range(game.n_agents)] == [moves, moves]
+
+
+def test_solo_model_is_the_agent_alone():
+    game = sparsecoord.make_game("ISR", rho=0.8)
+    model = game.solo_model(0)
+    S = game.n_states[0]
+    assert model.transition.shape == (S, 4, S) and model.reward.shape == (S, 4)
+    np.testing.assert_allclose(model.transition.sum(axis=2), 1.0)
+    goal = game.goals[0]
+    assert model.terminal.nonzero()[0].tolist() == [goal]
+    into_goal = [(s, a) for s in range(S) for a in range(4) if game.layout.neighbour[s, a] == goal and s != goal]
+    for s, a in into_goal:
+        assert model.reward[s, a] == pytest.approx(0.8 * 20)
+        assert model.transition[s, a, goal] == pytest.approx(0.8)
+    blocked = [(s, a) for s in range(S) for a in range(4) if game.layout.neighbour[s, a] < 0 and s != goal]
+    for s, a in blocked:
+        assert model.reward[s, a] == pytest.approx(-0.8) and model.transition[s, a, s] == 1.0
+
+
+@pytest.mark.parametrize("option, value, error, words", [
+    ("rho", 1.5, ValueError, "rho must be a finite number in [0.0, 1.0]"),
+    ("rho", "high", TypeError, "rho must be a real number"),
+    ("sigma", math.inf, ValueError, "sigma must be a finite number"),
+    ("goal_reward", math.nan, ValueError, "goal_reward must be a finite number"),
+    ("collisions", "sometimes", ValueError, "collisions must be one of"),
+    ("reset", "home", ValueError, "reset must be one of 'previous', 'start'"),
+    ("unilateral", "yes", TypeError, "unilateral must be True or False"),
+    ("max_steps", 0, ValueError, "max_steps must be an integer in [1, inf]"),
+    ("speed", 3, ValueError, "unknown game option(s) speed"),
+])
+def test_options_are_validated(option, value, error, words):
+    with pytest.raises(error) as info:
+        sparsecoord.make_game("TTG", **{option: value})
+    assert words in str(info.value)
+
+
+def test_bad_actions_and_seeds_are_rejected():
+    game = sparsecoord.make_game("TTG")
+    with pytest.raises(ValueError, match="seed must be an integer in"):
+        game.reset(-1)
+    game.reset(0)
+    with pytest.raises(ValueError, match="action of agent 1 must be in 0..3"):
+        game.step([0, 4])
+    with pytest.raises(ValueError, match="one action per agent"):
+        game.step([0])
+
+
+def test_unknown_game_lists_registered_ones():
+    with pytest.raises(ValueError, match="neither a registered game .*TTG"):
+        sparsecoord.make_game("NOPE")
