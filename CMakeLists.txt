@@ -24,6 +24,15 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/game.cpp
   cpp/src/solo_model.cpp
   cpp/src/rollout.cpp
+  cpp/src/individual.cpp
+  cpp/src/sampling.cpp
+  cpp/src/difference.cpp
+  cpp/src/ground_metric.cpp
+  cpp/src/transport.cpp
+  cpp/src/metric.cpp
+  cpp/src/coordination.cpp
+  cpp/src/learner.cpp
+  cpp/src/ddl.cpp
 )
 add_library(sparsecoord_core STATIC ${SPARSECOORD_CORE_SOURCES})
 add_library(sparsecoord::core ALIAS sparsecoord_core)
@@ -42,6 +51,9 @@ if(SKBUILD)
     cpp/bindings/module.cpp
     cpp/bindings/bind_layout.cpp
     cpp/bindings/bind_game.cpp
+    cpp/bindings/convert.cpp
+    cpp/bindings/bind_learner.cpp
+    cpp/bindings/bind_transport.cpp
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)

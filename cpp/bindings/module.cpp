@@ -15,4 +15,6 @@ NB_MODULE(_core, m) {
   });
   bind_layout(m);
   bind_game(m);
+  bind_learner(m);
+  bind_transport(m);
 }

@@ -7,13 +7,25 @@ learner -> results -> report. The hot loops run in the C++ core (``sparsecoord._
 from sparsecoord import _core
 from sparsecoord.game import Game, SoloModel, StepResult, make_game
 from sparsecoord.hookspecs import hookimpl
+from sparsecoord.identification import DegreeTable, degrees
+from sparsecoord.learner import Learner, get_learner, train
 from sparsecoord.layout import Layout, load_layout, parse_layout
+from sparsecoord.params import Param
 from sparsecoord.plugins import register_plugin, registry, unregister_plugin
+from sparsecoord.results import RunResult
+from sparsecoord.transport import bisimulation_metric, discrete_metric, kantorovich, kantorovich_batch
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DegreeTable",
     "Game",
+    "Learner",
+    "Param",
+    "RunResult",
+    "degrees",
+    "get_learner",
+    "train",
     "Layout",
     "SoloModel",
     "StepResult",
@@ -24,4 +36,8 @@ __all__ = [
     "register_plugin",
     "registry",
     "unregister_plugin",
+    "bisimulation_metric",
+    "discrete_metric",
+    "kantorovich",
+    "kantorovich_batch",
 ]

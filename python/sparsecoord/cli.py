@@ -48,7 +48,41 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--sigma", type=float, default=-10.0)
     demo.add_argument("--max-steps", type=int, default=2_000)
     demo.set_defaults(handler=cmd_demo)
+
+    run = commands.add_parser("run", help="train one learner on one game and print the summary")
+    run.add_argument("learner", help="a registered learner (sparsecoord list)")
+    run.add_argument("game", help="a registered game or a layout file")
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--episodes", type=int, default=10_000)
+    run.add_argument("--eval-episodes", type=int, default=1_000)
+    add_game_options(run)
+    run.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
+                     help="a learner parameter (repeatable)")
+    run.add_argument("--json", action="store_true", help="print the summary as JSON")
+    run.set_defaults(handler=cmd_run)
+
+    degree = commands.add_parser("degree", help="model difference degrees over the map (paper Figure 3)")
+    degree.add_argument("game", help="a registered game or a layout file")
+    degree.add_argument("--agent", type=int, default=0, help="whose degrees (0-based)")
+    degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl")
+    degree.add_argument("--seed", type=int, default=0)
+    add_game_options(degree, rho=1.0, sigma=0.0)
+    degree.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE")
+    degree.add_argument("--out", default=None, help="PNG heatmap path (needs matplotlib); CSV beside it")
+    degree.set_defaults(handler=cmd_degree)
     return parser
+
+
+def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: float = -10.0) -> None:
+    parser.add_argument("--rho", type=float, default=rho, help=f"move success probability (default {rho})")
+    parser.add_argument("--sigma", type=float, default=sigma, help=f"collision reward (default {sigma})")
+    parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
+    parser.add_argument("--max-steps", type=int, default=50_000, help="step limit per episode")
+
+
+def game_from_args(args: argparse.Namespace):
+    return make_game(args.game, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral,
+                     max_steps=args.max_steps)
 
 
 def games_table() -> List[dict]:
@@ -111,6 +145,56 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     game = make_game(args.game, rho=args.rho, sigma=args.sigma, max_steps=args.max_steps)
     run_demo(game, args.episodes, args.seed)
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from sparsecoord.learner import get_learner, train
+    from sparsecoord.params import parse_assignments
+
+    learner = get_learner(args.learner)
+    params = parse_assignments(learner.name, learner.parameters, args.assignments)
+    result = train(learner, game_from_args(args), seed=args.seed, episodes=args.episodes,
+                   eval_episodes=args.eval_episodes, **params)
+    if args.json:
+        print(json.dumps({"learner": result.learner, "game": result.game, "seed": result.seed,
+                          "params": result.params, "summary": result.summary}, indent=2))
+        return 0
+    s = result.summary
+    print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {args.eval_episodes} episodes")
+    for i in range(len(s["steps"])):
+        print(f"  agent {i + 1}: steps {s['steps'][i]:.3f}  reward {s['reward'][i]:.3f}  collisions "
+              f"{s['collisions'][i]:.3f}  ARPS {s['arps'][i]:.3f}  reached goal {s['reached'][i]:.1%}  "
+              f"augmented states {s['augmented_states'][i]}")
+    seconds = ", ".join(f"{k.replace('_seconds', '')} {v:.3f} s" for k, v in s["seconds"].items())
+    print(f"  time: {seconds}")
+    return 0
+
+
+def cmd_degree(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from sparsecoord.identification import ddl_parameters, degrees
+    from sparsecoord.params import parse_assignments
+
+    params = parse_assignments(args.variant, ddl_parameters(no_prior=args.variant == "ddl-ni"), args.assignments)
+    game = game_from_args(args)
+    if not 0 <= args.agent < game.n_agents:
+        raise ValueError(f"--agent must be in 0..{game.n_agents - 1}, got {args.agent}")
+    table = degrees(game, seed=args.seed, variant=args.variant, **params)
+    grid = table.cell_map(args.agent)
+    print(f"largest model difference degree per cell, agent {args.agent + 1} ({game.name}, rho {args.rho}, "
+          f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")
+    for row in grid:
+        print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
+    if args.out:
+        out = Path(args.out)
+        csv_path = out.with_suffix(".csv")
+        table.to_csv(csv_path)
+        from sparsecoord.plot import degree_heatmap
+
+        degree_heatmap(game, grid, out, title=f"{game.name}: model difference degree, agent {args.agent + 1}")
+        print(f"wrote {out} and {csv_path}")
     return 0
 
 

@@ -1,0 +1,114 @@
+#include "bindings.hpp"
+#include "support.hpp"
+
+#include "sparsecoord/metric.hpp"
+#include "sparsecoord/solo_model.hpp"
+#include "sparsecoord/transport.hpp"
+
+#include <nanobind/eigen/dense.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/tuple.h>
+
+#include <climits>
+#include <optional>
+#include <string>
+#include <tuple>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+using namespace sparsecoord;
+
+namespace {
+
+using Array1 = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using Array2 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using Array3 = nb::ndarray<const double, nb::ndim<3>, nb::c_contig, nb::device::cpu>;
+using Flags1 = nb::ndarray<const std::uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+int checked_size(std::size_t size, const char* what) {
+  if (size > static_cast<std::size_t>(INT_MAX))
+    throw InputError(std::string(what) + " is too large (" + std::to_string(size) + ")");
+  return static_cast<int>(size);
+}
+
+std::string shape_text(std::size_t rows, std::size_t cols) {
+  return "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
+}
+
+void check_cost_shape(const Array2& cost, std::size_t n, std::size_t m, const char* n_from, const char* m_from) {
+  if (cost.shape(0) != n || cost.shape(1) != m)
+    throw InputError("cost must have shape (" + std::string(n_from) + ", " + m_from + ") = " + shape_text(n, m) +
+                     ", got " + shape_text(cost.shape(0), cost.shape(1)));
+}
+
+double py_kantorovich(Array1 p, Array1 q, Array2 cost) {
+  check_cost_shape(cost, p.shape(0), q.shape(0), "len(p)", "len(q)");
+  return kantorovich(p.data(), checked_size(p.shape(0), "p"), q.data(), checked_size(q.shape(0), "q"), cost.data());
+}
+
+std::tuple<double, MatrixRM, Vector, Vector, std::int64_t> py_transport(Array1 p, Array1 q, Array2 cost) {
+  check_cost_shape(cost, p.shape(0), q.shape(0), "len(p)", "len(q)");
+  TransportResult r =
+      solve_transport(p.data(), checked_size(p.shape(0), "p"), q.data(), checked_size(q.shape(0), "q"), cost.data());
+  return {r.distance, std::move(r.plan), std::move(r.u), std::move(r.v), r.pivots};
+}
+
+Vector py_kantorovich_batch(Array2 P, Array2 Q, Array2 cost) {
+  if (P.shape(0) != Q.shape(0))
+    throw InputError("P and Q must have the same number of rows (one pair per row), got " +
+                     std::to_string(P.shape(0)) + " and " + std::to_string(Q.shape(0)));
+  check_cost_shape(cost, P.shape(1), Q.shape(1), "P.shape[1]", "Q.shape[1]");
+  const int k = checked_size(P.shape(0), "P"), n = checked_size(P.shape(1), "P"), m = checked_size(Q.shape(1), "Q");
+  Vector out(k);
+  bindings::without_gil([&](const InterruptCheck& check) {
+    kantorovich_batch(P.data(), Q.data(), k, n, m, cost.data(), out.data(), check);
+    return 0;
+  });
+  return out;
+}
+
+std::tuple<MatrixRM, int> py_bisimulation_metric(Array3 transition, Array2 reward, std::optional<Flags1> terminal,
+                                                 double c_r, double c_t, double tol, int max_iter) {
+  const std::size_t S = transition.shape(0), A = transition.shape(1);
+  if (transition.shape(2) != S)
+    throw InputError("transition must have shape (S, A, S), got (" + std::to_string(S) + ", " + std::to_string(A) +
+                     ", " + std::to_string(transition.shape(2)) + ")");
+  if (reward.shape(0) != S || reward.shape(1) != A)
+    throw InputError("reward must have shape (S, A) = " + shape_text(S, A) + " to match transition, got " +
+                     shape_text(reward.shape(0), reward.shape(1)));
+  if (terminal && terminal->shape(0) != S)
+    throw InputError("terminal must have shape (S,) = (" + std::to_string(S) + ",), got (" +
+                     std::to_string(terminal->shape(0)) + ",)");
+  SoloModel model;
+  model.n_states = checked_size(S, "transition");
+  model.n_actions = checked_size(A, "transition");
+  model.transition.assign(transition.data(), transition.data() + transition.size());
+  model.reward = Eigen::Map<const MatrixRM>(reward.data(), model.n_states, model.n_actions);
+  if (terminal) model.terminal.assign(terminal->data(), terminal->data() + S);
+  BisimulationOptions options;
+  options.c_reward = c_r;
+  options.c_transition = c_t;
+  options.tolerance = tol;
+  options.max_iterations = max_iter;
+  return bindings::without_gil([&](const InterruptCheck& check) {
+    int sweeps = 0;
+    MatrixRM d = bisimulation_metric(model, options, check, &sweeps);
+    return std::make_tuple(std::move(d), sweeps);
+  });
+}
+
+}  // namespace
+
+void bind_transport(nb::module_& m) {
+  m.attr("MASS_BALANCE_TOLERANCE") = kMassBalanceTolerance;
+  m.def("kantorovich", &py_kantorovich, "p"_a, "q"_a, "cost"_a,
+        "Exact Kantorovich distance between histograms p (n) and q (m) under cost (n, m).");
+  m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a,
+        "Exact transport: (distance, plan, u, v, pivots).");
+  m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a,
+        "Kantorovich distance of each row pair (P[r], Q[r]) under one cost matrix; runs without the GIL.");
+  m.def("bisimulation_metric", &py_bisimulation_metric, "transition"_a, "reward"_a, "terminal"_a.none(), "c_r"_a,
+        "c_t"_a, "tol"_a, "max_iter"_a,
+        "Ferns et al. bisimulation metric of an MDP: (metric, sweeps). Runs without the GIL.");
+  m.def("discrete_metric", &discrete_metric, "n"_a, "The 0/1 metric on n states.");
+}

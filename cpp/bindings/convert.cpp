@@ -1,0 +1,90 @@
+#include "convert.hpp"
+#include "support.hpp"
+
+#include <nanobind/stl/vector.h>
+
+namespace nb = nanobind;
+
+namespace sparsecoord::bindings {
+namespace {
+
+template <class T>
+NumpyArray<T> table(std::vector<T> values, const EpisodeRecords& r) {
+  return to_numpy(std::move(values), {static_cast<std::size_t>(r.episodes), static_cast<std::size_t>(r.n_agents)});
+}
+
+std::vector<std::int64_t> augmented_counts(const AgentTables& tables) {
+  std::vector<std::int64_t> out;
+  for (const auto& t : tables.augmented) out.push_back(static_cast<std::int64_t>(t.size()));
+  return out;
+}
+
+}  // namespace
+
+nb::dict records_dict(const EpisodeRecords& r) {
+  nb::dict out;
+  out["length"] = to_numpy(std::vector<std::int64_t>(r.length));
+  out["steps"] = table(std::vector<std::int64_t>(r.steps), r);
+  out["reward"] = table(std::vector<double>(r.reward), r);
+  out["collisions"] = table(std::vector<std::int64_t>(r.collisions), r);
+  out["reached"] = table(std::vector<std::uint8_t>(r.reached), r);
+  return out;
+}
+
+nb::dict degrees_dict(const std::vector<DegreeEntry>& degrees) {
+  std::vector<std::int64_t> agent, state, partner, partner_state, samples, actions;
+  std::vector<double> degree;
+  for (const DegreeEntry& e : degrees) {
+    agent.push_back(e.agent);
+    state.push_back(e.state);
+    partner.push_back(e.partner);
+    partner_state.push_back(e.partner_state);
+    samples.push_back(e.samples);
+    actions.push_back(e.actions);
+    degree.push_back(e.degree);
+  }
+  nb::dict out;
+  out["agent"] = to_numpy(std::move(agent));
+  out["state"] = to_numpy(std::move(state));
+  out["partner"] = to_numpy(std::move(partner));
+  out["partner_state"] = to_numpy(std::move(partner_state));
+  out["degree"] = to_numpy(std::move(degree));
+  out["samples"] = to_numpy(std::move(samples));
+  out["actions"] = to_numpy(std::move(actions));
+  return out;
+}
+
+std::vector<std::int64_t> identified_counts(const Coordination& c, int n) {
+  std::vector<std::int64_t> out;
+  for (int i = 0; i < n; ++i) out.push_back(c.identified(i));
+  return out;
+}
+
+
+nb::dict identified_dict(const IdentifiedModel& model, int n_agents) {
+  nb::dict out;
+  out["degrees"] = degrees_dict(model.degrees);
+  out["coordinated_states"] = identified_counts(model.coordination, n_agents);
+  out["sampling_steps"] = model.sampling_steps;
+  out["sampling_seconds"] = model.sampling_seconds;
+  out["identification_seconds"] = model.identification_seconds;
+  return out;
+}
+
+nb::dict learning_dict(const LearningResult& r) {
+  nb::dict out;
+  out["learning"] = records_dict(r.learning);
+  out["evaluation"] = records_dict(r.evaluation);
+  out["augmented_entries"] = augmented_counts(r.tables);
+  nb::list local_q;
+  for (const MatrixRM& q : r.tables.local)
+    local_q.append(to_numpy(std::vector<double>(q.data(), q.data() + q.size()),
+                            {static_cast<std::size_t>(q.rows()), static_cast<std::size_t>(q.cols())}));
+  out["local_q"] = local_q;
+  out["learning_seconds"] = r.learning_seconds;
+  out["evaluation_seconds"] = r.evaluation_seconds;
+  out["agent_steps"] = r.agent_steps;
+  return out;
+}
+
+}  // namespace sparsecoord::bindings

@@ -1,0 +1,25 @@
+// Conversions of the core's run results into Python dictionaries of numpy arrays, shared
+// by the learner bindings.
+#pragma once
+
+#include "sparsecoord/ddl.hpp"
+#include "sparsecoord/learner.hpp"
+
+#include <nanobind/nanobind.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace sparsecoord::bindings {
+
+// {"length", "steps", "reward", "collisions", "reached"}: (episodes,) and (episodes, agents).
+nanobind::dict records_dict(const EpisodeRecords& records);
+// Columns of a degree table: agent, state, partner, partner_state, degree, samples, actions.
+nanobind::dict degrees_dict(const std::vector<DegreeEntry>& degrees);
+std::vector<std::int64_t> identified_counts(const Coordination& coordination, int n_agents);
+// degrees, coordinated_states, sampling_steps, sampling_seconds, identification_seconds.
+nanobind::dict identified_dict(const IdentifiedModel& model, int n_agents);
+// learning, evaluation, augmented_entries, local_q, learning_seconds, evaluation_seconds, agent_steps.
+nanobind::dict learning_dict(const LearningResult& result);
+
+}  // namespace sparsecoord::bindings

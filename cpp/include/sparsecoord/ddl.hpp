@@ -1,0 +1,72 @@
+// DDL and DDL-NI end to end (paper §3): individual knowledge, Monte Carlo sampling, model
+// difference degrees (eq. 4), coordinated states (Algorithm 1), coordinated Q-learning
+// (Algorithm 2, rules (5)-(8)).
+#pragma once
+
+#include "sparsecoord/coordination.hpp"
+#include "sparsecoord/difference.hpp"
+#include "sparsecoord/game.hpp"
+#include "sparsecoord/ground_metric.hpp"
+#include "sparsecoord/interrupt.hpp"
+#include "sparsecoord/learner.hpp"
+#include "sparsecoord/sampling.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sparsecoord {
+
+// Where the individual Q-tables come from.
+enum class IndividualKnowledge {
+  ValueIteration,  // DDL: the exact optimum of each solo model
+  SoloQLearning,   // DDL, learned: Q-learning alone before sampling
+  Sampling,        // DDL-NI (§3.3): learned from zero during sampling
+};
+
+struct DdlConfig {
+  IndividualKnowledge knowledge = IndividualKnowledge::ValueIteration;
+  std::int64_t solo_episodes = 1000;  // for SoloQLearning
+  SamplingConfig sampling;
+  DegreeConfig degree;
+  GroundMetric metric = GroundMetric::Discrete;
+  GroundMetricOptions metric_options;
+  double tau = 0.2;
+  ThresholdScope scope = ThresholdScope::Agent;
+  LearningConfig learning;
+};
+
+// The DDL-NI variant of the defaults: epsilon 0.9999 decaying by 0.99 per episode to 0.1,
+// individual Q learned while sampling.
+DdlConfig ddl_ni_defaults();
+
+struct IdentifiedModel {
+  std::vector<MatrixRM> individual_q;  // after sampling (DDL-NI: what was learned)
+  std::vector<DegreeEntry> degrees;    // grouped, every sampled (s_i, j, s_j)
+  PairwiseCoordination coordination;
+  std::int64_t sampling_steps = 0;
+  double sampling_seconds = 0.0;
+  double identification_seconds = 0.0;
+};
+
+struct DdlResult {
+  IdentifiedModel model;
+  LearningResult learning;
+};
+
+// Algorithm 1: sampling and identification only. Sampling runs on derive_seed(seed, 0).
+IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted = {});
+
+// Algorithm 2 after Algorithm 1. Learning runs on derive_seed(seed, 1).
+DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted = {});
+
+// The solo models and ground metrics of every agent, as the degrees use them.
+std::vector<SoloModel> solo_models(const Game& game);
+std::vector<MatrixRM> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
+                                     const GroundMetricOptions& options);
+
+// The individual Q-tables of every agent before sampling (zero for IndividualKnowledge::Sampling).
+std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<SoloModel>& solo,
+                                           IndividualKnowledge kind, std::int64_t solo_episodes, double gamma,
+                                           std::uint64_t seed);
+
+}  // namespace sparsecoord

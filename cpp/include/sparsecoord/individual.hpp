@@ -1,0 +1,33 @@
+// Individual knowledge: each agent's optimal Q when alone (Algorithm 2, line 1), exactly by
+// value iteration on its solo model (eq. 2), or learned by solo Q-learning (eq. 3).
+#pragma once
+
+#include "sparsecoord/rng.hpp"
+#include "sparsecoord/solo_model.hpp"
+#include "sparsecoord/types.hpp"
+
+#include <cstdint>
+
+namespace sparsecoord {
+
+// Q*(s,a) = R(s,a) + gamma * sum_t T(s,a,t) max_a' Q*(t,a'), terminal states worth 0;
+// iterates until the largest change is below `tolerance` (throws SolverError after max_iter).
+MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance = 1e-10,
+                         int max_iterations = 100000);
+
+struct SoloLearningConfig {
+  std::int64_t episodes = 1000;
+  double alpha = 0.05;
+  double gamma = 0.9;
+  double epsilon = 0.1;
+  std::int64_t max_steps = 50000;
+};
+
+struct Layout;
+
+// Q-learning of `agent` alone on the layout (same dynamics as the game without the others),
+// from its start cell, with its own generator.
+MatrixRM solo_q_learning(const Layout& layout, int agent, double rho, double goal_reward,
+                         const SoloLearningConfig& config, std::uint64_t seed);
+
+}  // namespace sparsecoord

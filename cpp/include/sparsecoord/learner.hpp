@@ -1,0 +1,84 @@
+// The coordinated learning loop (Algorithm 2, lines 3-35) shared by every learner: each agent
+// acts epsilon-greedily on its augmented Q when the Coordination says it is in an augmented
+// state, on its local Q otherwise, and updates by rules (5)-(8) — or by CQ-learning's rule.
+// Afterwards the greedy policy is played for a number of evaluation episodes.
+#pragma once
+
+#include "sparsecoord/coordination.hpp"
+#include "sparsecoord/game.hpp"
+#include "sparsecoord/interrupt.hpp"
+#include "sparsecoord/qtable.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sparsecoord {
+
+enum class UpdateRule {
+  Paper,  // rules (5)-(8): augmented and local Q both learn; the target is chosen by
+          // whether the *next* state is in coordination
+  CQ,     // CQ-learning: only augmented Q-values learn, bootstrapping from the local Q
+};
+
+enum class AugmentedInit {
+  Zero,   // Algorithm 2, line 16
+  Local,  // copy Q_i(s_i, .) (CQ-learning's choice)
+};
+
+struct LearningConfig {
+  std::int64_t episodes = 10000;
+  std::int64_t eval_episodes = 1000;
+  double alpha = 0.05;
+  double gamma = 0.9;
+  double epsilon = 0.1;
+  UpdateRule rule = UpdateRule::Paper;
+  AugmentedInit init = AugmentedInit::Zero;
+};
+
+void validate(const LearningConfig& config);
+
+// Per-episode records, episodes x agents, row-major.
+struct EpisodeRecords {
+  int n_agents = 0;
+  std::int64_t episodes = 0;
+  std::vector<std::int64_t> length;      // per episode: game steps
+  std::vector<std::int64_t> steps;       // per agent: steps until it reached its goal (or the end)
+  std::vector<double> reward;            // per agent: summed reward
+  std::vector<std::int64_t> collisions;  // per agent: collisions
+  std::vector<std::uint8_t> reached;     // per agent: 1 if it reached its goal
+
+  void start(int agents, std::int64_t capacity);
+};
+
+// Called after every learning step, before the updates: CQ-learning's online detector
+// watches rewards here and may add coordinated states.
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+                       const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+                       std::vector<AugmentedTable>& augmented) = 0;
+};
+
+struct AgentTables {
+  std::vector<MatrixRM> local;          // Q_i
+  std::vector<AugmentedTable> augmented;  // Q_i^j
+};
+
+struct LearningResult {
+  EpisodeRecords learning;
+  EpisodeRecords evaluation;
+  AgentTables tables;
+  double learning_seconds = 0.0;
+  double evaluation_seconds = 0.0;
+  std::int64_t agent_steps = 0;  // learning phase, summed over acting agents
+};
+
+// Runs learning then greedy evaluation. Episode e of learning uses the game seed
+// derive_seed(seed, 2e) and the policy stream 2e + 1; evaluation uses derive_seed(seed, 1)
+// as its root the same way.
+LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
+                     StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
+                     const InterruptCheck& interrupted = {});
+
+}  // namespace sparsecoord

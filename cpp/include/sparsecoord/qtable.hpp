@@ -1,0 +1,61 @@
+// Q-tables of one agent: the local table Q_i(s_i, a) and the augmented table
+// Q_i^j(js_i, a) over augmented states (paper §3.2), which start empty and grow.
+#pragma once
+
+#include "sparsecoord/rng.hpp"
+#include "sparsecoord/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+
+namespace sparsecoord {
+
+using ActionValues = std::array<double, kNumActions>;
+
+// An augmented state: the agent's own state plus the states of the partners it coordinates
+// with (partner[j] = s_j, or -1 when agent j is not part of it).
+struct AugmentedState {
+  int own = -1;
+  std::array<int, kMaxAgents> partner{-1, -1, -1, -1, -1, -1, -1, -1};
+
+  bool operator==(const AugmentedState& o) const { return own == o.own && partner == o.partner; }
+};
+
+struct AugmentedStateHash {
+  std::size_t operator()(const AugmentedState& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.own) * 0x9E3779B97F4A7C15ULL;
+    for (int s : k.partner) h = (h ^ static_cast<std::uint64_t>(s + 1)) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
+    return static_cast<std::size_t>(h);
+  }
+};
+
+using AugmentedTable = std::unordered_map<AugmentedState, ActionValues, AugmentedStateHash>;
+
+inline double max_value(const ActionValues& q) {
+  double best = q[0];
+  for (int a = 1; a < kNumActions; ++a) best = q[a] > best ? q[a] : best;
+  return best;
+}
+
+// argmax with ties broken uniformly at random (a fixed first-index rule can trap a greedy
+// agent against a wall forever).
+inline int greedy_action(const double* q, Rng& rng) {
+  int best = 0, ties = 1;
+  for (int a = 1; a < kNumActions; ++a) {
+    if (q[a] > q[best]) {
+      best = a;
+      ties = 1;
+    } else if (q[a] == q[best] && rng.below(static_cast<std::uint32_t>(++ties)) == 0) {
+      best = a;
+    }
+  }
+  return best;
+}
+
+inline int epsilon_greedy(const double* q, double epsilon, Rng& rng) {
+  if (epsilon > 0.0 && rng.bernoulli(epsilon)) return static_cast<int>(rng.below(kNumActions));
+  return greedy_action(q, rng);
+}
+
+}  // namespace sparsecoord

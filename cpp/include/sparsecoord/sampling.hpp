@@ -1,0 +1,70 @@
+// Monte Carlo sampling of the multi-agent game (Algorithm 1, lines 1-7): every agent acts
+// epsilon-greedily on its individual Q, and each of its steps is recorded twice — per local
+// (s_i, a_i), and grouped by each other agent's state, per (s_i, a_i, j, s_j) (§3.1.2).
+#pragma once
+
+#include "sparsecoord/game.hpp"
+#include "sparsecoord/interrupt.hpp"
+
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace sparsecoord {
+
+// What was observed after one (state, action): a count, a reward sum and a sparse histogram
+// of next local states.
+struct TransitionStats {
+  std::int64_t count = 0;
+  double reward_sum = 0.0;
+  std::vector<std::pair<int, std::int64_t>> next;  // (next state, count), few entries
+
+  void add(double reward, int next_state);
+  double mean_reward() const { return count ? reward_sum / static_cast<double>(count) : 0.0; }
+};
+
+// Key of a grouped statistic. Ordered so that all actions of one (s_i, j, s_j) are adjacent.
+struct GroupKey {
+  int state = 0;          // s_i
+  int partner = 0;        // j
+  int partner_state = 0;  // s_j
+  int action = 0;         // a_i
+
+  std::uint64_t packed() const;
+  static GroupKey unpack(std::uint64_t packed);
+};
+
+struct AgentSamples {
+  std::vector<TransitionStats> local;                         // n_states * kNumActions
+  std::unordered_map<std::uint64_t, TransitionStats> grouped;  // by GroupKey::packed()
+
+  const TransitionStats& at(int state, int action) const { return local[state * kNumActions + action]; }
+};
+
+struct SampleSet {
+  int n_agents = 0;
+  int n_states = 0;
+  std::int64_t episodes = 0;
+  std::int64_t steps = 0;
+  std::vector<AgentSamples> agents;
+};
+
+struct SamplingConfig {
+  std::int64_t episodes = 500;  // L
+  double epsilon = 0.1;         // exploration of episode 0
+  double epsilon_decay = 1.0;   // multiplied in after each episode (DDL-NI: 0.99)
+  double epsilon_min = 0.1;     // floor of the decayed exploration (DDL-NI: 0.1)
+  bool learn = false;           // DDL-NI: update the individual Q while sampling (eq. 3)
+  double alpha = 0.05;
+  double gamma = 0.9;
+};
+
+void validate(const SamplingConfig& config);
+
+// Samples with the agents' individual Q-tables `q` (updated in place when config.learn).
+// Episode e runs the game on seed derive_seed(seed, 2e) and the policies on 2e + 1.
+SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& config, std::uint64_t seed,
+                 const InterruptCheck& interrupted = {});
+
+}  // namespace sparsecoord

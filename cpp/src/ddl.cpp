@@ -1,0 +1,102 @@
+#include "sparsecoord/ddl.hpp"
+
+#include "sparsecoord/individual.hpp"
+#include "sparsecoord/solo_model.hpp"
+
+#include <chrono>
+
+namespace sparsecoord {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+DdlConfig ddl_ni_defaults() {
+  DdlConfig config;
+  config.knowledge = IndividualKnowledge::Sampling;
+  config.sampling.epsilon = 0.9999;
+  config.sampling.epsilon_decay = 0.99;
+  config.sampling.epsilon_min = 0.1;
+  config.sampling.learn = true;
+  return config;
+}
+
+std::vector<SoloModel> solo_models(const Game& game) {
+  std::vector<SoloModel> models;
+  for (int i = 0; i < game.n_agents(); ++i)
+    models.push_back(build_solo_model(game.layout(), i, game.options().rho, game.goal_reward()));
+  return models;
+}
+
+std::vector<MatrixRM> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
+                                     const GroundMetricOptions& options) {
+  std::vector<MatrixRM> metrics;
+  for (int i = 0; i < game.n_agents(); ++i) {
+    // The discrete and shortest-path metrics do not depend on the agent.
+    if (i > 0 && kind != GroundMetric::Bisimulation) {
+      metrics.push_back(metrics.front());
+      continue;
+    }
+    metrics.push_back(ground_metric(kind, game.layout(), solo[i], options));
+  }
+  return metrics;
+}
+
+std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<SoloModel>& solo,
+                                           IndividualKnowledge kind, std::int64_t solo_episodes, double gamma,
+                                           std::uint64_t seed) {
+  std::vector<MatrixRM> q;
+  for (int i = 0; i < game.n_agents(); ++i) {
+    switch (kind) {
+      case IndividualKnowledge::ValueIteration:
+        q.push_back(value_iteration(solo[i], gamma));
+        break;
+      case IndividualKnowledge::SoloQLearning: {
+        SoloLearningConfig config;
+        config.episodes = solo_episodes;
+        config.gamma = gamma;
+        q.push_back(solo_q_learning(game.layout(), i, game.options().rho, game.goal_reward(), config,
+                                    derive_seed(seed, static_cast<std::uint64_t>(i))));
+        break;
+      }
+      case IndividualKnowledge::Sampling:
+        q.push_back(MatrixRM::Zero(game.n_states(), kNumActions));
+        break;
+    }
+  }
+  return q;
+}
+
+IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
+  validate(config.sampling);
+  IdentifiedModel model{{}, {}, PairwiseCoordination(game.n_agents(), game.n_states())};
+  auto start = Clock::now();
+  const std::vector<SoloModel> solo = solo_models(game);
+  model.individual_q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
+                                            config.sampling.gamma, derive_seed(seed, 2));
+  const SampleSet samples = sample(game, model.individual_q, config.sampling, derive_seed(seed, 0), interrupted);
+  model.sampling_steps = samples.steps;
+  model.sampling_seconds = seconds_since(start);
+
+  start = Clock::now();
+  const std::vector<MatrixRM> metrics = ground_metrics(game, solo, config.metric, config.metric_options);
+  model.degrees = grouped_degrees(samples, solo, metrics, config.degree);
+  model.coordination = coordinated_states(model.degrees, game.n_agents(), game.n_states(), config.tau, config.scope);
+  model.identification_seconds = seconds_since(start);
+  return model;
+}
+
+DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
+  validate(config.learning);
+  DdlResult result{identify(game, config, seed, interrupted), {}};
+  result.learning = learn(game, result.model.individual_q, result.model.coordination, nullptr, config.learning,
+                          derive_seed(seed, 1), interrupted);
+  return result;
+}
+
+}  // namespace sparsecoord

@@ -1,0 +1,104 @@
+#include "sparsecoord/difference.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/transport.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace sparsecoord {
+namespace {
+
+thread_local TransportSolver solver;
+
+void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, const std::vector<MatrixRM>& metrics,
+                  const DegreeConfig& config) {
+  if (static_cast<int>(solo.size()) != samples.n_agents || static_cast<int>(metrics.size()) != samples.n_agents)
+    throw InputError("need one solo model and one ground metric per agent");
+  for (const MatrixRM& m : metrics)
+    if (m.rows() != samples.n_states || m.cols() != samples.n_states)
+      throw InputError("a ground metric must be n_states x n_states (" + std::to_string(samples.n_states) + ")");
+  if (config.min_samples < 1) throw InputError("min_samples must be >= 1");
+  if (!(config.gamma >= 0.0 && config.gamma < 1.0)) throw InputError("gamma must be in [0, 1)");
+}
+
+}  // namespace
+
+DegreeTerm::DegreeTerm(const SoloModel& solo, const MatrixRM& metric, double gamma)
+    : solo_(solo), metric_(metric), gamma_(gamma) {}
+
+double DegreeTerm::operator()(int state, int action, const TransitionStats& observed) {
+  p_index_.clear();
+  p_mass_.clear();
+  const double* expected = solo_.next_distribution(state, action);
+  for (int t = 0; t < solo_.n_states; ++t)
+    if (expected[t] > 0.0) {
+      p_index_.push_back(t);
+      p_mass_.push_back(expected[t]);
+    }
+  q_index_.clear();
+  q_mass_.clear();
+  const double total = static_cast<double>(observed.count);
+  for (const auto& [next, count] : observed.next) {
+    q_index_.push_back(next);
+    q_mass_.push_back(static_cast<double>(count) / total);
+  }
+  const TransportStatus status =
+      solver.solve_sparse(p_index_.data(), p_mass_.data(), static_cast<int>(p_index_.size()), q_index_.data(),
+                          q_mass_.data(), static_cast<int>(q_index_.size()), metric_.data(), metric_.cols());
+  if (status != TransportStatus::kOptimal) throw SolverError("Kantorovich solver hit its pivot limit");
+  return std::abs(solo_.reward(state, action) - observed.mean_reward()) + gamma_ * solver.distance();
+}
+
+std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
+                                         const std::vector<MatrixRM>& metrics, const DegreeConfig& config) {
+  check_inputs(samples, solo, metrics, config);
+  std::vector<DegreeEntry> out;
+  for (int i = 0; i < samples.n_agents; ++i) {
+    const auto& grouped = samples.agents[i].grouped;
+    std::vector<std::uint64_t> keys;
+    keys.reserve(grouped.size());
+    for (const auto& entry : grouped) keys.push_back(entry.first);
+    std::sort(keys.begin(), keys.end());  // the actions of one (s_i, j, s_j) become adjacent
+    DegreeTerm term(solo[i], metrics[i], config.gamma);
+    for (std::size_t k = 0; k < keys.size();) {
+      const GroupKey first = GroupKey::unpack(keys[k]);
+      DegreeEntry entry{i, first.state, first.partner, first.partner_state, 0.0, 0, 0};
+      for (; k < keys.size(); ++k) {
+        const GroupKey key = GroupKey::unpack(keys[k]);
+        if (key.state != first.state || key.partner != first.partner || key.partner_state != first.partner_state) break;
+        const TransitionStats& observed = grouped.at(keys[k]);
+        if (observed.count < config.min_samples) continue;
+        entry.degree += term(key.state, key.action, observed);
+        entry.samples += observed.count;
+        ++entry.actions;
+      }
+      if (entry.actions > 0) out.push_back(entry);
+    }
+  }
+  return out;
+}
+
+std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
+                                           const std::vector<MatrixRM>& metrics, const DegreeConfig& config) {
+  check_inputs(samples, solo, metrics, config);
+  std::vector<DegreeEntry> out;
+  for (int i = 0; i < samples.n_agents; ++i) {
+    DegreeTerm term(solo[i], metrics[i], config.gamma);
+    for (int s = 0; s < samples.n_states; ++s) {
+      DegreeEntry entry{i, s, -1, -1, 0.0, 0, 0};
+      for (int a = 0; a < kNumActions; ++a) {
+        const TransitionStats& observed = samples.agents[i].at(s, a);
+        if (observed.count < config.min_samples) continue;
+        entry.degree += term(s, a, observed);
+        entry.samples += observed.count;
+        ++entry.actions;
+      }
+      if (entry.actions > 0) out.push_back(entry);
+    }
+  }
+  return out;
+}
+
+}  // namespace sparsecoord

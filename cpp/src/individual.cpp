@@ -1,0 +1,69 @@
+#include "sparsecoord/individual.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/layout.hpp"
+#include "sparsecoord/qtable.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace sparsecoord {
+namespace {
+
+double state_value(const MatrixRM& q, int s) { return q.row(s).maxCoeff(); }
+
+}  // namespace
+
+MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance, int max_iterations) {
+  if (!(gamma >= 0.0 && gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(gamma));
+  const int S = model.n_states, A = model.n_actions;
+  MatrixRM q = MatrixRM::Zero(S, A);
+  Vector value = Vector::Zero(S);
+  for (int it = 0; it < max_iterations; ++it) {
+    double change = 0.0;
+    for (int s = 0; s < S; ++s) {
+      if (model.terminal[s]) continue;
+      for (int a = 0; a < A; ++a) {
+        const double* p = model.next_distribution(s, a);
+        double expected = 0.0;
+        for (int t = 0; t < S; ++t)
+          if (p[t] != 0.0 && !model.terminal[t]) expected += p[t] * value[t];
+        const double updated = model.reward(s, a) + gamma * expected;
+        change = std::max(change, std::abs(updated - q(s, a)));
+        q(s, a) = updated;
+      }
+    }
+    for (int s = 0; s < S; ++s) value[s] = model.terminal[s] ? 0.0 : state_value(q, s);
+    if (change < tolerance) return q;
+  }
+  throw SolverError("value iteration did not converge within " + std::to_string(max_iterations) + " sweeps");
+}
+
+MatrixRM solo_q_learning(const Layout& layout, int agent, double rho, double goal_reward,
+                         const SoloLearningConfig& config, std::uint64_t seed) {
+  if (agent < 0 || agent >= layout.n_agents()) throw InputError("agent out of range");
+  Rng rng(seed);
+  const int goal = layout.goals[agent];
+  MatrixRM q = MatrixRM::Zero(layout.n_states(), kNumActions);
+  for (std::int64_t e = 0; e < config.episodes; ++e) {
+    int s = layout.starts[agent];
+    for (std::int64_t step = 0; step < config.max_steps && s != goal; ++step) {
+      const int a = epsilon_greedy(q.row(s).data(), config.epsilon, rng);
+      int next = s;
+      double r = 0.0;
+      if (rng.bernoulli(rho)) {
+        const int target = layout.neighbour[s][a];
+        if (target < 0) r = -1.0;
+        else next = target;
+      }
+      if (next == goal) r += goal_reward;
+      const double target_value = r + (next == goal ? 0.0 : config.gamma * state_value(q, next));
+      q(s, a) += config.alpha * (target_value - q(s, a));
+      s = next;
+    }
+  }
+  return q;
+}
+
+}  // namespace sparsecoord

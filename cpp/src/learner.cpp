@@ -1,0 +1,192 @@
+#include "sparsecoord/learner.hpp"
+
+#include "sparsecoord/errors.hpp"
+
+#include <chrono>
+#include <string>
+
+namespace sparsecoord {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Where each agent stands in the coordination at one moment.
+struct AgentView {
+  bool coordinated = false;
+  AugmentedState key;
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(Game& game, AgentTables& tables, const Coordination& coordination, StepObserver* observer,
+                const LearningConfig& config)
+      : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
+        n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {}
+
+  // One episode; learning = epsilon-greedy with updates, else greedy without.
+  void run(bool learning, std::uint64_t game_seed, std::uint64_t policy_seed, EpisodeRecords& records,
+           std::int64_t& agent_steps) {
+    game_.reset(game_seed);
+    Rng policy(policy_seed);
+    const std::size_t row = static_cast<std::size_t>(records.episodes) * n_;
+    records.length.push_back(0);
+    records.steps.resize(row + n_, 0);
+    records.reward.resize(row + n_, 0.0);
+    records.collisions.resize(row + n_, 0);
+    records.reached.resize(row + n_, 0);
+    observe(view_, learning);
+    while (!game_.over()) {
+      states_before_ = game_.states();
+      absorbed_before_ = game_.absorbed();
+      for (int i = 0; i < n_; ++i)
+        actions_[i] = absorbed_before_[i] ? 0 : choose(i, learning ? config_.epsilon : 0.0, learning, policy);
+      game_.step(actions_.data());
+      if (learning && observer_)
+        observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented);
+      observe(next_view_, learning);
+      for (int i = 0; i < n_; ++i) {
+        if (absorbed_before_[i]) continue;
+        if (learning) update(i);
+        records.steps[row + i] += 1;
+        records.reward[row + i] += game_.rewards()[i];
+        records.collisions[row + i] += game_.collided()[i];
+        ++agent_steps;
+      }
+      std::swap(view_, next_view_);
+    }
+    for (int i = 0; i < n_; ++i) records.reached[row + i] = game_.absorbed()[i];
+    records.length.back() = game_.steps();
+    ++records.episodes;
+  }
+
+ private:
+  // Algorithm 2, lines 13-19: mark who is in coordination and create missing entries.
+  void observe(std::vector<AgentView>& view, bool create) {
+    const auto& states = game_.states();
+    const auto& absorbed = game_.absorbed();
+    for (int i = 0; i < n_; ++i) {
+      view[i].coordinated = !absorbed[i] && coordination_.augmented(i, states, absorbed, view[i].key);
+      if (view[i].coordinated && create) entry(i, view[i].key);
+    }
+  }
+
+  ActionValues& entry(int agent, const AugmentedState& key) {
+    auto [it, inserted] = tables_.augmented[agent].try_emplace(key);
+    if (inserted) it->second = initial_values(agent, key.own);
+    return it->second;
+  }
+
+  ActionValues initial_values(int agent, int state) const {
+    ActionValues values{};
+    if (config_.init == AugmentedInit::Local)
+      for (int a = 0; a < kNumActions; ++a) values[a] = tables_.local[agent](state, a);
+    return values;
+  }
+
+  int choose(int agent, double epsilon, bool learning, Rng& policy) {
+    const AgentView& v = view_[agent];
+    if (v.coordinated) {
+      if (learning) return epsilon_greedy(entry(agent, v.key).data(), epsilon, policy);
+      const auto it = tables_.augmented[agent].find(v.key);
+      const ActionValues values = it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key.own);
+      return epsilon_greedy(values.data(), epsilon, policy);
+    }
+    return epsilon_greedy(tables_.local[agent].row(states_before_[agent]).data(), epsilon, policy);
+  }
+
+  double next_value(int agent) {
+    if (game_.absorbed()[agent]) return 0.0;  // reached its goal: terminal
+    const AgentView& next = next_view_[agent];
+    if (next.coordinated && config_.rule == UpdateRule::Paper) return max_value(entry(agent, next.key));  // (5), (7)
+    return tables_.local[agent].row(game_.states()[agent]).maxCoeff();  // (6), (8), CQ
+  }
+
+  void update(int agent) {
+    const double target = game_.rewards()[agent] + config_.gamma * next_value(agent);
+    const int a = actions_[agent];
+    if (view_[agent].coordinated) {
+      double& q = entry(agent, view_[agent].key)[a];
+      q += config_.alpha * (target - q);
+    } else if (config_.rule == UpdateRule::Paper) {
+      double& q = tables_.local[agent](states_before_[agent], a);
+      q += config_.alpha * (target - q);
+    }
+  }
+
+  Game& game_;
+  AgentTables& tables_;
+  const Coordination& coordination_;
+  StepObserver* observer_;
+  const LearningConfig& config_;
+  int n_;
+  std::vector<AgentView> view_, next_view_;
+  std::vector<int> actions_, states_before_;
+  std::vector<std::uint8_t> absorbed_before_;
+};
+
+}  // namespace
+
+void EpisodeRecords::start(int agents, std::int64_t capacity) {
+  n_agents = agents;
+  episodes = 0;
+  const auto cells = static_cast<std::size_t>(capacity) * agents;
+  length.clear();
+  length.reserve(capacity);
+  for (auto* v : {&steps, &collisions}) {
+    v->clear();
+    v->reserve(cells);
+  }
+  reward.clear();
+  reward.reserve(cells);
+  reached.clear();
+  reached.reserve(cells);
+}
+
+void validate(const LearningConfig& c) {
+  if (c.episodes < 0) throw InputError("episodes must be >= 0, got " + std::to_string(c.episodes));
+  if (c.eval_episodes < 0) throw InputError("eval_episodes must be >= 0, got " + std::to_string(c.eval_episodes));
+  if (!(c.alpha > 0.0 && c.alpha <= 1.0)) throw InputError("alpha must be in (0, 1], got " + std::to_string(c.alpha));
+  if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
+  if (!(c.epsilon >= 0.0 && c.epsilon <= 1.0))
+    throw InputError("epsilon must be in [0, 1], got " + std::to_string(c.epsilon));
+}
+
+LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
+                     StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
+                     const InterruptCheck& interrupted) {
+  validate(config);
+  const int n = game.n_agents();
+  if (static_cast<int>(initial_q.size()) != n) throw InputError("need one initial Q-table per agent");
+  for (const MatrixRM& q : initial_q)
+    if (q.rows() != game.n_states() || q.cols() != kNumActions)
+      throw InputError("each initial Q-table must be n_states x 4");
+  LearningResult result;
+  result.tables.local = std::move(initial_q);
+  result.tables.augmented.resize(n);
+  EpisodeRunner runner(game, result.tables, coordination, observer, config);
+
+  auto start = Clock::now();
+  result.learning.start(n, config.episodes);
+  for (std::int64_t e = 0; e < config.episodes; ++e) {
+    poll_interrupt(interrupted);
+    runner.run(true, derive_seed(seed, 2 * e), derive_seed(seed, 2 * e + 1), result.learning, result.agent_steps);
+  }
+  result.learning_seconds = seconds_since(start);
+
+  start = Clock::now();
+  const std::uint64_t eval_root = derive_seed(seed, 1ULL << 62);
+  std::int64_t ignored = 0;
+  result.evaluation.start(n, config.eval_episodes);
+  for (std::int64_t e = 0; e < config.eval_episodes; ++e) {
+    poll_interrupt(interrupted);
+    runner.run(false, derive_seed(eval_root, 2 * e), derive_seed(eval_root, 2 * e + 1), result.evaluation, ignored);
+  }
+  result.evaluation_seconds = seconds_since(start);
+  return result;
+}
+
+}  // namespace sparsecoord

@@ -1,0 +1,113 @@
+#include "sparsecoord/sampling.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/qtable.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace sparsecoord {
+namespace {
+
+constexpr int kFieldBits = 16;  // states, agents and actions each fit in 16 bits here
+constexpr std::uint64_t kFieldMask = (1ULL << kFieldBits) - 1;
+
+double learning_target(const MatrixRM& q, double reward, int next, bool terminal, double gamma) {
+  return reward + (terminal ? 0.0 : gamma * q.row(next).maxCoeff());
+}
+
+void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
+                 const std::vector<std::uint8_t>& absorbed_before, const std::vector<int>& actions) {
+  const int n = set.n_agents;
+  for (int i = 0; i < n; ++i) {
+    if (absorbed_before[i]) continue;
+    const double r = game.rewards()[i];
+    const int next = game.states()[i];
+    AgentSamples& agent = set.agents[i];
+    agent.local[before[i] * kNumActions + actions[i]].add(r, next);
+    for (int j = 0; j < n; ++j) {
+      if (j == i || absorbed_before[j]) continue;  // an absorbed partner influences nothing
+      agent.grouped[GroupKey{before[i], j, before[j], actions[i]}.packed()].add(r, next);
+    }
+  }
+}
+
+}  // namespace
+
+void TransitionStats::add(double reward, int next_state) {
+  ++count;
+  reward_sum += reward;
+  for (auto& entry : next)
+    if (entry.first == next_state) {
+      ++entry.second;
+      return;
+    }
+  next.emplace_back(next_state, 1);
+}
+
+std::uint64_t GroupKey::packed() const {
+  return (static_cast<std::uint64_t>(state) << (3 * kFieldBits)) |
+         (static_cast<std::uint64_t>(partner) << (2 * kFieldBits)) |
+         (static_cast<std::uint64_t>(partner_state) << kFieldBits) | static_cast<std::uint64_t>(action);
+}
+
+GroupKey GroupKey::unpack(std::uint64_t p) {
+  return GroupKey{static_cast<int>(p >> (3 * kFieldBits)), static_cast<int>((p >> (2 * kFieldBits)) & kFieldMask),
+                  static_cast<int>((p >> kFieldBits) & kFieldMask), static_cast<int>(p & kFieldMask)};
+}
+
+void validate(const SamplingConfig& c) {
+  if (c.episodes < 0) throw InputError("sampling episodes must be >= 0, got " + std::to_string(c.episodes));
+  auto probability = [](double x, const char* name) {
+    if (!(x >= 0.0 && x <= 1.0)) throw InputError(std::string(name) + " must be in [0, 1], got " + std::to_string(x));
+  };
+  probability(c.epsilon, "sampling epsilon");
+  probability(c.epsilon_decay, "epsilon decay");
+  probability(c.epsilon_min, "epsilon floor");
+  probability(c.alpha, "alpha");
+  if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
+}
+
+SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& config, std::uint64_t seed,
+                 const InterruptCheck& interrupted) {
+  validate(config);
+  const int n = game.n_agents();
+  if (static_cast<int>(q.size()) != n) throw InputError("need one individual Q-table per agent");
+  if (game.n_states() > static_cast<int>(kFieldMask)) throw InputError("too many states for sampling (max 65535)");
+  SampleSet set;
+  set.n_agents = n;
+  set.n_states = game.n_states();
+  set.agents.resize(n);
+  for (auto& agent : set.agents) agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);
+
+  std::vector<int> actions(n), before(n);
+  std::vector<std::uint8_t> absorbed_before(n);
+  double epsilon = config.epsilon;
+  for (std::int64_t e = 0; e < config.episodes; ++e) {
+    poll_interrupt(interrupted);
+    game.reset(derive_seed(seed, 2 * e));
+    Rng policy(derive_seed(seed, 2 * e + 1));
+    while (!game.over()) {
+      before = game.states();
+      absorbed_before = game.absorbed();
+      for (int i = 0; i < n; ++i)
+        actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, policy);
+      game.step(actions.data());
+      record_step(set, game, before, absorbed_before, actions);
+      if (config.learn)
+        for (int i = 0; i < n; ++i) {
+          if (absorbed_before[i]) continue;
+          const double target = learning_target(q[i], game.rewards()[i], game.states()[i], game.absorbed()[i], config.gamma);
+          double& value = q[i](before[i], actions[i]);
+          value += config.alpha * (target - value);
+        }
+      ++set.steps;
+    }
+    ++set.episodes;
+    epsilon = std::max(config.epsilon_min, epsilon * config.epsilon_decay);
+    if (config.epsilon_decay == 1.0) epsilon = config.epsilon;  // fixed exploration (DDL)
+  }
+  return set;
+}
+
+}  // namespace sparsecoord

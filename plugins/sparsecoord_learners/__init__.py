@@ -1,0 +1,12 @@
+"""The built-in learners, registered through the ``sparsecoord`` entry-point group like any
+third-party plugin: the paper's DDL and DDL-NI and its competitors."""
+
+from sparsecoord import hookimpl
+
+from sparsecoord_learners.ddl import DDL, DDLNI
+
+
+@hookimpl
+def register_learners(register):
+    for learner in (DDL, DDLNI):
+        register(learner)

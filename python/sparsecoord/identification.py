@@ -1,0 +1,146 @@
+"""DDL's identification of coordinated states (Algorithm 1) as a Python API: the declared
+parameters shared by DDL and DDL-NI, the core configuration built from them, and
+``degrees`` for inspecting the model difference degrees (paper eq. 4, Figure 3)."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from os import PathLike
+from typing import Any, Dict, List, Tuple, Union
+
+import numpy as np
+
+from sparsecoord import _core
+from sparsecoord.game import Game, check_seed, make_game
+from sparsecoord.params import Param, resolve
+
+METRICS = ("discrete", "shortest_path", "bisimulation")
+
+
+def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
+    """Parameters of DDL (``no_prior=False``) or DDL-NI, with the paper's defaults (§4.1)."""
+    knowledge = () if no_prior else (
+        Param("knowledge", "value_iteration", "choice", "where the prior individual Q comes from",
+              choices=("value_iteration", "solo_q_learning")),
+        Param("solo_episodes", 1000, "int", "episodes of solo Q-learning (knowledge=solo_q_learning)", low=1),
+    )
+    return knowledge + (
+        Param("sampling_episodes", 500, "int", "L, Monte Carlo sampling episodes", low=0),
+        Param("sampling_epsilon", 0.9999 if no_prior else 0.1, "float", "exploration while sampling",
+              low=0.0, high=1.0),
+        Param("epsilon_decay", 0.99 if no_prior else 1.0, "float", "d_eps, per sampling episode",
+              low=0.0, high=1.0),
+        Param("epsilon_min", 0.1, "float", "m_eps, floor of the decayed sampling exploration", low=0.0, high=1.0),
+        Param("metric", "discrete", "choice", "ground metric of the Kantorovich term", choices=METRICS),
+        Param("min_samples", 1, "int", "samples an action needs under a group to count in eq. (4)", low=1),
+        Param("tau", 0.2, "float", "threshold as a fraction of the largest degree", low=0.0, high=1.0),
+        Param("threshold_scope", "agent", "choice", "largest degree of the agent itself or of all agents",
+              choices=("agent", "global")),
+        Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
+        Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
+        Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
+        Param("augmented_init", "zero", "choice", "initial value of a new augmented entry (paper: zero)",
+              choices=("zero", "local")),
+    )
+
+
+def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
+               eval_episodes: int = 0) -> "_core.DdlConfig":
+    """The core configuration for checked DDL / DDL-NI parameters."""
+    config = _core.DdlConfig.ddl_ni() if no_prior else _core.DdlConfig()
+    if not no_prior:
+        config.knowledge = getattr(_core.IndividualKnowledge, params["knowledge"])
+        config.solo_episodes = params["solo_episodes"]
+    sampling = config.sampling
+    sampling.episodes = params["sampling_episodes"]
+    sampling.epsilon = params["sampling_epsilon"]
+    sampling.epsilon_decay = params["epsilon_decay"]
+    sampling.epsilon_min = params["epsilon_min"]
+    sampling.alpha = params["alpha"]
+    sampling.gamma = params["gamma"]
+    config.sampling = sampling
+    degree = config.degree
+    degree.gamma = params["gamma"]
+    degree.min_samples = params["min_samples"]
+    config.degree = degree
+    config.metric = getattr(_core.GroundMetric, params["metric"])
+    config.tau = params["tau"]
+    config.scope = _core.ThresholdScope.agent if params["threshold_scope"] == "agent" else _core.ThresholdScope.global_
+    learning = config.learning
+    learning.episodes = episodes
+    learning.eval_episodes = eval_episodes
+    learning.alpha = params["alpha"]
+    learning.gamma = params["gamma"]
+    learning.epsilon = params["epsilon"]
+    learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
+    config.learning = learning
+    return config
+
+
+@dataclass
+class DegreeTable:
+    """Model difference degrees D(s_i | j, s_j) of every sampled group, and what passed tau."""
+
+    game: Game
+    agent: np.ndarray
+    state: np.ndarray
+    partner: np.ndarray
+    partner_state: np.ndarray
+    degree: np.ndarray
+    samples: np.ndarray
+    coordinated_states: List[int]
+    threshold: List[float]
+
+    def cell_map(self, agent: int = 0) -> np.ndarray:
+        """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls."""
+        layout = self.game.layout
+        grid = np.full((layout.rows, layout.cols), np.nan)
+        cells = layout.cells
+        grid[cells[:, 0], cells[:, 1]] = 0.0
+        mine = self.agent == agent
+        for s, d in zip(self.state[mine], self.degree[mine]):
+            r, c = cells[s]
+            grid[r, c] = max(grid[r, c], d)
+        return grid
+
+    def rows(self) -> List[Dict[str, Any]]:
+        cells = self.game.layout.cells
+        out = []
+        for k in range(len(self.degree)):
+            s, t = int(self.state[k]), int(self.partner_state[k])
+            out.append({"agent": int(self.agent[k]), "state": s, "row": int(cells[s, 0]), "col": int(cells[s, 1]),
+                        "partner": int(self.partner[k]), "partner_state": t,
+                        "partner_row": int(cells[t, 0]), "partner_col": int(cells[t, 1]),
+                        "degree": float(self.degree[k]), "samples": int(self.samples[k]),
+                        "coordinated": bool(self.degree[k] > self.threshold[int(self.agent[k])])})
+        return out
+
+    def to_csv(self, path: Union[str, PathLike]) -> None:
+        rows = self.rows()
+        with open(path, "w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else ["agent", "state", "degree"])
+            writer.writeheader()
+            writer.writerows(rows)
+
+
+def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", **params: Any) -> DegreeTable:
+    """Runs Algorithm 1 (sampling and eq. 4) and returns the degree table for inspection.
+
+    ``variant`` is 'ddl' or 'ddl-ni'; ``params`` are that learner's parameters.
+    """
+    if variant not in ("ddl", "ddl-ni"):
+        raise ValueError(f"variant must be 'ddl' or 'ddl-ni', got {variant!r}")
+    no_prior = variant == "ddl-ni"
+    if not isinstance(game, Game):
+        game = make_game(game)
+    resolved = resolve(variant, ddl_parameters(no_prior=no_prior), params)
+    raw = _core.identify(game._core, ddl_config(resolved, no_prior=no_prior), check_seed(seed))
+    table = {k: np.asarray(v) for k, v in raw["degrees"].items()}
+    tau, scope = resolved["tau"], resolved["threshold_scope"]
+    tops = [float(table["degree"][table["agent"] == i].max(initial=0.0)) for i in range(game.n_agents)]
+    if scope == "global":
+        tops = [max(tops)] * game.n_agents
+    return DegreeTable(game, table["agent"], table["state"], table["partner"], table["partner_state"],
+                       table["degree"], table["samples"], list(raw["coordinated_states"]),
+                       [tau * top for top in tops])

@@ -1,0 +1,83 @@
+"""Learners: the base class plugins extend, lookup by name, and ``train``."""
+
+from __future__ import annotations
+
+import time
+from typing import Any, ClassVar, Dict, Mapping, Tuple, Type, Union
+
+from sparsecoord.game import Game, check_int, check_seed, make_game
+from sparsecoord.params import Param, resolve
+from sparsecoord.results import RunResult, episode_table, evaluation_summary
+
+
+class Learner:
+    """A learner plugin: a class with a unique ``name``, declared ``parameters`` and ``run``.
+
+    ``run`` gets a game, the run's seed (every random draw must flow from it), the numbers of
+    learning and greedy evaluation episodes, and the checked parameters; it returns a
+    RunResult. A pure-Python learner can drive ``Game.step``; the built-in ones call the core.
+    """
+
+    name: ClassVar[str] = ""
+    parameters: ClassVar[Tuple[Param, ...]] = ()
+    #: what this learner's ``augmented_states`` counts
+    counts: ClassVar[str] = ""
+
+    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
+            params: Dict[str, Any]) -> RunResult:
+        raise NotImplementedError
+
+
+LearnerSpec = Union[str, Type[Learner], Learner]
+
+
+def get_learner(name: str) -> Type[Learner]:
+    from sparsecoord.plugins import registry
+
+    learners = registry().learners
+    key = name.lower()
+    if key not in learners:
+        known = ", ".join(sorted(e.name for e in learners.values())) or "none"
+        raise ValueError(f"unknown learner {name!r}; registered learners: {known}")
+    return learners[key].learner
+
+
+def train(learner: LearnerSpec, game: Union[str, Game], *, seed: int = 0, episodes: int = 10_000,
+          eval_episodes: int = 1_000, **params: Any) -> RunResult:
+    """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
+    episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad
+    values raise ValueError listing the learner's parameters."""
+    cls = get_learner(learner) if isinstance(learner, str) else learner
+    instance = cls() if isinstance(cls, type) else cls
+    if not isinstance(game, Game):
+        game = make_game(game)
+    resolved = resolve(instance.name, instance.parameters, params)
+    return instance.run(game, seed=check_seed(seed), episodes=check_int("episodes", episodes, minimum=0),
+                        eval_episodes=check_int("eval_episodes", eval_episodes, minimum=0), params=resolved)
+
+
+def result_from_core(learner: Learner, game: Game, seed: int, params: Mapping[str, Any],
+                     raw: Mapping[str, Any], augmented_states: Any, wall_seconds: float) -> RunResult:
+    """A RunResult from the dictionary a core run returns."""
+    curves = episode_table(raw["learning"])
+    evaluation = episode_table(raw["evaluation"])
+    summary: Dict[str, Any] = dict(evaluation_summary(evaluation))
+    summary["augmented_states"] = [int(x) for x in augmented_states]
+    summary["augmented_entries"] = [int(x) for x in raw.get("augmented_entries", [])]
+    timings = {key: float(raw[key]) for key in ("sampling_seconds", "identification_seconds",
+                                                "learning_seconds", "evaluation_seconds") if key in raw}
+    summary["seconds"] = {**timings, "total": wall_seconds}
+    agent_steps = int(raw.get("agent_steps", 0))
+    learning_seconds = timings.get("learning_seconds", 0.0)
+    summary["learning_agent_steps_per_second"] = agent_steps / learning_seconds if learning_seconds > 0 else 0.0
+    return RunResult(learner=learner.name, game=game.name, seed=seed, params=dict(params), curves=curves,
+                     evaluation=evaluation, summary=summary, degrees=raw.get("degrees"))
+
+
+class Stopwatch:
+    def __enter__(self) -> "Stopwatch":
+        self.start = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.seconds = time.perf_counter() - self.start

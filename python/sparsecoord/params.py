@@ -1,0 +1,105 @@
+"""Declared parameters of learners: defaults, allowed ranges and checks with clear errors."""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
+
+
+@dataclass(frozen=True)
+class Param:
+    """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'."""
+
+    name: str
+    default: Any
+    kind: str
+    doc: str
+    low: Optional[float] = None
+    high: Optional[float] = None
+    low_open: bool = False  # (low, ...] instead of [low, ...]
+    high_open: bool = False
+    choices: Tuple[str, ...] = ()
+
+    def allowed(self) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(map(repr, self.choices))
+        if self.kind == "bool":
+            return "true or false"
+        low = "-inf" if self.low is None else f"{self.low:g}"
+        high = "inf" if self.high is None else f"{self.high:g}"
+        kind = "an integer" if self.kind == "int" else "a number"
+        return f"{kind} in {'(' if self.low_open else '['}{low}, {high}{')' if self.high_open else ']'}"
+
+    def check(self, value: Any) -> Any:
+        """The value converted to its kind; ValueError/TypeError naming this parameter."""
+        if self.kind == "choice":
+            if value not in self.choices:
+                raise ValueError(f"{self.name} must be {self.allowed()}, got {value!r}")
+            return value
+        if self.kind == "bool":
+            if not isinstance(value, bool):
+                raise TypeError(f"{self.name} must be true or false, got {value!r}")
+            return value
+        integral = isinstance(value, numbers.Integral) and not isinstance(value, bool)
+        if self.kind == "int" and not integral:
+            raise TypeError(f"{self.name} must be {self.allowed()}, got {value!r}")
+        if self.kind == "float" and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+            raise TypeError(f"{self.name} must be {self.allowed()}, got {value!r}")
+        x = int(value) if self.kind == "int" else float(value)
+        if not math.isfinite(x) or not self._in_range(x):
+            raise ValueError(f"{self.name} must be {self.allowed()}, got {value!r}")
+        return x
+
+    def _in_range(self, x: float) -> bool:
+        if self.low is not None and (x < self.low or (self.low_open and x == self.low)):
+            return False
+        if self.high is not None and (x > self.high or (self.high_open and x == self.high)):
+            return False
+        return True
+
+    def parse(self, text: str) -> Any:
+        """A value from command-line text (``--set name=value``)."""
+        if self.kind == "int":
+            try:
+                return self.check(int(text))
+            except ValueError:
+                raise ValueError(f"{self.name} must be {self.allowed()}, got {text!r}") from None
+        if self.kind == "float":
+            try:
+                return self.check(float(text))
+            except ValueError:
+                raise ValueError(f"{self.name} must be {self.allowed()}, got {text!r}") from None
+        if self.kind == "bool":
+            lowered = text.strip().lower()
+            if lowered not in ("true", "false", "1", "0", "yes", "no"):
+                raise ValueError(f"{self.name} must be true or false, got {text!r}")
+            return lowered in ("true", "1", "yes")
+        return self.check(text)
+
+
+def resolve(learner: str, declared: Iterable[Param], given: Mapping[str, Any]) -> Dict[str, Any]:
+    """Defaults overridden by ``given``, every value checked; unknown names are an error."""
+    params = {p.name: p for p in declared}
+    unknown = sorted(set(given) - set(params))
+    if unknown:
+        listing = ", ".join(f"{p.name} ({p.allowed()})" for p in params.values()) or "none"
+        raise ValueError(f"unknown parameter(s) {', '.join(unknown)} for learner {learner!r}; "
+                         f"its parameters: {listing}")
+    return {name: p.check(given[name]) if name in given else p.default for name, p in params.items()}
+
+
+def parse_assignments(learner: str, declared: Iterable[Param], assignments: Iterable[str]) -> Dict[str, Any]:
+    """``["tau=0.3", "metric=bisimulation"]`` parsed against the declared parameters."""
+    params = {p.name: p for p in declared}
+    out: Dict[str, Any] = {}
+    for item in assignments:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise ValueError(f"--set expects name=value, got {item!r}")
+        if name not in params:
+            resolve(learner, declared, {name: None})  # raises, listing the parameters
+        out[name] = params[name].parse(text.strip())
+    return out

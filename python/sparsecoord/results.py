@@ -1,0 +1,55 @@
+"""What a run produces: per-episode curves, the greedy evaluation's summary, timings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional
+
+import numpy as np
+
+CURVE_FIELDS = ("steps", "reward", "collisions", "arps")
+
+
+@dataclass
+class RunResult:
+    """One run of one learner on one game.
+
+    ``curves`` and ``evaluation``: arrays of shape (episodes, agents) for ``steps`` (steps
+    until the agent reached its goal, or the episode's end), ``reward``, ``collisions`` and
+    ``arps`` (reward / steps), plus ``length`` (episodes,). ``summary``: per-agent lists of
+    the greedy evaluation's means (``steps``, ``reward``, ``collisions``, ``arps`` = mean
+    reward / mean steps as in the paper, ``reached``), ``augmented_states`` (per agent; what
+    each learner counts is in its docs) and timings.
+    """
+
+    learner: str
+    game: str
+    seed: int
+    params: Dict[str, Any]
+    curves: Dict[str, np.ndarray]
+    evaluation: Dict[str, np.ndarray]
+    summary: Dict[str, Any]
+    degrees: Optional[Dict[str, np.ndarray]] = field(default=None, repr=False)
+
+
+def episode_table(records: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
+    """Per-episode arrays from the core's records, with ARPS added."""
+    steps = np.asarray(records["steps"], dtype=np.int64)
+    reward = np.asarray(records["reward"], dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        arps = np.where(steps > 0, reward / np.maximum(steps, 1), 0.0)
+    return {"length": np.asarray(records["length"], dtype=np.int64), "steps": steps, "reward": reward,
+            "collisions": np.asarray(records["collisions"], dtype=np.int64),
+            "reached": np.asarray(records["reached"], dtype=bool), "arps": arps}
+
+
+def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[float]]:
+    """Per-agent means over the evaluation episodes (ARPS: mean reward / mean steps)."""
+    if len(evaluation["length"]) == 0:
+        return {"steps": [], "reward": [], "collisions": [], "arps": [], "reached": []}
+    steps = evaluation["steps"].mean(axis=0)
+    reward = evaluation["reward"].mean(axis=0)
+    arps = np.where(steps > 0, reward / np.maximum(steps, 1e-300), 0.0)
+    return {"steps": steps.tolist(), "reward": reward.tolist(),
+            "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps.tolist(),
+            "reached": evaluation["reached"].mean(axis=0).tolist()}
