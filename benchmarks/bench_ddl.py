@@ -1,0 +1,85 @@
+"""Wall time of full paper-protocol runs of DDL and DDL-NI, beside the paper's Table 2.
+
+    python benchmarks/bench_ddl.py [--games TTG,ISR,CIT,CMU,NJU,NTU] [--runs 3] [--learners ddl,ddl-ni]
+
+Protocol (paper §4.1): rho 0.8, sigma -10, L = 500 sampling episodes, 10,000 learning
+episodes, 1,000 greedy evaluation episodes, 50,000-step limit. Prints, per game and learner,
+the mean wall time per run (and per phase), the paper's runtime (Matlab on a 3.2 GHz Core
+i5), the learning loop's agent-steps per second, and its ratio to the bare engine's
+agent-steps per second (random actions, same game, measured in the same run), plus steps to
+goal and augmented states next to the paper's Table 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import sparsecoord
+
+PAPER_SECONDS = {  # Table 2
+    "ddl": {"TTG": 45.26, "ISR": 58.13, "CMU": 235.79, "NJU": 84.01, "NTU": 101.16},
+    "ddl-ni": {"TTG": 68.71, "ISR": 54.93, "CMU": 2206.20, "NJU": 94.42, "NTU": 200.27},
+}
+PAPER_TABLE1 = {  # (# state, # step) from Table 1
+    "ddl": {"TTG": (27.5, 13.117), "TR": (49.4, 12.700), "HG": (35.3, 12.051), "ISR": (52, 6.518),
+            "CIT": (93, 16.083), "CMU": (181.35, 39.197)},
+    "ddl-ni": {"TTG": (46.45, 12.866), "TR": (109.4, 13.393), "HG": (77.3, 11.981), "ISR": (62.7, 6.462),
+               "CIT": (90, 19.513), "CMU": (296, 43.732)},
+}
+
+
+def engine_agent_steps_per_second(game: sparsecoord.Game, seconds: float = 0.5) -> float:
+    episodes, agent_steps, elapsed = 8, 0, 0.0
+    while elapsed < seconds:
+        start = time.perf_counter()
+        agent_steps += game.random_rollouts(episodes, seed=episodes)["agent_steps"]
+        elapsed += time.perf_counter() - start
+        episodes *= 2
+    return agent_steps / elapsed
+
+
+def fmt(value, spec=".2f", missing="-"):
+    return missing if value is None else format(value, spec)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--games", default="TTG,ISR,CIT,CMU,NJU,NTU")
+    parser.add_argument("--learners", default="ddl,ddl-ni")
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--episodes", type=int, default=10_000)
+    parser.add_argument("--eval-episodes", type=int, default=1_000)
+    args = parser.parse_args()
+
+    header = (f"{'game':<5} {'learner':<7} {'s/run':>8} {'sample':>7} {'learn':>7} {'eval':>7} {'paper s':>8} "
+              f"{'learn agent-steps/s':>20} {'vs engine':>9} {'steps':>8} {'paper':>7} {'aug':>7} {'paper':>7}")
+    print(header)
+    for name in args.games.split(","):
+        game = sparsecoord.make_game(name, rho=0.8, sigma=-10.0)
+        engine_rate = engine_agent_steps_per_second(game)
+        for learner in args.learners.split(","):
+            totals, phases, rates, steps, augmented = [], [], [], [], []
+            for run in range(args.runs):
+                result = sparsecoord.train(learner, game, seed=run, episodes=args.episodes,
+                                           eval_episodes=args.eval_episodes)
+                s = result.summary
+                totals.append(s["seconds"]["total"])
+                phases.append([s["seconds"].get(k, 0.0) for k in ("sampling_seconds", "learning_seconds",
+                                                                   "evaluation_seconds")])
+                rates.append(s["learning_agent_steps_per_second"])
+                steps.append(np.mean(s["steps"]))
+                augmented.append(np.sum(s["augmented_states"]))
+            sample_s, learn_s, eval_s = np.mean(phases, axis=0)
+            rate = float(np.mean(rates))
+            paper_aug, paper_steps = PAPER_TABLE1.get(learner, {}).get(name, (None, None))
+            print(f"{name:<5} {learner:<7} {np.mean(totals):>8.3f} {sample_s:>7.3f} {learn_s:>7.3f} {eval_s:>7.3f} "
+                  f"{fmt(PAPER_SECONDS.get(learner, {}).get(name)):>8} {rate:>20,.0f} {rate / engine_rate:>8.2f}x "
+                  f"{np.mean(steps):>8.2f} {fmt(paper_steps, '.3f'):>7} {np.mean(augmented):>7.1f} "
+                  f"{fmt(paper_aug, '.1f'):>7}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,171 @@
+"""DDL and DDL-NI (paper §3): individual knowledge, grouped sampling, eq. (4), Algorithm 1's
+threshold and Algorithm 2's coordinated learning — checked on small budgets."""
+
+import json
+
+import numpy as np
+import pytest
+
+import sparsecoord
+from sparsecoord import _core
+from sparsecoord.cli import main
+
+UP, DOWN, LEFT, RIGHT = range(4)
+
+
+# -- individual knowledge ------------------------------------------------------------------
+def test_value_iteration_gives_discounted_goal_reward_along_shortest_paths():
+    game = sparsecoord.make_game("ISR", rho=1.0)
+    q = _core.value_iteration(game._core, 0, 0.9)
+    dist = game.distances()[:, game.goals[0]]
+    for s in range(game.n_states[0]):
+        if s == game.goals[0]:
+            continue
+        # deterministic moves: V(s) = 20 * 0.9^(d(s) - 1)
+        assert q[s].max() == pytest.approx(20 * 0.9 ** (dist[s] - 1))
+
+
+def test_value_iteration_satisfies_bellman_equation_with_rho():
+    game = sparsecoord.make_game("TTG", rho=0.8)
+    q = _core.value_iteration(game._core, 1, 0.9)
+    model = game.solo_model(1)
+    v = np.where(model.terminal, 0.0, q.max(axis=1))
+    np.testing.assert_allclose(q[~model.terminal], (model.reward + 0.9 * model.transition @ v)[~model.terminal],
+                               atol=1e-8)
+
+
+# -- model difference degree and coordinated states ---------------------------------------
+def test_degree_is_zero_where_the_other_agent_never_interferes():
+    # rho 1, sigma 0: transitions are deterministic, so only real interference shows up.
+    table = sparsecoord.degrees(sparsecoord.make_game("TTG", rho=1.0, sigma=0.0), seed=0)
+    grid = table.cell_map(0)
+    assert np.all(grid[4, :] == 0.0) and np.all(grid[3, :4] == 0.0)  # agent 2's start region
+    assert grid[0, 0] == 0.0
+
+
+def test_ddl_finds_coordinated_states_at_the_tunnel_without_a_collision_penalty():
+    game = sparsecoord.make_game("TTG", rho=1.0, sigma=0.0)
+    table = sparsecoord.degrees(game, seed=0)
+    assert min(table.coordinated_states) > 0
+    coordinated = [r for r in table.rows() if r["coordinated"]]
+    for r in coordinated:  # only the tunnel (row 2) and its mouth (column 4)
+        assert r["row"] == 2 or r["col"] == 4, r
+    tunnel_mouth = game.state_of(2, 4)
+    assert any(r["state"] == tunnel_mouth for r in coordinated)
+    top = max(table.rows(), key=lambda r: r["degree"])
+    assert 0.5 < top["degree"] <= 4 * (1 + 0.9)  # total variation: at most 1 per action
+
+
+def test_threshold_is_tau_times_the_largest_degree():
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    for tau in (0.1, 0.5):
+        table = sparsecoord.degrees(game, seed=3, tau=tau)
+        for agent in range(2):
+            mine = table.degree[table.agent == agent]
+            assert table.threshold[agent] == pytest.approx(tau * mine.max())
+            assert table.coordinated_states[agent] == int((mine > tau * mine.max()).sum())
+
+
+def test_global_threshold_scope_uses_the_largest_degree_of_all_agents():
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    table = sparsecoord.degrees(game, seed=3, threshold_scope="global")
+    assert table.threshold[0] == table.threshold[1] == pytest.approx(0.2 * table.degree.max())
+
+
+def test_min_samples_drops_sparsely_sampled_groups():
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    loose = sparsecoord.degrees(game, seed=1)
+    strict = sparsecoord.degrees(game, seed=1, min_samples=20)
+    assert len(strict.degree) < len(loose.degree)
+    assert strict.samples.min() >= 20
+
+
+def test_metric_choice_changes_the_transport_term_only():
+    game = sparsecoord.make_game("TTG", rho=1.0, sigma=0.0)
+    discrete = sparsecoord.degrees(game, seed=0)
+    path = sparsecoord.degrees(game, seed=0, metric="shortest_path")
+    bisim = sparsecoord.degrees(game, seed=0, metric="bisimulation")
+    # same samples, same groups; a blocked move costs one step of distance under both metrics
+    np.testing.assert_array_equal(discrete.state, path.state)
+    assert path.degree.max() >= discrete.degree.max() - 1e-12
+    assert bisim.degree.max() > 0
+
+
+# -- coordinated learning ---------------------------------------------------------------
+def test_ddl_learns_a_collision_free_policy_in_ttg_without_penalty():
+    result = sparsecoord.train("ddl", sparsecoord.make_game("TTG", rho=1.0, sigma=0.0), seed=0,
+                               episodes=3000, eval_episodes=50)
+    s = result.summary
+    assert s["reached"] == [1.0, 1.0]
+    assert s["collisions"] == [0.0, 0.0]
+    assert max(s["steps"]) <= 12  # shortest path 10; one agent waits at most a little
+    assert min(s["augmented_states"]) > 0
+
+
+def test_curves_and_summary_shapes():
+    result = sparsecoord.train("ddl", "HG", seed=1, episodes=200, eval_episodes=30)
+    assert result.curves["steps"].shape == (200, 2) and result.evaluation["reward"].shape == (30, 2)
+    np.testing.assert_allclose(result.curves["arps"], result.curves["reward"] / result.curves["steps"])
+    for key in ("steps", "reward", "collisions", "arps", "augmented_states"):
+        assert len(result.summary[key]) == 2
+    assert set(result.summary["seconds"]) >= {"sampling_seconds", "learning_seconds", "evaluation_seconds"}
+    assert result.summary["arps"][0] == pytest.approx(result.summary["reward"][0] / result.summary["steps"][0])
+
+
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni"])
+def test_same_seed_reproduces_the_run_to_the_last_bit(learner):
+    game = sparsecoord.make_game("ISR", rho=0.8, sigma=-10.0)
+    a = sparsecoord.train(learner, game, seed=11, episodes=300, eval_episodes=20)
+    b = sparsecoord.train(learner, game, seed=11, episodes=300, eval_episodes=20)
+    c = sparsecoord.train(learner, game, seed=12, episodes=300, eval_episodes=20)
+    for key in ("reward", "steps", "collisions"):
+        np.testing.assert_array_equal(a.curves[key], b.curves[key])
+        np.testing.assert_array_equal(a.evaluation[key], b.evaluation[key])
+    assert a.summary["augmented_states"] == b.summary["augmented_states"]
+    assert not np.array_equal(a.curves["reward"], c.curves["reward"])
+
+
+def test_ddl_ni_learns_individual_knowledge_while_sampling():
+    game = sparsecoord.make_game("ISR", rho=1.0, sigma=-10.0)
+    no_sampling = sparsecoord.train("ddl-ni", game, seed=0, episodes=0, eval_episodes=20, sampling_episodes=0)
+    sampled = sparsecoord.train("ddl-ni", game, seed=0, episodes=0, eval_episodes=20)
+    # with zero knowledge the greedy agents wander; after 500 sampling episodes they head home
+    assert max(sampled.summary["steps"]) < min(no_sampling.summary["steps"])
+
+
+def test_unknown_and_bad_parameters_are_rejected_with_the_list():
+    with pytest.raises(ValueError, match="unknown parameter.*'ddl'.*tau \\(a number in \\[0, 1\\]\\)"):
+        sparsecoord.train("ddl", "TTG", taux=0.3)
+    with pytest.raises(ValueError, match="tau must be a number in \\[0, 1\\], got 1.5"):
+        sparsecoord.train("ddl", "TTG", tau=1.5)
+    with pytest.raises(ValueError, match="metric must be one of 'discrete', 'shortest_path', 'bisimulation'"):
+        sparsecoord.train("ddl", "TTG", metric="euclid")
+    with pytest.raises(ValueError, match="unknown parameter.*knowledge"):
+        sparsecoord.train("ddl-ni", "TTG", knowledge="value_iteration")
+    with pytest.raises(ValueError, match="unknown learner 'nope'"):
+        sparsecoord.train("nope", "TTG")
+    with pytest.raises(ValueError, match="episodes must be an integer in \\[0, inf\\]"):
+        sparsecoord.train("ddl", "TTG", episodes=-1)
+
+
+# -- command line -------------------------------------------------------------------------
+def test_cli_run_prints_the_summary_as_json(capsys):
+    assert main(["run", "ddl", "HG", "--episodes", "300", "--eval-episodes", "20", "--rho", "0.8",
+                 "--set", "tau=0.3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["learner"] == "ddl" and data["params"]["tau"] == 0.3
+    assert len(data["summary"]["steps"]) == 2
+
+
+def test_cli_run_rejects_a_bad_setting(capsys):
+    assert main(["run", "ddl", "HG", "--set", "tau=lots"]) == 2
+    assert "tau must be a number in [0, 1]" in capsys.readouterr().err
+
+
+def test_cli_degree_writes_heatmap_and_csv(tmp_path, capsys):
+    out = tmp_path / "ttg.png"
+    assert main(["degree", "TTG", "--agent", "0", "--out", str(out)]) == 0
+    assert out.stat().st_size > 1000
+    lines = (tmp_path / "ttg.csv").read_text().splitlines()
+    assert lines[0].startswith("agent,state,row,col,partner")
+    assert len(lines) > 10
