@@ -17,6 +17,13 @@ if(SPARSECOORD_CMEEL_PREFIX)
 endif()
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 
+# In a wheel, the C++ package goes under site-packages/sparsecoord/ (headers, library, config).
+if(SKBUILD)
+  set(SPARSECOORD_INSTALL_ROOT sparsecoord/)
+else()
+  set(SPARSECOORD_INSTALL_ROOT "")
+endif()
+
 # --- the core: a plain C++ library, usable without Python -----------------------------
 set(SPARSECOORD_CORE_SOURCES
   cpp/src/interrupt.cpp
@@ -36,9 +43,10 @@ set(SPARSECOORD_CORE_SOURCES
 )
 add_library(sparsecoord_core STATIC ${SPARSECOORD_CORE_SOURCES})
 add_library(sparsecoord::core ALIAS sparsecoord_core)
+set_target_properties(sparsecoord_core PROPERTIES EXPORT_NAME core)
 target_include_directories(sparsecoord_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:${SPARSECOORD_INSTALL_ROOT}include>)
 target_link_libraries(sparsecoord_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(sparsecoord_core PRIVATE -Wall -Wextra -Wpedantic)
@@ -69,9 +77,6 @@ if(SKBUILD)
     MARKER_FILE py.typed)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed
           DESTINATION sparsecoord)
-  set(SPARSECOORD_INSTALL_ROOT sparsecoord/)
-else()
-  set(SPARSECOORD_INSTALL_ROOT "")
 endif()
 
 # --- a CMake package, so C++ tools can find_package(sparsecoord) and link the core ------

@@ -17,11 +17,20 @@ from sparsecoord.transport import bisimulation_metric, discrete_metric, kantorov
 
 __version__ = "0.1.0"
 
+
+def cmake_dir() -> str:
+    """Where the core's CMake package lives, for ``find_package(sparsecoord)`` in C++ tools."""
+    from pathlib import Path
+
+    return str(Path(__file__).parent / "lib" / "cmake" / "sparsecoord")
+
+
 __all__ = [
     "DegreeTable",
     "Game",
     "Learner",
     "Param",
+    "cmake_dir",
     "RunResult",
     "degrees",
     "get_learner",

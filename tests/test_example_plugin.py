@@ -1,0 +1,54 @@
+"""The example third-party plugin package, built and installed with pip like a user would,
+adds a game and a pure-Python learner without touching the core."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import sparsecoord
+from sparsecoord import plugins
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "sparsecoord-example-plugin"
+
+
+@pytest.fixture(scope="module")
+def installed_example(tmp_path_factory):
+    target = tmp_path_factory.mktemp("site")
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
+                    str(EXAMPLE)], check=True)
+    return target
+
+
+@pytest.fixture
+def with_example(installed_example, monkeypatch):
+    monkeypatch.syspath_prepend(str(installed_example))
+    for name in ("_manager", "_registry"):
+        monkeypatch.setattr(plugins, name, None)
+    monkeypatch.setattr(plugins, "_distributions", {})
+    monkeypatch.setattr(plugins, "_failures", [])
+    yield
+    for name in ("_manager", "_registry"):
+        setattr(plugins, name, None)
+
+
+def test_installed_plugin_registers_its_game_and_learner(with_example):
+    reg = plugins.registry()
+    assert reg.games["CORRIDORS"].source.distribution == "sparsecoord-example-plugin 0.1.0"
+    assert reg.learners["py-iql"].source.plugin == "example"
+    assert "TTG" in reg.games and "ddl" in reg.learners
+
+
+def test_pure_python_learner_runs_through_train(with_example):
+    game = sparsecoord.make_game("CORRIDORS", rho=1.0, sigma=-10.0, max_steps=200)
+    result = sparsecoord.train("py-iql", game, seed=0, episodes=60, eval_episodes=5)
+    assert result.curves["steps"].shape == (60, 2)
+    assert result.summary["augmented_states"] == [0, 0]
+    again = sparsecoord.train("py-iql", game, seed=0, episodes=60, eval_episodes=5)
+    assert (again.curves["reward"] == result.curves["reward"]).all()
+
+
+def test_core_learner_runs_on_the_plugin_map(with_example):
+    result = sparsecoord.train("ddl", "CORRIDORS", seed=0, episodes=300, eval_episodes=20)
+    assert min(result.summary["reached"]) == 1.0
