@@ -96,7 +96,8 @@ void bind_game(nb::module_& m) {
            "The agent's exact solo MDP: (transition (S, A, S), reward (S, A), terminal (S,)).")
       .def("random_rollouts", &rollouts, "episodes"_a, "seed"_a,
            "Plays episodes with uniform random actions in C++ (GIL released); returns counts.")
-      .def_prop_ro("layout", [](const Game& g) { return g.layout(); }, nb::rv_policy::copy)
+      // Layouts are read-only from Python (def_ro fields), so sharing the game's is safe.
+      .def_prop_ro("layout", [](const Game& g) { return std::const_pointer_cast<Layout>(g.shared_layout()); })
       .def_prop_ro("n_agents", &Game::n_agents)
       .def_prop_ro("n_states", &Game::n_states)
       .def_prop_ro("rho", [](const Game& g) { return g.options().rho; })

@@ -45,6 +45,7 @@ class Game {
   void step(const int* actions);
 
   const Layout& layout() const { return *layout_; }
+  const std::shared_ptr<const Layout>& shared_layout() const { return layout_; }
   const GameOptions& options() const { return options_; }
   int n_agents() const { return layout_->n_agents(); }
   int n_states() const { return layout_->n_states(); }
