@@ -3,6 +3,7 @@ import textwrap
 import pytest
 
 import sparsecoord
+from sparsecoord import plugins
 
 
 def layout_text(map_rows: str, **header: str) -> str:
@@ -19,3 +20,15 @@ def game_from():
         return sparsecoord.make_game(layout, **options)
 
     return build
+
+
+@pytest.fixture
+def fresh_plugins(monkeypatch):
+    """A new plugin manager for the test (entry points found again), discarded afterwards."""
+    for name in ("_manager", "_registry"):
+        monkeypatch.setattr(plugins, name, None)
+    monkeypatch.setattr(plugins, "_distributions", {})
+    monkeypatch.setattr(plugins, "_failures", [])
+    yield
+    for name in ("_manager", "_registry"):
+        setattr(plugins, name, None)

@@ -22,15 +22,8 @@ def installed_example(tmp_path_factory):
 
 
 @pytest.fixture
-def with_example(installed_example, monkeypatch):
+def with_example(installed_example, monkeypatch, fresh_plugins):
     monkeypatch.syspath_prepend(str(installed_example))
-    for name in ("_manager", "_registry"):
-        monkeypatch.setattr(plugins, name, None)
-    monkeypatch.setattr(plugins, "_distributions", {})
-    monkeypatch.setattr(plugins, "_failures", [])
-    yield
-    for name in ("_manager", "_registry"):
-        setattr(plugins, name, None)
 
 
 def test_installed_plugin_registers_its_game_and_learner(with_example):

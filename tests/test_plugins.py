@@ -9,18 +9,6 @@ import sparsecoord
 from sparsecoord import plugins
 
 
-@pytest.fixture
-def fresh_plugins(monkeypatch):
-    """A new plugin manager for the test, discarded afterwards."""
-    for name in ("_manager", "_registry"):
-        monkeypatch.setattr(plugins, name, None)
-    monkeypatch.setattr(plugins, "_distributions", {})
-    monkeypatch.setattr(plugins, "_failures", [])
-    yield
-    for name in ("_manager", "_registry"):
-        setattr(plugins, name, None)
-
-
 def install_fake_distribution(tmp_path, monkeypatch, dist, modules, entry_points):
     """A real distribution on sys.path: dist-info metadata with entry points, plus modules."""
     info = tmp_path / f"{dist}-1.0.dist-info"

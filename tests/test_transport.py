@@ -97,30 +97,34 @@ def test_matches_linprog(problem):
 
 
 @FAST
-@given(transport_problem())
-def test_plan_is_feasible_and_costs_the_distance(problem):
+@given(transport_problem(max_size=3))
+def test_tiny_problems_match_linprog(problem):
+    """1 x m, n x 1 and 2 x 2 supports take closed-form paths."""
     p, q, cost = problem
     result = sparsecoord.kantorovich(p, q, cost, return_plan=True)
-    assert isinstance(result, TransportResult)
-    assert result.plan.shape == cost.shape
-    assert (result.plan >= 0).all()
-    total = p.sum()
-    np.testing.assert_allclose(result.plan.sum(axis=1), p, rtol=0, atol=1e-12 * total)
-    np.testing.assert_allclose(result.plan.sum(axis=0), q, rtol=0, atol=1e-12 * total)
-    assert agrees(float((result.plan * cost).sum()), result.distance, scale_of(p, cost))
-    assert result.distance == sparsecoord.kantorovich(p, q, cost)
+    assert agrees(result.distance, linprog_distance(p, q, cost), scale_of(p, cost))
+    assert (result.u[:, None] + result.v[None, :] - cost).max() <= 1e-12 * max(float(cost.max()), 1.0)
+    np.testing.assert_allclose(result.plan.sum(axis=1), p, rtol=0, atol=1e-12 * p.sum())
 
 
 @FAST
 @given(transport_problem())
-def test_dual_potentials_certify_optimality(problem):
+def test_plan_and_dual_potentials_certify_optimality(problem):
+    """The plan is feasible and costs the distance; the potentials are dual feasible, reach the
+    same objective and are tight wherever the plan moves mass."""
     p, q, cost = problem
     result = sparsecoord.kantorovich(p, q, cost, return_plan=True)
-    scale = scale_of(p, cost)
+    assert isinstance(result, TransportResult)
+    assert result.distance == sparsecoord.kantorovich(p, q, cost)
+    scale, total = scale_of(p, cost), p.sum()
+    assert result.plan.shape == cost.shape
+    assert (result.plan >= 0).all()
+    np.testing.assert_allclose(result.plan.sum(axis=1), p, rtol=0, atol=1e-12 * total)
+    np.testing.assert_allclose(result.plan.sum(axis=0), q, rtol=0, atol=1e-12 * total)
+    assert agrees(float((result.plan * cost).sum()), result.distance, scale)
     slack = result.u[:, None] + result.v[None, :] - cost
     assert slack.max() <= 1e-10 * max(float(cost.max()), 1.0)
     assert agrees(float(p @ result.u + q @ result.v), result.distance, scale)
-    # complementary slackness: the plan only uses cells where the dual constraint is tight
     assert np.abs(slack[result.plan > 0]).max(initial=0.0) <= 1e-10 * max(float(cost.max()), 1.0)
 
 
