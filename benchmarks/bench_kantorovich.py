@@ -3,7 +3,10 @@ pair) against POT's ``ot.emd2`` and SciPy's ``linprog(method="highs")``, measure
 problems in the same run.
 
 Problems: random dense histograms (every entry positive, normalised) on n points of a square
-grid, with the Euclidean distance between the points as the cost.
+grid, with the Euclidean distance between the points as the cost. "batch" is
+``kantorovich_batch`` as called by default: the cost is a metric, so each pair's common mass
+is cancelled first; "batch-full" is ``metric=False``, every pair solved in full (what any
+cost gets). Times are per pair.
 
     python benchmarks/bench_kantorovich.py               # n = 2 4 5 8 16 64 256
     python benchmarks/bench_kantorovich.py --sizes 4 8 --budget 0.5
@@ -75,13 +78,14 @@ def measure(n: int, budget: float, rng: np.random.Generator) -> dict:
     row["single"], _ = per_call(lambda k: sparsecoord.kantorovich(rows[k][0], rows[k][1], cost), count, budget)
 
     reps = max(1, int(20000 / count) if n <= 16 else 4)
-    start = time.perf_counter()
-    for _ in range(reps):
-        batch = sparsecoord.kantorovich_batch(P, Q, cost)
-    row["batch"] = (time.perf_counter() - start) / (reps * count)
-    assert np.array_equal(batch, ours)
-
     errors = []
+    for key, metric in (("batch", None), ("batch_full", False)):
+        start = time.perf_counter()
+        for _ in range(reps):
+            batch = sparsecoord.kantorovich_batch(P, Q, cost, metric=metric)
+        row[key] = (time.perf_counter() - start) / (reps * count)
+        errors.append(np.abs(batch - ours).max() / np.abs(ours).max())
+
     if ot is not None:
         row["emd2"], _ = per_call(lambda k: ot.emd2(rows[k][0], rows[k][1], cost), count, budget)
         pot = np.array([ot.emd2(p, q, cost) for p, q in rows])
@@ -106,7 +110,7 @@ def ratio(numerator: float, denominator: float) -> str:
 
 def print_table(rows: List[dict]) -> None:
     header = (
-        f"{'n':>4} {'single us':>10} {'batch us':>10} {'emd2 us':>10} {'linprog us':>10} "
+        f"{'n':>4} {'single us':>10} {'batch us':>10} {'batch-full':>10} {'emd2 us':>10} {'linprog us':>10} "
         f"{'emd2/single':>11} {'emd2/batch':>10} {'lp/single':>10} {'max rel err':>12}"
     )
     print(header)
@@ -115,7 +119,7 @@ def print_table(rows: List[dict]) -> None:
     for r in rows:
         emd2, lp = r.get("emd2", nan), r.get("linprog", nan)
         print(
-            f"{r['n']:>4} {micro(r['single'])} {micro(r['batch'])} {micro(emd2)} {micro(lp)} "
+            f"{r['n']:>4} {micro(r['single'])} {micro(r['batch'])} {micro(r['batch_full'])} {micro(emd2)} {micro(lp)} "
             f"{ratio(emd2, r['single']):>11} {ratio(emd2, r['batch']):>10} {ratio(lp, r['single']):>10} "
             f"{r['error']:12.1e}"
         )

@@ -61,6 +61,13 @@ def transport_problem(draw, max_size=40):
 
 
 def linprog_distance(p, q, cost):
+    """The LP oracle, solved on data scaled to total mass 1 and largest cost 1 (HiGHS's
+    tolerances are absolute)."""
+    mass, top = p.sum(), max(float(cost.max(initial=0.0)), 1e-300)
+    return mass * top * _linprog_distance(p / mass, q / q.sum(), cost / top)
+
+
+def _linprog_distance(p, q, cost):
     n, m = cost.shape
     rows = np.kron(np.eye(n), np.ones((1, m)))  # sum_j X_ij = p_i
     cols = np.kron(np.ones((1, n)), np.eye(m))  # sum_i X_ij = q_j
@@ -81,8 +88,9 @@ def scale_of(p, cost):
 
 
 def agrees(value, expected, scale):
-    """Relative agreement 1e-9, with an absolute floor at 1e-12 of the problem's scale."""
-    return math.isclose(value, expected, rel_tol=1e-9, abs_tol=1e-12 * scale)
+    """Relative agreement 1e-9, with an absolute floor at 1e-10 of the problem's scale
+    (total mass x largest cost), about the LP oracle's own feasibility tolerance."""
+    return math.isclose(value, expected, rel_tol=1e-9, abs_tol=1e-10 * scale)
 
 
 # ---- against the LP oracle --------------------------------------------------------------------
@@ -228,6 +236,15 @@ def test_potentials_are_dual_feasible_on_zero_mass_rows_and_columns():
     assert math.isclose(p @ result.u + q @ result.v, result.distance, rel_tol=1e-12)
 
 
+@pytest.mark.parametrize("mass_scale, cost_scale", [(1e-300, 1.0), (1e300, 1.0), (1.0, 1e-300), (1.0, 1e300)])
+def test_extreme_scales_keep_full_precision(mass_scale, cost_scale):
+    p, q = np.array([0.3, 0.7, 0.0]), np.array([0.5, 0.25, 0.25])
+    cost = np.abs(np.arange(3)[:, None] - np.arange(3)[None, :]).astype(float)
+    expected = 0.45 * mass_scale * cost_scale
+    assert math.isclose(sparsecoord.kantorovich(p * mass_scale, q * mass_scale, cost * cost_scale), expected,
+                        rel_tol=1e-14)
+
+
 def test_totals_within_the_tolerance_are_rescaled():
     p = np.array([0.5, 0.5])
     q = np.array([1.0, 0.0]) * (1 + 0.5 * MASS_BALANCE_TOLERANCE)
@@ -266,6 +283,69 @@ def test_batch_matches_single_calls():
     batch = sparsecoord.kantorovich_batch(P, Q, cost)
     assert batch.shape == (k,) and batch.dtype == np.float64
     assert batch.tolist() == [sparsecoord.kantorovich(P[r], Q[r], cost) for r in range(k)]
+
+
+def metric_cost(kind, n, seed):
+    if kind == "line":
+        return np.abs(np.arange(n)[:, None] - np.arange(n)[None, :]).astype(float)
+    if kind == "discrete":
+        return sparsecoord.discrete_metric(n)
+    points = np.random.default_rng(seed).random((n, 2))  # Euclidean: rounding-level violations
+    return np.sqrt(((points[:, None, :] - points[None, :, :]) ** 2).sum(axis=2))
+
+
+@FAST
+@given(
+    st.integers(1, 12),
+    st.integers(1, 6),
+    st.sampled_from(["line", "discrete", "euclidean"]),
+    st.booleans(),
+    st.integers(0, 2**32 - 1),
+)
+def test_batch_on_metric_costs_moves_only_the_differences_and_stays_exact(n, k, kind, integer, seed):
+    """A square quasi-metric cost lets the batch cancel the common mass first; the distances
+    must not change (single calls solve the full problem)."""
+    rng = np.random.default_rng(seed)
+    if integer:
+        P, Q = rng.integers(0, 3, (k, n)).astype(float), rng.integers(0, 3, (k, n)).astype(float)
+        P[:, 0] += 1
+        Q[:, -1] += 1
+        P, Q = P * Q.sum(axis=1, keepdims=True), Q * P.sum(axis=1, keepdims=True)
+    else:
+        P = rng.random((k, n)) * (rng.random((k, n)) < 0.7) + 1e-9
+        Q = rng.random((k, n)) * (rng.random((k, n)) < 0.7) + 1e-9
+        Q *= P.sum(axis=1, keepdims=True) / Q.sum(axis=1, keepdims=True)
+    Q[0] = P[0]  # identical rows: distance 0
+    cost = metric_cost(kind, n, seed)
+    batch = sparsecoord.kantorovich_batch(P, Q, cost)
+    assert batch[0] == 0.0
+    for r in range(k):
+        assert agrees(batch[r], sparsecoord.kantorovich(P[r], Q[r], cost), scale_of(P[r], cost))
+    assert agrees(batch[-1], linprog_distance(P[-1], Q[-1], cost), scale_of(P[-1], cost))
+
+
+def test_batch_on_a_square_cost_that_breaks_the_triangle_inequality():
+    cost = np.array([[0.0, 1.0, 5.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]])  # 0 -> 2 dearer than 0 -> 1 -> 2
+    P = np.array([[0.5, 0.5, 0.0], [1.0, 0.0, 0.0]])
+    Q = np.array([[0.0, 0.5, 0.5], [0.0, 0.0, 1.0]])
+    expected = [sparsecoord.kantorovich(P[r], Q[r], cost) for r in range(2)]
+    assert expected == [1.0, 5.0]
+    assert sparsecoord.kantorovich_batch(P, Q, cost).tolist() == expected
+
+
+def test_batch_metric_option():
+    cost = metric_cost("line", 4, 0)
+    P = np.array([[0.1, 0.2, 0.3, 0.4], [0.25, 0.25, 0.25, 0.25]])
+    Q = P[::-1].copy()
+    full = sparsecoord.kantorovich_batch(P, Q, cost, metric=False)
+    for metric in (None, True):
+        np.testing.assert_allclose(sparsecoord.kantorovich_batch(P, Q, cost, metric=metric), full, rtol=1e-14)
+    broken = cost.copy()
+    broken[0, 3] = 10.0
+    with pytest.raises(ValueError, match="metric=True needs a square cost with zero diagonal"):
+        sparsecoord.kantorovich_batch(P, Q, broken, metric=True)
+    with pytest.raises(ValueError, match="metric=True"):
+        sparsecoord.kantorovich_batch(P, Q[:, :3] * 4 / 3, cost[:, :3], metric=True)
 
 
 def test_batch_of_nothing_and_of_lists():

@@ -53,15 +53,17 @@ std::tuple<double, MatrixRM, Vector, Vector, std::int64_t> py_transport(Array1 p
   return {r.distance, std::move(r.plan), std::move(r.u), std::move(r.v), r.pivots};
 }
 
-Vector py_kantorovich_batch(Array2 P, Array2 Q, Array2 cost) {
+Vector py_kantorovich_batch(Array2 P, Array2 Q, Array2 cost, std::optional<bool> metric) {
   if (P.shape(0) != Q.shape(0))
     throw InputError("P and Q must have the same number of rows (one pair per row), got " +
                      std::to_string(P.shape(0)) + " and " + std::to_string(Q.shape(0)));
   check_cost_shape(cost, P.shape(1), Q.shape(1), "P.shape[1]", "Q.shape[1]");
   const int k = checked_size(P.shape(0), "P"), n = checked_size(P.shape(1), "P"), m = checked_size(Q.shape(1), "Q");
+  const MetricShortcut shortcut =
+      !metric ? MetricShortcut::kAuto : *metric ? MetricShortcut::kRequire : MetricShortcut::kOff;
   Vector out(k);
   bindings::without_gil([&](const InterruptCheck& check) {
-    kantorovich_batch(P.data(), Q.data(), k, n, m, cost.data(), out.data(), check);
+    kantorovich_batch(P.data(), Q.data(), k, n, m, cost.data(), out.data(), check, shortcut);
     return 0;
   });
   return out;
@@ -105,7 +107,7 @@ void bind_transport(nb::module_& m) {
         "Exact Kantorovich distance between histograms p (n) and q (m) under cost (n, m).");
   m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a,
         "Exact transport: (distance, plan, u, v, pivots).");
-  m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a,
+  m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a, "metric"_a.none() = nb::none(),
         "Kantorovich distance of each row pair (P[r], Q[r]) under one cost matrix; runs without the GIL.");
   m.def("bisimulation_metric", &py_bisimulation_metric, "transition"_a, "reward"_a, "terminal"_a.none(), "c_r"_a,
         "c_t"_a, "tol"_a, "max_iter"_a,

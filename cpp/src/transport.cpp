@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #if defined(__SSE2__)
@@ -39,6 +40,11 @@ constexpr int kFullPricingCells = 256;
 constexpr std::int64_t kPivotsBeforeRefresh = 16;
 
 constexpr double kLargestFinite = std::numeric_limits<double>::max();
+
+// is_quasi_metric accepts triangle-inequality violations up to this times the largest cost
+// (rounding, e.g. in Euclidean distances); solve_metric is then off by at most that much per
+// unit of mass.
+constexpr double kQuasiMetricTolerance = 1e-12;
 
 std::string format_number(double x) {
   char buffer[32];
@@ -76,6 +82,26 @@ double check_cost_matrix(const double* cost, int n, int m, std::ptrdiff_t row_st
   return largest;
 }
 
+bool is_quasi_metric(const double* cost, int n, std::ptrdiff_t row_stride) {
+  double largest = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double* row = cost + i * row_stride;
+    if (row[i] != 0) return false;
+    for (int j = 0; j < n; ++j) largest = std::max(largest, row[j]);
+  }
+  const double slack = kQuasiMetricTolerance * largest;
+  for (int i = 0; i < n; ++i) {
+    const double* from_i = cost + i * row_stride;
+    for (int j = 0; j < n; ++j) {
+      const double* from_j = cost + j * row_stride;
+      const double bound = from_i[j] + slack;
+      for (int k = 0; k < n; ++k)
+        if (from_i[k] > bound + from_j[k]) return false;
+    }
+  }
+  return true;
+}
+
 // ---- the problem on the supports ------------------------------------------------------
 
 // Appends the positive entries of `mass` (at `index[k]`, or k when index is null) to the
@@ -103,20 +129,19 @@ bool TransportSolver::quantise_supports() {
   double total_p = 0.0, total_q = 0.0;
   for (int a = 0; a < n_sources_; ++a) total_p += p_support_[a];
   for (int b = 0; b < n_sinks_; ++b) total_q += q_support_[b];
-  if (!(total_p <= kLargestFinite && total_q <= kLargestFinite))
-    throw InputError("sum(p) and sum(q) must be finite, got " + format_number(total_p) + " and " +
-                     format_number(total_q));
-  const double larger = std::max(total_p, total_q);
-  if (std::abs(total_p - total_q) > kMassBalanceTolerance * larger)
-    throw InputError("sum(p) = " + format_number(total_p) + " and sum(q) = " + format_number(total_q) +
-                     " must agree within a relative " + format_number(kMassBalanceTolerance));
-  if (larger == 0) return false;
+  check_balance(total_p, total_q);
+  if (total_p == 0) return false;
+  quantise_both_sides(total_p, total_q, total_p);  // q is rescaled to p's total
+  return true;
+}
+
+void TransportSolver::quantise_both_sides(double total_p, double total_q, double total_mass) {
   eps_bits_ = eps_bits_for(n_sources_ + n_sinks_);
   const int mass_bits = kPackedBits - eps_bits_;
   quantise(p_support_.data(), n_sources_, total_p, mass_bits, at_least(supply_, n_sources_));
   quantise(q_support_.data(), n_sinks_, total_q, mass_bits, at_least(demand_, n_sinks_));
-  mass_per_unit_ = total_p / static_cast<double>(std::int64_t{1} << mass_bits);  // q rescaled to p's total
-  return true;
+  unit_fraction_ = 1.0 / static_cast<double>(std::int64_t{1} << mass_bits);  // exact: a power of two
+  total_mass_ = total_mass;
 }
 
 // units[k] ~ mass[k] / total * 2^bits, at least 1, summing exactly to 2^bits (the rounding
@@ -197,18 +222,77 @@ TransportStatus TransportSolver::solve_sparse(const int* p_index, const double* 
   return run_on_supports(cost, cost_row_stride);
 }
 
+TransportStatus TransportSolver::solve_metric(const double* p, const double* q, int n, const double* cost,
+                                              std::ptrdiff_t cost_row_stride) {
+  distance_ = 0.0;
+  pivots_ = 0;
+  plan_available_ = false;
+  double total_p = 0.0, total_q = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!(p[i] >= 0 && p[i] <= kLargestFinite)) throw_bad_mass("p", i, p[i]);
+    if (!(q[i] >= 0 && q[i] <= kLargestFinite)) throw_bad_mass("q", i, q[i]);
+    total_p += p[i];
+    total_q += q[i];
+  }
+  check_balance(total_p, total_q);
+  n_sources_ = n_sinks_ = 0;
+  if (total_p == 0) return TransportStatus::kOptimal;
+  // The differences (p - q)+ and (q - p)+, with q rescaled to p's total.
+  const double q_scale = total_p == total_q ? 1.0 : total_p / total_q;
+  int* sources = at_least(rows_, n);
+  int* sinks = at_least(cols_, n);
+  double* excess = at_least(p_support_, n);
+  double* shortage = at_least(q_support_, n);
+  double total_excess = 0.0, total_shortage = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double difference = p[i] - q[i] * q_scale;
+    if (difference > 0) {
+      sources[n_sources_] = i;
+      excess[n_sources_++] = difference;
+      total_excess += difference;
+    } else if (difference < 0) {
+      sinks[n_sinks_] = i;
+      shortage[n_sinks_++] = -difference;
+      total_shortage -= difference;
+    }
+  }
+  // Equal up to rounding; a side that rounding alone left empty means p == q.
+  if (n_sources_ == 0 || n_sinks_ == 0) {
+    n_sources_ = n_sinks_ = 0;
+    return TransportStatus::kOptimal;
+  }
+  quantise_both_sides(total_excess, total_shortage, 0.5 * (total_excess + total_shortage));
+  return solve_quantised(cost, cost_row_stride);
+}
+
+void TransportSolver::check_balance(double total_p, double total_q) {
+  if (!(total_p <= kLargestFinite && total_q <= kLargestFinite))
+    throw InputError("sum(p) and sum(q) must be finite, got " + format_number(total_p) + " and " +
+                     format_number(total_q));
+  if (std::abs(total_p - total_q) > kMassBalanceTolerance * std::max(total_p, total_q))
+    throw InputError("sum(p) = " + format_number(total_p) + " and sum(q) = " + format_number(total_q) +
+                     " must agree within a relative " + format_number(kMassBalanceTolerance));
+}
+
 TransportStatus TransportSolver::run_on_supports(const double* cost, std::ptrdiff_t cost_row_stride) {
   distance_ = 0.0;
   pivots_ = 0;
+  plan_available_ = true;
   if (!quantise_supports()) {  // both empty: distance 0, empty plan
     n_sources_ = n_sinks_ = 0;
     return TransportStatus::kOptimal;
   }
+  return solve_quantised(cost, cost_row_stride);
+}
+
+TransportStatus TransportSolver::solve_quantised(const double* cost, std::ptrdiff_t cost_row_stride) {
   prepare_costs(cost, cost_row_stride);
   reserve_tree(n_sources_ + n_sinks_);
   TransportStatus status = TransportStatus::kOptimal;
   if (n_sources_ == 1 || n_sinks_ == 1) {
     solve_single_source_or_sink();
+  } else if (n_sources_ == 2 && n_sinks_ == 2) {
+    solve_two_by_two();
   } else {
     build_initial_tree();
     status = run_simplex();
@@ -254,6 +338,44 @@ void TransportSolver::solve_single_source_or_sink() {
       flow_[a] = supply_[a];
       potential_[a] = cost_at(a, 0);
     }
+  }
+}
+
+// ---- 2 x 2: one degree of freedom, the flow t on cell (0, 0) ---------------------------
+
+// The cost is linear in t with slope c00 - c01 - c10 + c11, so t sits at an end of its range;
+// the basis leaves out a cell with zero flow whose reduced cost (+-slope) is then >= 0.
+// Nodes: sources 0, 1; sinks 2, 3; the tree is rooted at sink 3 as elsewhere.
+void TransportSolver::solve_two_by_two() {
+  const double c00 = cost_at(0, 0), c01 = cost_at(0, 1), c10 = cost_at(1, 0), c11 = cost_at(1, 1);
+  const std::int64_t p0 = supply_[0], p1 = supply_[1], q0 = demand_[0];
+  const bool fill_diagonal = c00 - c01 - c10 + c11 < 0;
+  const std::int64_t t = fill_diagonal ? std::min(p0, q0) : std::max<std::int64_t>(0, q0 - p1);
+  const std::int64_t x00 = t, x01 = p0 - t, x10 = q0 - t, x11 = p1 - q0 + t;
+  root_ = 3;
+  parent_[3] = -1;
+  potential_[3] = 0.0;
+  auto hang = [&](int node, int parent, std::int64_t flow, double cost) {
+    parent_[node] = parent;
+    flow_[node] = flow;
+    potential_[node] = cost - potential_[parent];
+  };
+  if (fill_diagonal && x01 == 0) {  // basis 00, 10, 11: path 3 - 1 - 2 - 0
+    hang(1, 3, x11, c11);
+    hang(2, 1, x10, c10);
+    hang(0, 2, x00, c00);
+  } else if (fill_diagonal) {  // x10 == 0; basis 00, 01, 11
+    hang(0, 3, x01, c01);
+    hang(2, 0, x00, c00);
+    hang(1, 3, x11, c11);
+  } else if (x00 == 0) {  // basis 01, 10, 11
+    hang(0, 3, x01, c01);
+    hang(1, 3, x11, c11);
+    hang(2, 1, x10, c10);
+  } else {  // x11 == 0; basis 00, 01, 10: path 3 - 0 - 2 - 1
+    hang(0, 3, x01, c01);
+    hang(2, 0, x00, c00);
+    hang(1, 2, x10, c10);
   }
 }
 
@@ -629,26 +751,29 @@ void TransportSolver::pivot(int entering_cell) {
 
 // ---- results -----------------------------------------------------------------------------
 
+// Fractions of the total mass first: neither tiny nor huge totals lose precision or overflow.
 void TransportSolver::compute_distance() {
   const int ns = n_sources_, nodes = ns + n_sinks_;
-  double total = 0.0;
+  double per_unit_mass = 0.0;
   for (int v = 0; v < ns; ++v)
-    if (v != root_) total += static_cast<double>(flow_[v]) * cost_at(v, parent_[v] - ns);
+    if (v != root_) per_unit_mass += static_cast<double>(flow_[v]) * unit_fraction_ * cost_at(v, parent_[v] - ns);
   for (int v = ns; v < nodes; ++v)
-    if (v != root_) total += static_cast<double>(flow_[v]) * cost_at(parent_[v], v - ns);
-  distance_ = total * mass_per_unit_;
+    if (v != root_) per_unit_mass += static_cast<double>(flow_[v]) * unit_fraction_ * cost_at(parent_[v], v - ns);
+  distance_ = per_unit_mass * total_mass_;
 }
 
 void TransportSolver::add_plan(double* plan, std::ptrdiff_t plan_row_stride) const {
+  if (!plan_available_) throw std::logic_error("TransportSolver: no plan after solve_metric");
   const int nodes = n_sources_ + n_sinks_;
   for (int v = 0; v < nodes; ++v) {
     if (v == root_) continue;
     const int source = is_source(v) ? v : parent_[v], sink = (is_source(v) ? parent_[v] : v) - n_sources_;
-    plan[rows_[source] * plan_row_stride + cols_[sink]] += static_cast<double>(flow_[v]) * mass_per_unit_;
+    plan[rows_[source] * plan_row_stride + cols_[sink]] += static_cast<double>(flow_[v]) * unit_fraction_ * total_mass_;
   }
 }
 
 void TransportSolver::write_support_potentials(double* u, double* v) const {
+  if (!plan_available_) throw std::logic_error("TransportSolver: no potentials after solve_metric");
   for (int a = 0; a < n_sources_; ++a) u[rows_[a]] = potential_[a];
   for (int b = 0; b < n_sinks_; ++b) v[cols_[b]] = potential_[n_sources_ + b];
 }
@@ -676,13 +801,13 @@ void extend_potentials(const double* p, int n, const double* q, int m, const dou
     if (q[j] > 0) continue;
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i)
-      if (p[i] > 0) best = std::min(best, cost[i * m + j] - u[i]);
+      if (p[i] > 0) best = std::min(best, cost[static_cast<std::ptrdiff_t>(i) * m + j] - u[i]);
     v[j] = best;
   }
   for (int i = 0; i < n; ++i) {
     if (p[i] > 0) continue;
     double best = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < m; ++j) best = std::min(best, cost[i * m + j] - v[j]);
+    for (int j = 0; j < m; ++j) best = std::min(best, cost[static_cast<std::ptrdiff_t>(i) * m + j] - v[j]);
     u[i] = best;
   }
 }
@@ -690,15 +815,15 @@ void extend_potentials(const double* p, int n, const double* q, int m, const dou
 }  // namespace
 
 double kantorovich(const double* p, int n, const double* q, int m, const double* cost) {
-  check_cost_matrix(cost, n, m, m, "cost");
   TransportSolver& solver = thread_solver();
+  solver.set_checked_cost_bound(check_cost_matrix(cost, n, m, m, "cost"));
   require_optimal(solver.solve(p, n, q, m, cost, m), solver, n, m);
   return solver.distance();
 }
 
 TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost) {
-  check_cost_matrix(cost, n, m, m, "cost");
   TransportSolver& solver = thread_solver();
+  solver.set_checked_cost_bound(check_cost_matrix(cost, n, m, m, "cost"));
   require_optimal(solver.solve(p, n, q, m, cost, m), solver, n, m);
   TransportResult result;
   result.distance = solver.distance();
@@ -715,16 +840,36 @@ TransportResult solve_transport(const double* p, int n, const double* q, int m, 
   return result;
 }
 
+namespace {
+
+bool use_metric_shortcut(MetricShortcut shortcut, const double* cost, int k, int n, int m) {
+  switch (shortcut) {
+    case MetricShortcut::kOff:
+      return false;
+    case MetricShortcut::kAuto:  // the O(n^3) test pays off when enough rows share it
+      return n == m && n <= 8 * static_cast<std::int64_t>(k) && is_quasi_metric(cost, n, n);
+    case MetricShortcut::kRequire:
+      if (n != m || !is_quasi_metric(cost, n, n))
+        throw InputError("metric=True needs a square cost with zero diagonal and the triangle inequality");
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void kantorovich_batch(const double* P, const double* Q, int k, int n, int m, const double* cost, double* out,
-                       const InterruptCheck& check) {
+                       const InterruptCheck& check, MetricShortcut shortcut) {
   TransportSolver solver;
   solver.set_checked_cost_bound(check_cost_matrix(cost, n, m, m, "cost"));
+  const bool metric = use_metric_shortcut(shortcut, cost, k, n, m);
   for (int r = 0; r < k; ++r) {
     poll_interrupt(check);
+    const double* p = P + static_cast<std::ptrdiff_t>(r) * n;
+    const double* q = Q + static_cast<std::ptrdiff_t>(r) * m;
     TransportStatus status;
     try {
-      status = solver.solve(P + static_cast<std::ptrdiff_t>(r) * n, n, Q + static_cast<std::ptrdiff_t>(r) * m, m,
-                            cost, m);
+      status = metric ? solver.solve_metric(p, q, n, cost, n) : solver.solve(p, n, q, m, cost, m);
     } catch (const InputError& error) {
       throw InputError("row " + std::to_string(r) + " of P and Q: " + error.what());
     }

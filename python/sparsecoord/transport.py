@@ -95,19 +95,29 @@ def kantorovich(p: Any, q: Any, cost: Any, *, return_plan: bool = False) -> Unio
     return _core.kantorovich(_float_array(p, "p", 1), _float_array(q, "q", 1), _float_array(cost, "cost", 2))
 
 
-def kantorovich_batch(P: Any, Q: Any, cost: Any) -> np.ndarray:
+def kantorovich_batch(P: Any, Q: Any, cost: Any, *, metric: Optional[bool] = None) -> np.ndarray:
     """Kantorovich distances of many pairs under one ground cost, in one call.
 
     ``P`` is (k, n), ``Q`` is (k, m), ``cost`` is (n, m); returns the k distances
     ``K(P[r], Q[r])``. The solves run in C++ with the GIL released (Ctrl-C still stops them).
     Every row pair follows the rules of :func:`kantorovich`; an invalid one raises
     ``ValueError`` naming its row.
+
+    When ``cost`` is a quasi-metric on one point set (square, zero diagonal, triangle
+    inequality up to 1e-12 of its largest entry -- true of every ground metric in
+    sparsecoord), the mass a pair has in common can stay in place, so only ``(p - q)+`` is
+    transported to ``(q - p)+``: the same distance from a problem about half the size.
+    ``metric=None`` (default) uses this when the O(n^3) test is cheap next to the batch
+    (n <= 8 k) and passes; ``metric=True`` always tests and raises ``ValueError`` if the cost
+    is not such a metric; ``metric=False`` never uses it.
     """
     try:
-        return _core.kantorovich_batch(P, Q, cost)
+        return _core.kantorovich_batch(P, Q, cost, metric)
     except TypeError:
         pass
-    return _core.kantorovich_batch(_float_array(P, "P", 2), _float_array(Q, "Q", 2), _float_array(cost, "cost", 2))
+    return _core.kantorovich_batch(
+        _float_array(P, "P", 2), _float_array(Q, "Q", 2), _float_array(cost, "cost", 2), metric
+    )
 
 
 def discrete_metric(n: int) -> np.ndarray:

@@ -3,12 +3,13 @@
 // network simplex restricted to the positive-mass supports. It is the K_d term of the model
 // difference degree (paper eq. 4) and of the Ferns et al. bisimulation metric (metric.hpp).
 //
-// Exactness: masses are quantised to integers summing to 2^(~50) per side, so every flow
-// update, tie and degeneracy test in the simplex is exact integer arithmetic; only reduced
-// costs are floating point (entering test: reduced cost < -1e-12 * max cost). Anti-cycling:
-// strongly feasible spanning trees (Cunningham; Ahuja, Magnanti & Orlin 11.5), started from
-// a tree built greedily on lexicographically perturbed masses, plus a pivot cap that turns
-// into TransportStatus::kIterationLimit. See docs/transport.md.
+// Exactness: masses are quantised to integers summing to 2^b per side (b = 57 for up to 16
+// support points, 51 for up to 1024), so every flow update, tie and degeneracy test in the
+// simplex is exact integer arithmetic; only reduced costs are floating point (entering test:
+// reduced cost < -1e-12 * max cost). Anti-cycling: strongly feasible spanning trees
+// (Cunningham 1976; Ahuja, Magnanti & Orlin sec. 11.5), started from a least-cost greedy
+// tree on lexicographically perturbed masses, plus a pivot cap that turns into
+// TransportStatus::kIterationLimit. See docs/transport.md.
 #pragma once
 
 #include "sparsecoord/interrupt.hpp"
@@ -43,6 +44,15 @@ class TransportSolver {
                                const double* q_mass, int n_q, const double* cost,
                                std::ptrdiff_t cost_row_stride);
 
+  // For a cost that is a quasi-pseudometric on one point set (n x n, zero diagonal, triangle
+  // inequality C[i][k] <= C[i][j] + C[j][k]; see is_quasi_metric), as all ground metrics here
+  // are: the mass p and q have in common can stay in place (by the triangle inequality any
+  // plan can be rerouted so at no extra cost), so only (p - q)+ is moved to (q - p)+, a
+  // problem about half the size. Same input checks as solve(). Only distance() and pivots()
+  // are meaningful afterwards (add_plan and write_support_potentials throw logic_error).
+  TransportStatus solve_metric(const double* p, const double* q, int n, const double* cost,
+                               std::ptrdiff_t cost_row_stride);
+
   // Results of the last successful solve.
   double distance() const { return distance_; }
   std::int64_t pivots() const { return pivots_; }
@@ -66,6 +76,9 @@ class TransportSolver {
   static int collect_support(const int* index, const double* mass, int count, const char* name,
                              std::vector<int>& support_index, std::vector<double>& support_mass);
   bool quantise_supports();
+  static void check_balance(double total_p, double total_q);
+  void quantise_both_sides(double total_p, double total_q, double total_mass);
+  TransportStatus solve_quantised(const double* cost, std::ptrdiff_t cost_row_stride);
   struct OpenRow {  // a row still open in the greedy, with its cheapest open column
     double best_cost;
     int best_col;
@@ -77,6 +90,7 @@ class TransportSolver {
   TransportStatus run_on_supports(const double* cost, std::ptrdiff_t cost_row_stride);
   void reserve_tree(int nodes);
   void solve_single_source_or_sink();
+  void solve_two_by_two();
   void build_initial_tree();
   void rescan(OpenRow& row) const;
   static void sift_towards_front(OpenRow* open, int k);
@@ -106,7 +120,9 @@ class TransportSolver {
   const double* cost_view_ = nullptr;            // cost between support points a and b is
   std::ptrdiff_t cost_stride_ = 0;               //   cost_view_[a * cost_stride_ + b]
   std::vector<double> cost_copy_;                // gathered when the supports are scattered
-  double mass_per_unit_ = 0.0;
+  double unit_fraction_ = 0.0;  // 2^-mass_bits: one quantum as a fraction of the total
+  double total_mass_ = 0.0;     // sum(p)
+  bool plan_available_ = true;
   double reduced_cost_tolerance_ = 0.0;
   double checked_cost_bound_ = -1.0;
 
@@ -141,6 +157,10 @@ class TransportSolver {
 // only the costs between support points.
 double check_cost_matrix(const double* cost, int n, int m, std::ptrdiff_t row_stride, const char* name);
 
+// True if the n x n matrix has a zero diagonal and satisfies C[i][k] <= C[i][j] + C[j][k]
+// up to 1e-12 times its largest entry (O(n^3)); costs are assumed finite and >= 0.
+bool is_quasi_metric(const double* cost, int n, std::ptrdiff_t row_stride);
+
 // Full result of one transport problem, in the caller's (unrestricted) indexing.
 struct TransportResult {
   double distance = 0.0;
@@ -157,8 +177,16 @@ double kantorovich(const double* p, int n, const double* q, int m, const double*
 // so that dual feasibility holds on the whole matrix.
 TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost);
 
-// out[r] = K(P[r], Q[r]) for r < k, with P: k x n, Q: k x m (row-major) and one n x m cost.
+// Whether a batch may cancel the common mass of each pair (TransportSolver::solve_metric).
+enum class MetricShortcut {
+  kAuto,     // if the cost is a square quasi-metric (tested once, when n <= 8 k)
+  kRequire,  // test regardless of size; InputError if the cost is not a quasi-metric
+  kOff,      // solve every pair in full
+};
+
+// out[r] = K(P[r], Q[r]) for r < k, with P: k x n, Q: k x m (row-major) and one n x m cost,
+// checked once.
 void kantorovich_batch(const double* P, const double* Q, int k, int n, int m, const double* cost, double* out,
-                       const InterruptCheck& check = {});
+                       const InterruptCheck& check = {}, MetricShortcut shortcut = MetricShortcut::kAuto);
 
 }  // namespace sparsecoord
