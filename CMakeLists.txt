@@ -40,6 +40,10 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/coordination.cpp
   cpp/src/learner.cpp
   cpp/src/ddl.cpp
+  cpp/src/student_t.cpp
+  cpp/src/cq.cpp
+  cpp/src/mtga.cpp
+  cpp/src/baselines.cpp
 )
 add_library(sparsecoord_core STATIC ${SPARSECOORD_CORE_SOURCES})
 add_library(sparsecoord::core ALIAS sparsecoord_core)
@@ -62,6 +66,7 @@ if(SKBUILD)
     cpp/bindings/convert.cpp
     cpp/bindings/bind_learner.cpp
     cpp/bindings/bind_transport.cpp
+    cpp/bindings/bind_competitors.cpp
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)

@@ -7,3 +7,4 @@ void bind_layout(nanobind::module_& m);
 void bind_game(nanobind::module_& m);
 void bind_learner(nanobind::module_& m);
 void bind_transport(nanobind::module_& m);
+void bind_competitors(nanobind::module_& m);

@@ -17,4 +17,5 @@ NB_MODULE(_core, m) {
   bind_game(m);
   bind_learner(m);
   bind_transport(m);
+  bind_competitors(m);
 }

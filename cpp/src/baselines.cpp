@@ -1,0 +1,38 @@
+#include "sparsecoord/baselines.hpp"
+
+#include "sparsecoord/coordination.hpp"
+#include "sparsecoord/errors.hpp"
+
+#include <string>
+
+namespace sparsecoord {
+
+void validate(const BaselineConfig& c) {
+  if (c.knowledge == IndividualKnowledge::Sampling)
+    throw InputError("knowledge must be value_iteration or solo_q_learning (use from_scratch for zero tables)");
+  if (c.solo_episodes < 1) throw InputError("solo_episodes must be >= 1, got " + std::to_string(c.solo_episodes));
+  validate(c.learning);
+}
+
+std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed) {
+  validate(config);
+  const IndividualKnowledge kind = config.from_scratch ? IndividualKnowledge::Sampling : config.knowledge;
+  return individual_knowledge(game, solo_models(game), kind, config.solo_episodes, config.learning.gamma,
+                              derive_seed(seed, 2));
+}
+
+LearningResult run_independent(Game& game, const BaselineConfig& config, std::uint64_t seed,
+                               const InterruptCheck& interrupted) {
+  const NoCoordination none;
+  return learn(game, baseline_initial_q(game, config, seed), none, nullptr, config.learning, derive_seed(seed, 1),
+               interrupted);
+}
+
+LearningResult run_joint(Game& game, const BaselineConfig& config, std::uint64_t seed,
+                         const InterruptCheck& interrupted) {
+  const FullJointCoordination joint;
+  return learn(game, baseline_initial_q(game, config, seed), joint, nullptr, config.learning, derive_seed(seed, 1),
+               interrupted);
+}
+
+}  // namespace sparsecoord

@@ -1,0 +1,167 @@
+#include "sparsecoord/cq.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/sampling.hpp"
+#include "sparsecoord/student_t.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+namespace sparsecoord {
+namespace {
+
+// A constant window "equals" E[R] within this relative tolerance: E[R] = rho * goal_reward
+// and the like are products that need not round to the reward actually paid.
+constexpr double kEqualRewardTolerance = 1e-9;
+
+constexpr int kMaxKeyField = 65535;  // GroupKey packs states into 16 bits
+
+}  // namespace
+
+RewardWindow::RewardWindow(int capacity) {
+  if (capacity < 0) throw InputError("window must be >= 0, got " + std::to_string(capacity));
+  values_.assign(static_cast<std::size_t>(capacity), 0.0);
+}
+
+void RewardWindow::push(double value) {
+  if (values_.empty()) return;
+  values_[static_cast<std::size_t>(next_)] = value;
+  next_ = (next_ + 1) % capacity();
+  size_ = std::min(size_ + 1, capacity());
+}
+
+double RewardWindow::mean() const {
+  if (size_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (int k = 0; k < size_; ++k) sum += values_[static_cast<std::size_t>(k)];
+  return sum / size_;
+}
+
+bool RewardWindow::constant() const {
+  if (size_ == 0) return false;
+  return std::all_of(values_.begin(), values_.begin() + size_, [&](double v) { return v == values_[0]; });
+}
+
+double RewardWindow::variance() const {
+  if (size_ < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (constant()) return 0.0;
+  const double m = mean();
+  double squares = 0.0;
+  for (int k = 0; k < size_; ++k) {
+    const double d = values_[static_cast<std::size_t>(k)] - m;
+    squares += d * d;
+  }
+  return squares / (size_ - 1);
+}
+
+double RewardWindow::t_statistic(double expected) const {
+  if (size_ < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (constant()) {
+    const double gap = values_[0] - expected;
+    if (std::abs(gap) <= kEqualRewardTolerance * std::max(1.0, std::abs(expected))) return 0.0;
+    return gap > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+  }
+  return (mean() - expected) / std::sqrt(variance() / size_);
+}
+
+OneSampleTTest::OneSampleTTest(int samples, double significance)
+    : df_(samples - 1.0),
+      critical_(samples >= 2 ? student_t_critical(significance, samples - 1.0)
+                             : throw InputError("window must be >= 2 (a t-test needs two rewards), got " +
+                                                std::to_string(samples))) {}
+
+double OneSampleTTest::p_value(double t) const { return student_t_two_sided_p(t, df_); }
+
+LearningConfig cq_learning_defaults() {
+  LearningConfig config;
+  config.rule = UpdateRule::CQ;
+  config.init = AugmentedInit::Local;
+  return config;
+}
+
+void validate(const CqConfig& c) {
+  if (c.knowledge == IndividualKnowledge::Sampling)
+    throw InputError("CQ-learning needs prior individual knowledge: knowledge must be value_iteration or "
+                     "solo_q_learning");
+  if (c.solo_episodes < 1) throw InputError("solo_episodes must be >= 1, got " + std::to_string(c.solo_episodes));
+  if (c.window < 2)
+    throw InputError("window must be >= 2 (a t-test needs two rewards), got " + std::to_string(c.window));
+  if (!(c.significance > 0.0 && c.significance < 1.0))
+    throw InputError("significance must be in (0, 1), got " + std::to_string(c.significance));
+  validate(c.learning);
+}
+
+CqDetector::CqDetector(PairwiseCoordination& coordination, std::vector<MatrixRM> expected_rewards, int window,
+                       double significance, JointSampling joint_sampling)
+    : coordination_(coordination), expected_(std::move(expected_rewards)), test_(window, significance),
+      capacity_(window), joint_sampling_(joint_sampling), joint_(expected_.size()), rejections_(expected_.size(), 0) {
+  if (expected_.empty() || static_cast<int>(expected_.size()) > kMaxAgents)
+    throw InputError("need expected rewards for 1-" + std::to_string(kMaxAgents) + " agents");
+  for (const MatrixRM& r : expected_) {
+    if (r.rows() != expected_.front().rows() || r.cols() != kNumActions)
+      throw InputError("each agent's expected rewards must be n_states x 4");
+    if (r.rows() > kMaxKeyField) throw InputError("too many states for CQ-learning (max 65535)");
+    local_.emplace_back(static_cast<std::size_t>(r.rows()) * kNumActions, RewardWindow(window));
+    changed_.emplace_back(static_cast<std::size_t>(r.rows()) * kNumActions, 0);
+  }
+}
+
+void CqDetector::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+                         const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>&,
+                         std::vector<AugmentedTable>&) {
+  ++step_;
+  if (game.steps() == 1) ++episode_;
+  for (int k = 0; k < static_cast<int>(expected_.size()); ++k)
+    if (!absorbed_before[k]) observe_agent(k, states_before, absorbed_before, actions[k], game.rewards()[k]);
+}
+
+void CqDetector::observe_agent(int k, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
+                               int action, double reward) {
+  const int s = states[k];
+  const std::size_t sa = static_cast<std::size_t>(s) * kNumActions + action;
+  RewardWindow& window = local_[k][sa];
+  window.push(reward);
+  const double expected = expected_[k](s, action);
+  const bool rejected = window.full() && test_.rejects(window.t_statistic(expected));
+  if (rejected) {
+    ++rejections_[k];
+    changed_[k][sa] = 1;
+  }
+  if (!rejected && !(joint_sampling_ == JointSampling::AfterDetection && changed_[k][sa])) return;
+  for (int l = 0; l < static_cast<int>(expected_.size()); ++l) {
+    if (l == k || absorbed[l]) continue;  // an absorbed agent influences nothing
+    if (coordination_.contains(k, s, l, states[l])) continue;
+    RewardWindow& joint = window_at(joint_[k], GroupKey{s, l, states[l], action}.packed());
+    joint.push(reward);
+    if (joint.full() && test_.rejects(joint.t_statistic(expected))) {
+      coordination_.add(k, s, l, states[l]);
+      detections_.push_back(CqDetection{k, s, l, states[l], episode_, step_});
+    }
+  }
+}
+
+RewardWindow& CqDetector::window_at(std::unordered_map<std::uint64_t, RewardWindow>& windows, std::uint64_t key) {
+  return windows.try_emplace(key, capacity_).first->second;
+}
+
+CqResult run_cq(Game& game, const CqConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
+  validate(config);
+  const std::vector<SoloModel> solo = solo_models(game);
+  std::vector<MatrixRM> expected;
+  for (const SoloModel& model : solo) expected.push_back(model.reward);
+  std::vector<MatrixRM> q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
+                                                 config.learning.gamma, derive_seed(seed, 2));
+  CqResult result{PairwiseCoordination(game.n_agents(), game.n_states()), {}, {}, {}};
+  CqDetector detector(result.coordination, std::move(expected), config.window, config.significance,
+                      config.joint_sampling);
+  result.learning = learn(game, std::move(q), result.coordination, &detector, config.learning, derive_seed(seed, 1),
+                          interrupted);
+  result.detections = detector.detections();
+  result.rejections = detector.rejections();
+  return result;
+}
+
+}  // namespace sparsecoord

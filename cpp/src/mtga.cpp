@@ -1,0 +1,181 @@
+#include "sparsecoord/mtga.hpp"
+
+#include "sparsecoord/errors.hpp"
+#include "sparsecoord/metric.hpp"
+#include "sparsecoord/transport.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace sparsecoord {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr double kRoundOff = 1e-9;  // distance differences below this are solver noise
+
+// The next-state distributions of a model as sparse rows, (s, a) at s * 4 + a.
+struct SparseRows {
+  std::vector<int> start{0};
+  std::vector<int> state;
+  std::vector<double> mass;
+
+  explicit SparseRows(const SoloModel& model) {
+    for (int s = 0; s < model.n_states; ++s)
+      for (int a = 0; a < model.n_actions; ++a) {
+        const double* row = model.next_distribution(s, a);
+        for (int t = 0; t < model.n_states; ++t)
+          if (row[t] > 0.0) {
+            state.push_back(t);
+            mass.push_back(row[t]);
+          }
+        start.push_back(static_cast<int>(state.size()));
+      }
+  }
+  int begin(int row) const { return start[row]; }
+  int size(int row) const { return start[row + 1] - start[row]; }
+  bool same(int x, int y) const {
+    return size(x) == size(y) &&
+           std::equal(state.begin() + begin(x), state.begin() + begin(x + 1), state.begin() + begin(y)) &&
+           std::equal(mass.begin() + begin(x), mass.begin() + begin(x + 1), mass.begin() + begin(y));
+  }
+};
+
+}  // namespace
+
+void validate(const MtgaConfig& c) {
+  if (c.knowledge == IndividualKnowledge::Sampling)
+    throw InputError("MTGA needs prior individual knowledge: knowledge must be value_iteration or solo_q_learning");
+  if (c.solo_episodes < 1) throw InputError("solo_episodes must be >= 1, got " + std::to_string(c.solo_episodes));
+  validate(c.sampling);
+  if (c.min_samples < 1) throw InputError("min_samples must be >= 1, got " + std::to_string(c.min_samples));
+  if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
+  if (!(c.tau >= 0.0 && c.tau <= 1.0)) throw InputError("tau must be in [0, 1], got " + std::to_string(c.tau));
+  validate(c.learning);
+}
+
+SoloModel empirical_model(const AgentSamples& samples, const SoloModel& solo, std::int64_t min_samples) {
+  if (samples.local.size() != static_cast<std::size_t>(solo.n_states) * kNumActions)
+    throw InputError("samples and solo model disagree on the number of states");
+  SoloModel model = solo;
+  const auto S = static_cast<std::size_t>(solo.n_states);
+  for (int s = 0; s < solo.n_states; ++s) {
+    if (!solo.terminal.empty() && solo.terminal[s]) continue;
+    for (int a = 0; a < kNumActions; ++a) {
+      const TransitionStats& observed = samples.at(s, a);
+      if (observed.count < min_samples) continue;
+      model.reward(s, a) = observed.mean_reward();
+      double* row = model.transition.data() + (static_cast<std::size_t>(s) * kNumActions + a) * S;
+      std::fill(row, row + S, 0.0);
+      for (const auto& [next, count] : observed.next)
+        row[next] = static_cast<double>(count) / static_cast<double>(observed.count);
+    }
+  }
+  return model;
+}
+
+MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, double gamma) {
+  const int S = model.n_states, A = model.n_actions;
+  if (metric.rows() != S || metric.cols() != S)
+    throw InputError("the ground metric must be n_states x n_states (" + std::to_string(S) + ")");
+  TransportSolver solver;
+  solver.set_checked_cost_bound(check_cost_matrix(metric.data(), S, S, metric.cols(), "metric"));
+  const SparseRows rows(model);
+  MatrixRM d = MatrixRM::Zero(S, S);
+  for (int s = 0; s < S; ++s)
+    for (int t = s + 1; t < S; ++t) {
+      double value = 0.0;
+      for (int a = 0; a < A; ++a) {
+        const int x = s * A + a, y = t * A + a;
+        double term = std::abs(model.reward(s, a) - model.reward(t, a));
+        if (!rows.same(x, y)) {
+          const TransportStatus status =
+              solver.solve_sparse(rows.state.data() + rows.begin(x), rows.mass.data() + rows.begin(x), rows.size(x),
+                                  rows.state.data() + rows.begin(y), rows.mass.data() + rows.begin(y), rows.size(y),
+                                  metric.data(), metric.cols());
+          if (status != TransportStatus::kOptimal)
+            throw SolverError("MTGA state distance: transport hit its pivot cap");
+          term += gamma * solver.distance();
+        }
+        value = std::max(value, term);
+      }
+      d(s, t) = d(t, s) = value;
+    }
+  return d;
+}
+
+MatrixRM state_distances(const SoloModel& model, const MatrixRM& metric, const MtgaConfig& config,
+                         const InterruptCheck& interrupted) {
+  if (config.distance == StateDistance::OneStep) return one_step_distances(model, metric, config.gamma);
+  BisimulationOptions options;
+  options.c_reward = 1.0;
+  options.c_transition = config.gamma;
+  options.tolerance = config.metric_options.tolerance;
+  options.max_iterations = config.metric_options.max_iterations;
+  return bisimulation_metric(model, options, interrupted);
+}
+
+Vector state_similarity(const MatrixRM& sampled, const MatrixRM& solo) {
+  if (sampled.rows() != solo.rows() || sampled.cols() != solo.cols() || sampled.rows() != sampled.cols())
+    throw InputError("state distances must be two n_states x n_states matrices");
+  const Eigen::Index n = sampled.rows();
+  Vector similarity = Vector::Zero(n);
+  for (Eigen::Index s = 0; s < n; ++s) {
+    double squares = 0.0;
+    for (Eigen::Index t = 0; t < n; ++t) {
+      const double gap = sampled(s, t) - solo(s, t);
+      if (std::abs(gap) > kRoundOff) squares += gap * gap;
+    }
+    similarity[s] = std::sqrt(squares) / static_cast<double>(n);
+  }
+  return similarity;
+}
+
+MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t seed,
+                           const InterruptCheck& interrupted) {
+  validate(config);
+  const int n = game.n_agents();
+  MtgaModel model{{}, {}, {}, JointCoordination(n, game.n_states())};
+  auto start = Clock::now();
+  const std::vector<SoloModel> solo = solo_models(game);
+  model.individual_q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
+                                            config.sampling.gamma, derive_seed(seed, 2));
+  const SampleSet samples = sample(game, model.individual_q, config.sampling, derive_seed(seed, 0), interrupted);
+  model.sampling_steps = samples.steps;
+  model.sampling_seconds = seconds_since(start);
+
+  start = Clock::now();
+  const std::vector<MatrixRM> metrics = config.distance == StateDistance::OneStep
+                                            ? ground_metrics(game, solo, config.metric, config.metric_options)
+                                            : std::vector<MatrixRM>(n);
+  for (int i = 0; i < n; ++i) {
+    const MatrixRM sampled = state_distances(empirical_model(samples.agents[i], solo[i], config.min_samples),
+                                             metrics[i], config, interrupted);
+    model.similarity.push_back(state_similarity(sampled, state_distances(solo[i], metrics[i], config, interrupted)));
+    model.threshold.push_back(config.tau * model.similarity.back().maxCoeff());
+  }
+  if (config.scope == ThresholdScope::Global)
+    std::fill(model.threshold.begin(), model.threshold.end(),
+              *std::max_element(model.threshold.begin(), model.threshold.end()));
+  for (int i = 0; i < n; ++i)
+    for (int s = 0; s < game.n_states(); ++s)
+      if (model.similarity[i][s] > model.threshold[i]) model.coordination.set_related(i, s);
+  model.identification_seconds = seconds_since(start);
+  return model;
+}
+
+MtgaResult run_mtga(Game& game, const MtgaConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
+  validate(config);
+  MtgaResult result{identify_related(game, config, seed, interrupted), {}};
+  result.learning = learn(game, result.model.individual_q, result.model.coordination, nullptr, config.learning,
+                          derive_seed(seed, 1), interrupted);
+  return result;
+}
+
+}  // namespace sparsecoord

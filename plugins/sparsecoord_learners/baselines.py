@@ -1,0 +1,68 @@
+"""Reference learners (not in the paper), through the same core loop: independent
+Q-learning (the others are part of the environment) and Q-learning on the full joint state."""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Dict
+
+from sparsecoord import _core
+from sparsecoord.game import Game
+from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.params import Param
+from sparsecoord.results import RunResult
+
+from sparsecoord_learners._common import KNOWLEDGE, ddl_parameter, learning_config
+
+SOLO_EPISODES = ddl_parameter("solo_episodes", doc="episodes of solo Q-learning (prior=solo_q_learning)")
+PRIOR = Param("prior", "value_iteration", "choice",
+              "initial local Q: the individual optimum (value iteration or solo Q-learning) or zero",
+              choices=KNOWLEDGE + ("zero",))
+
+
+def baseline_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.BaselineConfig":
+    config = _core.BaselineConfig()
+    config.from_scratch = params["prior"] == "zero"
+    if not config.from_scratch:
+        config.knowledge = getattr(_core.IndividualKnowledge, params["prior"])
+    config.solo_episodes = params["solo_episodes"]
+    config.learning = learning_config(config.learning, params, episodes=episodes, eval_episodes=eval_episodes)
+    return config
+
+
+class _Baseline(Learner):
+    core_run: Callable[..., Dict[str, Any]]
+
+    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
+            params: Dict[str, Any]) -> RunResult:
+        config = baseline_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        with Stopwatch() as clock:
+            raw = type(self).core_run(game._core, config, seed)
+        return result_from_core(self, game, seed, params, raw, self.augmented(raw, game), clock.seconds)
+
+    def augmented(self, raw: Dict[str, Any], game: Game) -> Any:
+        return raw["augmented_entries"]
+
+
+class IQL(_Baseline):
+    """Independent Q-learning: each agent learns on its own local state only."""
+
+    name = "iql"
+    parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
+                  ddl_parameter("epsilon"))
+    counts = "always 0: independent learners never augment a state"
+    core_run = staticmethod(_core.run_independent)
+
+    def augmented(self, raw: Dict[str, Any], game: Game) -> Any:
+        return [0] * game.n_agents
+
+
+class JSQ(_Baseline):
+    """Joint-state Q-learning: each agent acts on the joint state of all agents still acting."""
+
+    name = "jsq"
+    parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
+                  ddl_parameter("epsilon"),
+                  ddl_parameter("augmented_init", default="local",
+                                doc="initial value of a new joint entry: the local Q(s_i, .) or zero"))
+    counts = "joint states entered during learning (entries of the joint-state table), per agent"
+    core_run = staticmethod(_core.run_joint)

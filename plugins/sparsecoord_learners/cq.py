@@ -1,0 +1,69 @@
+"""CQ-learning (De Hauwere, Vrancx & Nowé 2010): coordinated states detected online, while
+learning, by one-sample t-tests of sliding reward windows against the solo expected rewards;
+only augmented Q-values learn, bootstrapping from the prior individual Q. Runs in the core."""
+
+from __future__ import annotations
+
+from typing import Any, Dict, List
+
+import numpy as np
+
+from sparsecoord import _core
+from sparsecoord.game import Game
+from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.params import Param
+from sparsecoord.results import RunResult
+
+from sparsecoord_learners._common import ddl_parameter, knowledge, learning_config
+
+
+def cq_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.CqConfig":
+    """The core configuration for checked CQ-learning parameters."""
+    config = _core.CqConfig()
+    config.knowledge = knowledge(params)
+    config.solo_episodes = params["solo_episodes"]
+    config.window = params["window"]
+    config.significance = params["significance"]
+    config.joint_sampling = getattr(_core.JointSampling, params["joint_sampling"])
+    config.learning = learning_config(config.learning, params, episodes=episodes, eval_episodes=eval_episodes)
+    return config
+
+
+class CQ(Learner):
+    """CQ-learning: augments (s_k, (l, s_l)) when both t-tests reject (ALGORITHMS.md)."""
+
+    name = "cq"
+    parameters = (
+        ddl_parameter("knowledge"),
+        ddl_parameter("solo_episodes"),
+        Param("window", 20, "int", "N, rewards per sliding window (both t-tests)", low=2),
+        Param("significance", 0.01, "float", "a t-test rejects when p < significance (both tests)",
+              low=0.0, high=1.0, low_open=True, high_open=True),
+        Param("joint_sampling", "on_rejection", "choice",
+              "when rewards go to the joint windows: at the steps the (s, a) test rejects, or at every "
+              "visit after its first rejection", choices=("on_rejection", "after_detection")),
+        ddl_parameter("alpha"),
+        ddl_parameter("gamma"),
+        ddl_parameter("epsilon"),
+        ddl_parameter("augmented_init", default="local",
+                      doc="initial value of a new augmented entry (CQ-learning: the local Q)"),
+    )
+    counts = ("augmented states (s_k, l, s_l) added online by the second t-test, per agent "
+              "(the same unit as DDL's coordinated states)")
+
+    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
+            params: Dict[str, Any]) -> RunResult:
+        config = cq_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        with Stopwatch() as clock:
+            raw = _core.run_cq(game._core, config, seed)
+        result = result_from_core(self, game, seed, params, raw, raw["coordinated_states"], clock.seconds)
+        result.summary["t_test_rejections"] = [int(x) for x in raw["rejections"]]
+        result.summary["augmentation_episodes"] = augmentation_episodes(raw["detections"], game.n_agents)
+        return result
+
+
+def augmentation_episodes(detections: Dict[str, np.ndarray], n_agents: int) -> List[List[int]]:
+    """Per agent, the learning episode of each augmentation, in order."""
+    agent = np.asarray(detections["agent"])
+    episode = np.asarray(detections["episode"])
+    return [[int(e) for e in episode[agent == i]] for i in range(n_agents)]

@@ -1,0 +1,88 @@
+"""MTGA (Hu, Gao & An 2015) as the DDL paper ran it (§4.1): sampling shared with DDL, state
+similarity of the marginalised empirical model against the solo model, "related" states above
+tau x max, and learning over the joint state of all related agents. Runs in the core."""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Union
+
+import numpy as np
+
+from sparsecoord import _core
+from sparsecoord.game import Game, check_seed, make_game
+from sparsecoord.identification import ddl_config
+from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.params import Param, resolve
+from sparsecoord.results import RunResult
+
+from sparsecoord_learners._common import ddl_parameter
+
+DISTANCES = ("one_step", "fixed_point")
+
+PARAMETERS = (
+    ddl_parameter("knowledge"),
+    ddl_parameter("solo_episodes"),
+    ddl_parameter("sampling_episodes"),
+    ddl_parameter("sampling_epsilon"),
+    ddl_parameter("epsilon_decay"),
+    ddl_parameter("epsilon_min"),
+    Param("distance", "one_step", "choice",
+          "state distance: one step with K under the ground metric, or the Ferns et al. fixed point",
+          choices=DISTANCES),
+    ddl_parameter("metric", doc="ground metric of K in the one-step distance (unused by fixed_point)"),
+    ddl_parameter("min_samples", doc="samples an (s, a) needs to enter the empirical model "
+                                     "(fewer: the solo model's values)"),
+    ddl_parameter("tau", doc="threshold as a fraction of the largest similarity"),
+    ddl_parameter("threshold_scope", doc="largest similarity of the agent itself or of all agents"),
+    ddl_parameter("alpha"),
+    ddl_parameter("gamma"),
+    ddl_parameter("epsilon"),
+    ddl_parameter("augmented_init"),
+)
+
+
+def mtga_config(params: Dict[str, Any], *, episodes: int = 0, eval_episodes: int = 0) -> "_core.MtgaConfig":
+    """The core configuration for checked MTGA parameters (sampling and learning as DDL's)."""
+    ddl = ddl_config(params, no_prior=False, episodes=episodes, eval_episodes=eval_episodes)
+    config = _core.MtgaConfig()
+    config.knowledge = ddl.knowledge
+    config.solo_episodes = ddl.solo_episodes
+    config.sampling = ddl.sampling
+    config.min_samples = params["min_samples"]
+    config.distance = getattr(_core.StateDistance, params["distance"])
+    config.metric = ddl.metric
+    config.metric_options = ddl.metric_options
+    config.gamma = params["gamma"]
+    config.tau = params["tau"]
+    config.scope = ddl.scope
+    config.learning = ddl.learning
+    return config
+
+
+class MTGA(Learner):
+    """MTGA with the DDL paper's action selection on the joint coordinated state."""
+
+    name = "mtga"
+    parameters = PARAMETERS
+    counts = ("joint states created during learning (where two or more related agents met), per agent; "
+              "summary['related_states'] has the related local states")
+
+    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
+            params: Dict[str, Any]) -> RunResult:
+        config = mtga_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        with Stopwatch() as clock:
+            raw = _core.run_mtga(game._core, config, seed)
+        result = result_from_core(self, game, seed, params, raw, raw["augmented_entries"], clock.seconds)
+        result.summary["related_states"] = [int(x) for x in raw["related_states"]]
+        return result
+
+
+def similarities(game: Union[str, Game], *, seed: int = 0, **params: Any) -> Dict[str, np.ndarray]:
+    """MTGA's identification alone (steps 1-4): ``similarity`` (agents, states), ``threshold``
+    per agent, ``related`` (agents, states) and ``related_states`` per agent."""
+    if not isinstance(game, Game):
+        game = make_game(game)
+    resolved = resolve(MTGA.name, PARAMETERS, params)
+    raw = _core.identify_mtga(game._core, mtga_config(resolved), check_seed(seed))
+    return {"similarity": np.asarray(raw["similarity"]), "threshold": np.asarray(raw["threshold"]),
+            "related": np.asarray(raw["related"], dtype=bool), "related_states": np.asarray(raw["related_states"])}

@@ -1,0 +1,232 @@
+"""CQ-learning: the Student t tail against SciPy, the reward windows and their test, and the
+learner (online detection, CQ's update rule, validation)."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import special, stats
+
+import sparsecoord
+from sparsecoord import _core
+
+FAST = settings(max_examples=200, deadline=None)
+
+# ---- the t distribution -------------------------------------------------------------------
+
+
+def close(ours: float, reference: float) -> bool:
+    return math.isclose(ours, reference, rel_tol=1e-9, abs_tol=1e-300)
+
+
+@FAST
+@given(t=st.floats(-1e3, 1e3), df=st.floats(0.5, 1e4))
+def test_t_tails_match_scipy(t, df):
+    assert close(_core.student_t_sf(t, df), stats.t.sf(t, df))
+    assert close(_core.student_t_cdf(t, df), stats.t.cdf(t, df))
+
+
+@FAST
+@given(t=st.floats(-60, 60), df=st.integers(1, 200))
+def test_t_tails_match_scipy_at_integer_df(t, df):
+    assert close(_core.student_t_sf(t, df), stats.t.sf(t, df))
+    assert close(_core.student_t_two_sided_p(t, df), 2 * stats.t.sf(abs(t), df))
+
+
+@FAST
+@given(a=st.floats(0.05, 200), b=st.floats(0.05, 200), x=st.floats(0.0, 1.0, allow_subnormal=False))
+def test_incomplete_beta_matches_scipy(a, b, x):
+    # SciPy itself loses digits for subnormal x (I_5e-324(0.5, 0.25) = 8.4772e-163, SciPy 8.3066e-163)
+    # and far in the tails (I_0.02395(195.9, 38.66) ~ 1e-280: SciPy off by 2.6e-8, we by 1e-13)
+    reference = special.betainc(a, b, x)
+    assert math.isclose(_core.regularized_incomplete_beta(a, b, x), reference,
+                        rel_tol=1e-9 if reference > 1e-200 else 1e-6, abs_tol=1e-290)
+
+
+def test_t_tail_special_values():
+    assert _core.student_t_sf(0.0, 3.0) == 0.5
+    assert _core.student_t_sf(math.inf, 3.0) == 0.0 and _core.student_t_cdf(math.inf, 3.0) == 1.0
+    assert _core.student_t_sf(-math.inf, 3.0) == 1.0
+    assert math.isnan(_core.student_t_sf(math.nan, 3.0))
+    # df = 1 is the Cauchy distribution, df = inf the normal one
+    assert close(_core.student_t_sf(2.0, 1.0), 0.5 - math.atan(2.0) / math.pi)
+    assert close(_core.student_t_sf(1.5, math.inf), stats.norm.sf(1.5))
+    # far tails stay accurate (log space), not 0 or 1 - 1
+    assert close(_core.student_t_sf(1e8, 1.0), stats.t.sf(1e8, 1.0))
+    assert close(_core.student_t_cdf(-200.0, 19.0), stats.t.cdf(-200.0, 19.0))
+
+
+@pytest.mark.parametrize("significance, df", [(0.01, 19), (0.05, 4), (1e-6, 9), (0.5, 1.5)])
+def test_critical_value_is_the_two_sided_quantile(significance, df):
+    c = _core.student_t_critical(significance, df)
+    assert math.isclose(c, stats.t.ppf(1 - significance / 2, df), rel_tol=1e-10)
+    assert _core.student_t_two_sided_p(c, df) < significance <= _core.student_t_two_sided_p(c * (1 - 1e-12), df)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: _core.student_t_sf(1.0, 0.0),
+    lambda: _core.student_t_cdf(1.0, -2.0),
+    lambda: _core.student_t_sf(1.0, math.nan),
+    lambda: _core.student_t_critical(0.0, 19),
+    lambda: _core.student_t_critical(1.0, 19),
+    lambda: _core.regularized_incomplete_beta(0.0, 1.0, 0.5),
+    lambda: _core.regularized_incomplete_beta(1.0, 1.0, 1.5),
+])
+def test_t_distribution_domain_errors(call):
+    with pytest.raises(ValueError):
+        call()
+
+
+# ---- windows and the one-sample test ------------------------------------------------------
+
+
+def test_window_fills_then_slides():
+    window = _core.RewardWindow(3)
+    assert window.capacity == 3 and window.size == 0 and not window.full
+    for value in (1.0, 2.0):
+        window.push(value)
+    assert window.size == 2 and not window.full and window.mean() == 1.5
+    window.push(6.0)
+    assert window.full and window.mean() == 3.0
+    window.push(10.0)  # drops the oldest (1.0)
+    assert window.size == 3 and window.mean() == 6.0
+    assert math.isclose(window.variance(), np.var([2.0, 6.0, 10.0], ddof=1))
+
+
+@FAST
+@given(values=st.lists(st.sampled_from([-11.0, -10.0, -1.0, 0.0, 16.0, 20.0]), min_size=25, max_size=60),
+       expected=st.sampled_from([0.0, -0.8, 16.0, -1.0]))
+def test_window_t_statistic_and_test_match_scipy(values, expected):
+    window = _core.RewardWindow(20)
+    for v in values:
+        window.push(v)
+    last = np.array(values[-20:])
+    test = _core.OneSampleTTest(20, 0.01)
+    t = window.t_statistic(expected)
+    if np.all(last == last[0]):  # no variance: decided by the value alone
+        assert window.constant
+        assert t == (0.0 if last[0] == expected else math.copysign(math.inf, last[0] - expected))
+        assert test.rejects(t) == (last[0] != expected)
+        return
+    reference = stats.ttest_1samp(last, expected)
+    assert math.isclose(t, reference.statistic, rel_tol=1e-9, abs_tol=1e-12)
+    assert math.isclose(test.p_value(t), reference.pvalue, rel_tol=1e-8, abs_tol=1e-300)
+    if abs(reference.pvalue - 0.01) > 1e-9:
+        assert test.rejects(t) == (reference.pvalue < 0.01)
+
+
+def test_constant_window_equal_to_the_expectation_never_rejects():
+    window = _core.RewardWindow(20)
+    for _ in range(20):
+        window.push(16.0)
+    test = _core.OneSampleTTest(20, 0.01)
+    assert window.variance() == 0.0
+    assert window.t_statistic(16.0) == 0.0 and not test.rejects(window.t_statistic(16.0))
+    assert window.t_statistic(0.8 * 20) == 0.0  # E[R] = rho * goal reward, up to round-off
+    assert window.t_statistic(0.0) == math.inf and test.rejects(window.t_statistic(0.0))
+
+
+def test_a_t_test_needs_two_samples():
+    with pytest.raises(ValueError, match="window must be >= 2"):
+        _core.OneSampleTTest(1, 0.01)
+
+
+# ---- the learner ----------------------------------------------------------------------------
+
+
+@pytest.fixture
+def ttg():
+    return sparsecoord.make_game("TTG", rho=1.0, sigma=-10.0, max_steps=2000)
+
+
+def config(**learning):
+    cfg = _core.CqConfig()
+    lc = cfg.learning
+    for key, value in learning.items():
+        setattr(lc, key, value)
+    cfg.learning = lc
+    return cfg
+
+
+def test_cq_defaults_are_cq_learning():
+    cfg = _core.CqConfig()
+    assert cfg.window == 20 and cfg.significance == 0.01
+    assert cfg.learning.rule == _core.UpdateRule.cq and cfg.learning.init == _core.AugmentedInit.local
+
+
+def test_detection_happens_online_while_learning(ttg):
+    raw = _core.run_cq(ttg._core, config(episodes=600, eval_episodes=5), 0)
+    found = raw["detections"]
+    assert len(found["episode"]) == sum(raw["coordinated_states"]) > 0
+    assert np.all(np.diff(found["step"]) >= 0) and found["episode"].max() < 600
+    assert found["episode"].min() > 0  # nothing is known before learning: windows fill first
+    assert all(r > 0 for r in raw["rejections"])
+    # no learning, no detection
+    none = _core.run_cq(ttg._core, config(episodes=0, eval_episodes=5), 0)
+    assert none["coordinated_states"] == [0, 0] and none["augmented_entries"] == [0, 0]
+
+
+def test_only_augmented_values_learn(ttg):
+    raw = _core.run_cq(ttg._core, config(episodes=600, eval_episodes=5), 0)
+    for i, q in enumerate(raw["local_q"]):
+        np.testing.assert_array_equal(q, _core.value_iteration(ttg._core, i, 0.9))
+    assert sum(raw["augmented_entries"]) > 0
+    # every augmented entry is an identified pair (s_k, (l, s_l))
+    for i, keys in enumerate(raw["augmented_keys"]):
+        assert keys.shape[1] == 3 and np.all(keys[:, 1 + i] == -1) and np.all(keys[:, 2 - i] >= 0)
+
+
+def test_a_window_that_never_fills_detects_nothing(ttg):
+    result = sparsecoord.train("cq", ttg, seed=0, episodes=300, eval_episodes=5, window=100_000)
+    assert result.summary["augmented_states"] == [0, 0] and result.summary["t_test_rejections"] == [0, 0]
+
+
+def test_stricter_significance_detects_later(ttg):
+    loose = sparsecoord.train("cq", ttg, seed=1, episodes=400, eval_episodes=5, significance=0.2)
+    strict = sparsecoord.train("cq", ttg, seed=1, episodes=400, eval_episodes=5, significance=1e-6)
+    assert sum(strict.summary["t_test_rejections"]) < sum(loose.summary["t_test_rejections"])
+
+
+def test_sampling_joint_states_after_detection_augments_at_least_as_much(ttg):
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0, max_steps=2000)
+    on = sparsecoord.train("cq", game, seed=2, episodes=1500, eval_episodes=5)
+    after = sparsecoord.train("cq", game, seed=2, episodes=1500, eval_episodes=5, joint_sampling="after_detection")
+    assert sum(after.summary["augmented_states"]) > sum(on.summary["augmented_states"])
+
+
+def test_same_seed_same_numbers():
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0, max_steps=2000)
+    a = sparsecoord.train("cq", game, seed=7, episodes=300, eval_episodes=20)
+    b = sparsecoord.train("cq", game, seed=7, episodes=300, eval_episodes=20)
+    for key in ("steps", "reward", "collisions", "augmented_states", "augmentation_episodes"):
+        assert a.summary[key] == b.summary[key]
+    np.testing.assert_array_equal(a.curves["reward"], b.curves["reward"])
+
+
+def test_result_has_the_common_shape(ttg):
+    result = sparsecoord.train("cq", ttg, seed=0, episodes=50, eval_episodes=10)
+    assert result.learner == "cq" and result.curves["steps"].shape == (50, 2)
+    assert result.evaluation["reward"].shape == (10, 2)
+    assert {"steps", "reward", "collisions", "arps", "augmented_states", "seconds"} <= set(result.summary)
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"windw": 3}, "unknown parameter.*window"),
+    ({"window": 1}, "window"),
+    ({"significance": 1.0}, "significance"),
+    ({"significance": 0.0}, "significance"),
+    ({"knowledge": "sampling"}, "knowledge"),
+    ({"augmented_init": "one"}, "augmented_init"),
+])
+def test_bad_parameters_are_value_errors(ttg, params, message):
+    with pytest.raises(ValueError, match=message):
+        sparsecoord.train("cq", ttg, episodes=1, eval_episodes=1, **params)
+
+
+def test_core_rejects_a_config_without_prior(ttg):
+    cfg = _core.CqConfig()
+    cfg.knowledge = _core.IndividualKnowledge.sampling
+    with pytest.raises(ValueError, match="prior individual knowledge"):
+        _core.run_cq(ttg._core, cfg, 0)
