@@ -70,6 +70,13 @@ def build_parser() -> argparse.ArgumentParser:
     degree.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE")
     degree.add_argument("--out", default=None, help="PNG heatmap path (needs matplotlib); CSV beside it")
     degree.set_defaults(handler=cmd_degree)
+
+    from sparsecoord.bench import add_bench_command
+    from sparsecoord.report import add_plot_command, add_report_command
+
+    add_bench_command(commands)  # sweeps, their results directory, tables and figures
+    add_report_command(commands)
+    add_plot_command(commands)
     return parser
 
 

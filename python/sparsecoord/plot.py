@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from os import PathLike
-from typing import Union
+from typing import Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -44,6 +44,59 @@ def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], tit
     ax.set_yticks([])
     ax.set_title(title, fontsize=9)
     fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def moving_average(values: np.ndarray, window: int) -> np.ndarray:
+    """Trailing moving average along the last axis, same length (the first points average
+    what there is so far)."""
+    values = np.asarray(values, dtype=np.float64)
+    window = max(1, min(int(window), values.shape[-1] or 1))
+    total = np.cumsum(values, axis=-1)
+    shifted = np.zeros_like(total)
+    shifted[..., window:] = total[..., :-window]
+    counts = np.minimum(np.arange(1, values.shape[-1] + 1), window)
+    return (total - shifted) / counts
+
+
+def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] = None
+                  ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(episode numbers, mean, std) over runs of ARPS curves of shape (episodes, agents):
+    each run averaged over agents (or one ``agent``, 0-based), smoothed, then the mean and
+    sample std over runs (runs of different lengths are cut to the shortest)."""
+    if not runs:
+        raise ValueError("no runs to plot")
+    length = min(len(r) for r in runs)
+    per_run = []
+    for arps in runs:
+        arps = np.asarray(arps, dtype=np.float64)[:length]
+        if agent is not None and not 0 <= agent < arps.shape[1]:
+            raise ValueError(f"--agent must be in 1..{arps.shape[1]}, got {agent + 1}")
+        per_run.append(arps.mean(axis=1) if agent is None else arps[:, agent])
+    smoothed = moving_average(np.stack(per_run), window)
+    std = smoothed.std(axis=0, ddof=1) if len(per_run) > 1 else np.zeros(length)
+    return np.arange(1, length + 1), smoothed.mean(axis=0), std
+
+
+def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union[str, PathLike], *,
+                         title: str = "", window: int = 100, agent: Optional[int] = None) -> None:
+    """ARPS learning curves, one line per learner with a shaded ±std band over its runs.
+
+    ``series`` maps a learner's name to its runs' ARPS curves, each (episodes, agents) as in
+    ``RunResult.curves["arps"]``; ``window`` is the moving average in episodes."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for learner, runs in series.items():
+        episodes, mean, std = smoothed_band(runs, window, agent)
+        (line,) = ax.plot(episodes, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
+        ax.fill_between(episodes, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(f"ARPS (moving average over {window} episodes)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -1,0 +1,567 @@
+"""Benchmark sweeps: registered learners x games x scenarios x runs, as one command.
+
+A sweep is plain data: a list of RunSpec, one per (learner, game, scenario, run index).
+``execute_run`` (top level, picklable) trains one of them in whatever process an executor
+picks and returns its record and curves; the driver here appends each one to the results
+directory as soon as it arrives, so a sweep can be interrupted and resumed.
+
+Seeds come from one root seed per (game, scenario, run index), so every learner sees the
+same random streams and the results do not depend on the executor that ran them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import socket
+import sys
+import time
+import traceback
+import zlib
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from dataclasses import asdict, dataclass, field
+from datetime import datetime, timezone
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+from sparsecoord.game import MAX_SEED
+
+if TYPE_CHECKING:
+    from sparsecoord.executors import Pool
+    from sparsecoord.progress import Progress
+    from sparsecoord.store import ResultsStore
+
+#: the paper's learners and games (§4), in the order of its Table 1
+PAPER_LEARNERS: Tuple[str, ...] = ("ddl", "ddl-ni", "cq", "mtga")
+PAPER_GAMES: Tuple[str, ...] = ("TTG", "TR", "HG", "ISR", "CIT", "CMU", "NJU", "NTU")
+
+
+# -- scenarios --------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Scenario:
+    """The environment setting of a sweep: move success probability, collision reward and
+    whether only agent 1 is affected by collisions (paper §4.2)."""
+
+    name: str
+    rho: float
+    sigma: float
+    unilateral: bool = False
+
+    def describe(self) -> str:
+        extra = ", unilateral" if self.unilateral else ""
+        return f"{self.name} (rho {self.rho:g}, sigma {self.sigma:g}{extra})"
+
+
+SCENARIOS: Dict[str, Scenario] = {
+    "no-penalty": Scenario("no-penalty", rho=1.0, sigma=0.0),  # §4.2.1, first scenario
+    "unilateral": Scenario("unilateral", rho=1.0, sigma=-10.0, unilateral=True),  # §4.2.1, second
+    "stochastic": Scenario("stochastic", rho=0.8, sigma=-10.0),  # §4.2.2 and §4.2.3
+}
+
+
+def select_scenarios(names: Sequence[str], rho: Optional[float] = None, sigma: Optional[float] = None,
+                     unilateral: bool = False) -> List[Scenario]:
+    """Named scenarios (``all`` = every one), with explicit values overriding theirs; a
+    scenario whose values change is renamed after them (``rho=0.9,sigma=-10``)."""
+    if list(names) == ["all"]:
+        names = list(SCENARIOS)
+    unknown = [n for n in names if n not in SCENARIOS]
+    if unknown:
+        raise ValueError(f"--scenario must be among {', '.join(SCENARIOS)} or all, got {', '.join(unknown)}")
+    if rho is not None and not 0.0 <= rho <= 1.0:
+        raise ValueError(f"--rho must be a number in [0, 1], got {rho:g}")
+    if sigma is not None and not np.isfinite(sigma):
+        raise ValueError(f"--sigma must be a finite number, got {sigma}")
+    chosen: List[Scenario] = []
+    for name in names:
+        base = SCENARIOS[name]
+        scenario = _override(base, base.rho if rho is None else rho, base.sigma if sigma is None else sigma,
+                             base.unilateral or unilateral)
+        if scenario not in chosen:
+            chosen.append(scenario)
+    return chosen
+
+
+def _override(base: Scenario, rho: float, sigma: float, unilateral: bool) -> Scenario:
+    if (rho, sigma, unilateral) == (base.rho, base.sigma, base.unilateral):
+        return base
+    name = f"rho={rho:g},sigma={sigma:g}" + (",unilateral" if unilateral else "")
+    return Scenario(name, float(rho), float(sigma), unilateral)
+
+
+# -- seeds ------------------------------------------------------------------------------------
+def stable_key(text: str) -> int:
+    """A hash of ``text`` that is the same in every process (unlike the salted ``hash``)."""
+    return zlib.crc32(text.encode("utf-8"))
+
+
+def derive_seed(root: int, game: str, scenario: str, run: int) -> int:
+    """The seed of run ``run`` of ``game`` in ``scenario``: the same for every learner."""
+    if not 0 <= root <= MAX_SEED:
+        raise ValueError(f"--seed must be an integer in [0, {MAX_SEED}], got {root}")
+    sequence = np.random.SeedSequence([root, stable_key(game.upper()), stable_key(scenario), run])
+    return int(sequence.generate_state(1, dtype=np.uint64)[0])
+
+
+# -- the sweep as plain data ------------------------------------------------------------------
+@dataclass(frozen=True)
+class Protocol:
+    """Budgets shared by every run of a sweep; the paper's by default (§4.1)."""
+
+    episodes: int = 10_000
+    eval_episodes: int = 1_000
+    runs: int = 10
+    seed: int = 0
+    max_steps: int = 50_000
+
+    def identity(self) -> Dict[str, int]:
+        """What every run in one results directory must share (``runs`` may grow)."""
+        return {"episodes": self.episodes, "eval_episodes": self.eval_episodes, "seed": self.seed,
+                "max_steps": self.max_steps}
+
+
+#: ``--quick``: a small sweep that finishes in well under a minute on 2 cores
+QUICK = {"games": ("TTG", "ISR"), "scenario": ("stochastic",), "runs": 2, "episodes": 1_000,
+         "eval_episodes": 200, "out": "results/quick"}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: everything ``execute_run`` needs, as plain picklable data."""
+
+    learner: str
+    game: str  # canonical name (a registered game's, or the layout's)
+    game_source: str  # what make_game gets: the registered name or the layout file's path
+    scenario: Scenario
+    run: int
+    seed: int
+    episodes: int
+    eval_episodes: int
+    max_steps: int
+    overrides: Tuple[Tuple[str, Any], ...] = ()
+
+    @property
+    def key(self) -> str:
+        return f"{self.learner}/{self.game}/{self.scenario.name}/{self.run}"
+
+    @property
+    def label(self) -> str:
+        return f"{self.learner} {self.game} {self.scenario.name} #{self.run}"
+
+    def config(self) -> Dict[str, Any]:
+        """What a stored run must match to count as this one (JSON-native values)."""
+        return {"learner": self.learner, "game": self.game, "scenario": asdict(self.scenario),
+                "run": self.run, "seed": self.seed, "episodes": self.episodes,
+                "eval_episodes": self.eval_episodes, "max_steps": self.max_steps,
+                "overrides": dict(self.overrides)}
+
+
+@dataclass(frozen=True)
+class GameChoice:
+    name: str
+    source: str
+    size: int  # cells x agents: larger games run first, so the last runs are the short ones
+
+
+@dataclass
+class Sweep:
+    learners: List[str]
+    games: List[GameChoice]
+    scenarios: List[Scenario]
+    protocol: Protocol
+    overrides: Dict[str, Dict[str, Any]] = field(default_factory=dict)  # per learner, from --set
+
+    def runs(self) -> List[RunSpec]:
+        """Every run, largest games first; learners of one (game, scenario, run) share a seed."""
+        specs = []
+        for game in sorted(self.games, key=lambda g: -g.size):
+            for run in range(self.protocol.runs):
+                for scenario in self.scenarios:
+                    seed = derive_seed(self.protocol.seed, game.name, scenario.name, run)
+                    for learner in self.learners:
+                        overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
+                        specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
+                                             self.protocol.episodes, self.protocol.eval_episodes,
+                                             self.protocol.max_steps, overrides))
+        return specs
+
+
+def select_learners(names: Optional[Sequence[str]]) -> Tuple[List[str], List[str]]:
+    """(learners to run, paper learners skipped because they are not registered).
+
+    ``None``: the paper's four, restricted to the registered ones. Named learners must all be
+    registered."""
+    from sparsecoord.plugins import registry
+
+    registered = registry().learners
+    known = ", ".join(sorted(e.name for e in registered.values())) or "none"
+    if names is None:
+        chosen = [registered[n].name for n in PAPER_LEARNERS if n in registered]
+        if not chosen:
+            raise ValueError(f"none of the paper's learners ({', '.join(PAPER_LEARNERS)}) is registered; "
+                             f"registered learners: {known}")
+        return chosen, [n for n in PAPER_LEARNERS if n not in registered]
+    unknown = [n for n in names if n.lower() not in registered]
+    if unknown:
+        raise ValueError(f"--learners: {', '.join(unknown)} not registered; registered learners: {known}")
+    return _unique(registered[n.lower()].name for n in names), []
+
+
+def select_games(names: Sequence[str]) -> List[GameChoice]:
+    """Registered games or layout files, resolved (unknown ones raise, listing the registered)."""
+    from pathlib import Path
+
+    from sparsecoord.game import resolve_layout
+    from sparsecoord.plugins import registry
+
+    games = registry().games
+    chosen: Dict[str, GameChoice] = {}
+    for name in names:
+        canonical, layout = resolve_layout(name)
+        source = canonical if name.upper() in games else str(Path(name).resolve())
+        chosen.setdefault(canonical, GameChoice(canonical, source, layout.n_states * layout.n_agents))
+    return list(chosen.values())
+
+
+def split_overrides(learners: Sequence[str], assignments: Sequence[str]) -> Dict[str, Dict[str, Any]]:
+    """``--set key=value`` parsed for each selected learner that declares ``key``; a key no
+    selected learner declares is an error listing their parameters."""
+    from sparsecoord.learner import get_learner
+    from sparsecoord.params import parse_assignments
+
+    declared = {name: tuple(getattr(get_learner(name), "parameters", ())) for name in learners}
+    per_learner: Dict[str, List[str]] = {name: [] for name in learners}
+    for item in assignments:
+        key, sep, _ = item.partition("=")
+        if not sep:
+            raise ValueError(f"--set expects key=value, got {item!r}")
+        owners = [name for name in learners if any(p.name == key.strip() for p in declared[name])]
+        if not owners:
+            listing = "; ".join(f"{name}: {', '.join(p.name for p in declared[name]) or 'none'}"
+                                for name in learners)
+            raise ValueError(f"--set {key.strip()}: no selected learner declares it; their parameters: {listing}")
+        for name in owners:
+            per_learner[name].append(item)
+    return {name: parse_assignments(name, declared[name], items) for name, items in per_learner.items() if items}
+
+
+def resolved_parameters(learners: Sequence[str],
+                        overrides: Mapping[str, Mapping[str, Any]]) -> Dict[str, Dict[str, Any]]:
+    """Every parameter of every learner as its runs will see it (defaults plus --set)."""
+    from sparsecoord.learner import get_learner
+    from sparsecoord.params import resolve
+
+    out = {}
+    for name in learners:
+        cls = get_learner(name)
+        out[name] = resolve(name, getattr(cls, "parameters", ()), overrides.get(name, {}))
+    return out
+
+
+def _unique(items: Iterable[str]) -> List[str]:
+    seen: List[str] = []
+    for item in items:
+        if item not in seen:
+            seen.append(item)
+    return seen
+
+
+# -- one run, in a worker ---------------------------------------------------------------------
+def execute_run(spec: RunSpec) -> Dict[str, Any]:
+    """Trains one run and returns ``{"record": ..., "curves": ...}``; an exception becomes a
+    record with status ``error`` (and no curves) instead of escaping. Runs in any process."""
+    started = _now()
+    clock, cpu = time.perf_counter(), time.process_time()
+    try:
+        from sparsecoord.game import make_game
+        from sparsecoord.learner import train
+
+        game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma,
+                         unilateral=spec.scenario.unilateral, max_steps=spec.max_steps)
+        result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
+                       eval_episodes=spec.eval_episodes, **dict(spec.overrides))
+    except Exception as exc:  # recorded; the sweep goes on
+        record = failure_record(spec, exc, started, time.perf_counter() - clock)
+        return {"record": record, "curves": None}
+    record = base_record(spec, started, time.perf_counter() - clock)
+    record.update(status="ok", agents=game.n_agents, params=result.params, summary=result.summary,
+                  cpu_seconds=time.process_time() - cpu)
+    return {"record": record, "curves": compact_curves(result.curves)}
+
+
+def base_record(spec: RunSpec, started: str, seconds: float) -> Dict[str, Any]:
+    return {"key": spec.key, "learner": spec.learner, "game": spec.game, "scenario": spec.scenario.name,
+            "run": spec.run, "seed": spec.seed, "config": spec.config(), "started": started,
+            "finished": _now(), "wall_seconds": seconds, "host": socket.gethostname(),
+            "python": platform.python_version()}
+
+
+def failure_record(spec: RunSpec, exc: BaseException, started: Optional[str] = None,
+                   seconds: float = 0.0) -> Dict[str, Any]:
+    record = base_record(spec, started or _now(), seconds)
+    text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    record.update(status="error", error={"type": type(exc).__name__, "message": str(exc), "traceback": text})
+    return record
+
+
+def compact_curves(curves: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
+    """Per-episode curves in small dtypes: float32 rewards and ARPS, int32 counts."""
+    out = {}
+    for name, values in curves.items():
+        array = np.asarray(values)
+        if array.dtype.kind == "f":
+            out[name] = array.astype(np.float32)
+        elif array.dtype.kind in "iu":
+            out[name] = array.astype(np.int32)
+        else:
+            out[name] = array
+    return out
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+# -- the driver -------------------------------------------------------------------------------
+@dataclass
+class Tally:
+    planned: int = 0
+    skipped: int = 0
+    finished: int = 0
+    failed: int = 0
+    interrupted: bool = False
+    seconds: float = 0.0
+    failures: List[str] = field(default_factory=list)
+
+
+def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", progress: "Progress") -> Tally:
+    """Submits ``specs`` to ``pool`` (at most ``pool.slots`` in flight) and appends each
+    outcome to ``store`` as it arrives. Ctrl-C aborts the pool and keeps what finished."""
+    tally = Tally(planned=len(specs))
+    start = time.perf_counter()
+    queue = iter(specs)
+    in_flight: Dict[Future, RunSpec] = {}
+    try:
+        while True:
+            _fill(queue, in_flight, pool, progress)
+            if not in_flight:
+                break
+            done, _ = wait(list(in_flight), timeout=progress.interval, return_when=FIRST_COMPLETED)
+            for future in done:
+                _collect(in_flight.pop(future), future, store, progress, tally)
+            progress.tick()
+    except KeyboardInterrupt:
+        tally.interrupted = True
+        pool.abort()
+    finally:
+        tally.seconds = time.perf_counter() - start
+        progress.close()
+    return tally
+
+
+def _fill(queue: Iterator[RunSpec], in_flight: Dict[Future, RunSpec], pool: "Pool", progress: "Progress") -> None:
+    while len(in_flight) < pool.slots:
+        spec = next(queue, None)
+        if spec is None:
+            return
+        progress.started(spec.label)
+        in_flight[pool.submit(execute_run, spec)] = spec
+
+
+def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Progress", tally: Tally) -> None:
+    try:
+        outcome = future.result()
+    except Exception as exc:  # the executor failed (a worker died, pickling, ...), not the run
+        outcome = {"record": failure_record(spec, exc), "curves": None}
+    record = outcome["record"]
+    store.append(record, outcome["curves"])
+    ok = record["status"] == "ok"
+    if ok:
+        tally.finished += 1
+    else:
+        tally.failed += 1
+        tally.failures.append(f"{spec.label}: {record['error']['type']}: {record['error']['message']}")
+    progress.finished(spec.label, ok, record["wall_seconds"],
+                      None if ok else f"{record['error']['type']}: {record['error']['message']}")
+
+
+def pending_runs(specs: Sequence[RunSpec], finished: Mapping[str, Mapping[str, Any]],
+                 where: Any = "the results directory") -> List[RunSpec]:
+    """The runs without a successful record; a finished run made with other settings is an
+    error (results of two protocols never mix in one directory)."""
+    todo = []
+    for spec in specs:
+        record = finished.get(spec.key)
+        if record is None:
+            todo.append(spec)
+        elif record.get("config") != spec.config():
+            raise ValueError(f"{where} holds run {spec.key} made with other settings "
+                             f"({_difference(record.get('config') or {}, spec.config())}); "
+                             f"use another --out or remove that directory")
+    return todo
+
+
+def _difference(stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> str:
+    keys = [k for k in wanted if stored.get(k) != wanted[k]]
+    return "; ".join(f"{k}: stored {stored.get(k)!r}, now {wanted[k]!r}" for k in keys)
+
+
+# -- the command ------------------------------------------------------------------------------
+def add_bench_command(commands: Any) -> None:
+    bench = commands.add_parser(
+        "bench", help="run learners x games x scenarios x seeds and store the results",
+        description="Runs registered learners on games over scenarios and seeds (the paper's protocol "
+                    "by default), appending each finished run to --out; re-running resumes.")
+    bench.add_argument("--learners", type=_names, default=None,
+                       help=f"comma-separated registered learners (default: {','.join(PAPER_LEARNERS)}, "
+                            "those registered)")
+    bench.add_argument("--games", type=_names, default=None,
+                       help="comma-separated registered games or layout files (default: TTG,TR,HG,ISR,CIT,CMU)")
+    bench.add_argument("--scenario", type=_names, default=None,
+                       help=f"comma-separated: {', '.join(SCENARIOS)} or all (default: stochastic)")
+    bench.add_argument("--rho", type=float, default=None, help="override the scenarios' move success probability")
+    bench.add_argument("--sigma", type=float, default=None, help="override the scenarios' collision reward")
+    bench.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
+    bench.add_argument("--runs", type=int, default=None, help="runs per (learner, game, scenario) (default 10)")
+    bench.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
+    bench.add_argument("--eval-episodes", type=int, default=None,
+                       help="greedy evaluation episodes per run (default 1,000)")
+    bench.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
+    bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
+                       help="a learner parameter, applied to the selected learners that declare it (repeatable)")
+    bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
+    bench.add_argument("--workers", type=int, default=None,
+                       help="parallel runs (default: the CPU count; 1 runs in this process)")
+    bench.add_argument("--dask", default=None, metavar="ADDRESS",
+                       help="run on a Dask cluster (scheduler address, or 'local' for a LocalCluster)")
+    bench.add_argument("--out", default=None, help="results directory (default results/bench; --quick: results/quick)")
+    bench.add_argument("--quick", action="store_true",
+                       help="small preset: TTG,ISR, 2 runs, 1,000 episodes, 200 evaluation episodes, stochastic")
+    bench.add_argument("--no-report", action="store_true", help="do not write and print the tables at the end")
+    bench.set_defaults(handler=cmd_bench)
+
+
+def _names(text: str) -> List[str]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expects a comma-separated list of names")
+    return names
+
+
+def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
+    """The sweep an invocation asks for (--quick fills what is not given explicitly)."""
+    preset = QUICK if args.quick else {}
+    protocol = Protocol(
+        episodes=_pick(args.episodes, preset.get("episodes"), Protocol.episodes, "--episodes", 0),
+        eval_episodes=_pick(args.eval_episodes, preset.get("eval_episodes"), Protocol.eval_episodes,
+                            "--eval-episodes", 0),
+        runs=_pick(args.runs, preset.get("runs"), Protocol.runs, "--runs", 1),
+        seed=args.seed,
+        max_steps=_pick(args.max_steps, None, Protocol.max_steps, "--max-steps", 1))
+    learners, missing = select_learners(args.learners)
+    games = select_games(args.games or list(preset.get("games", PAPER_GAMES[:6])))
+    scenarios = select_scenarios(args.scenario or list(preset.get("scenario", ("stochastic",))),
+                                 args.rho, args.sigma, args.unilateral)
+    derive_seed(protocol.seed, "", "", 0)  # checks the root seed's range
+    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments)), missing
+
+
+def _pick(explicit: Optional[int], preset: Optional[int], default: int, option: str, minimum: int) -> int:
+    value = explicit if explicit is not None else preset if preset is not None else default
+    if value < minimum:
+        raise ValueError(f"{option} must be an integer >= {minimum}, got {value}")
+    return value
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from sparsecoord.store import ResultsStore
+
+    sweep, missing = sweep_from_args(args)
+    out = Path(args.out or (QUICK["out"] if args.quick else "results/bench"))
+    specs = sweep.runs()
+    with ResultsStore(out).writing() as store:
+        store.check_protocol(sweep.protocol.identity())
+        todo = pending_runs(specs, store.finished(), out)
+        _announce(sweep, missing, len(specs), len(todo), out)
+        try:
+            tally = _execute(sweep, todo, store, args)
+        except ImportError as exc:
+            print(f"sparsecoord: error: {exc}", file=sys.stderr)
+            return 2
+        tally.skipped = len(specs) - len(todo)
+        store.record_invocation(_invocation(tally, args))
+    _conclude(tally, out)
+    if tally.interrupted:
+        return 130
+    if not args.no_report:
+        from sparsecoord.report import print_and_write_reports
+
+        print_and_write_reports(out)
+    return 0
+
+
+def _execute(sweep: Sweep, todo: List[RunSpec], store: "ResultsStore", args: argparse.Namespace) -> Tally:
+    from sparsecoord.executors import open_pool
+    from sparsecoord.progress import Progress
+
+    manifest = build_manifest(sweep)
+    if not todo:
+        store.update_manifest(manifest)
+        return Tally()
+    with open_pool(workers=args.workers, dask=args.dask, runs=len(todo)) as pool:
+        print(f"executor: {pool.description}", flush=True)
+        store.update_manifest({**manifest, "executor": pool.description})
+        return run_sweep(todo, store, pool, Progress(len(todo)))
+
+
+def _announce(sweep: Sweep, missing: List[str], total: int, todo: int, out: Any) -> None:
+    skipped = f" (not registered, skipped: {', '.join(missing)})" if missing else ""
+    p = sweep.protocol
+    print(f"learners: {', '.join(sweep.learners)}{skipped}")
+    print(f"games: {', '.join(g.name for g in sweep.games)}; scenarios: "
+          f"{'; '.join(s.describe() for s in sweep.scenarios)}")
+    print(f"protocol: {p.runs} runs, {p.episodes} learning + {p.eval_episodes} greedy evaluation episodes, "
+          f"max {p.max_steps} steps, root seed {p.seed}")
+    for learner, values in sweep.overrides.items():
+        print(f"  {learner}: " + ", ".join(f"{k}={v}" for k, v in values.items()))
+    print(f"runs: {total} in total, {total - todo} already in {out}, {todo} to run", flush=True)
+
+
+def _conclude(tally: Tally, out: Any) -> None:
+    if tally.interrupted:
+        print(f"interrupted: {tally.finished} runs finished and {tally.failed} failed in this session are kept "
+              f"in {out}; re-run the same command to resume", flush=True)
+        return
+    print(f"done in {tally.seconds:.1f} s: {tally.finished} finished, {tally.failed} failed, "
+          f"{tally.skipped} skipped (already in {out})", flush=True)
+    for line in tally.failures:
+        print(f"  failed: {line}")
+    if tally.failed:
+        print("  (failed runs are recorded with their tracebacks in runs.jsonl; re-running retries them)")
+
+
+def build_manifest(sweep: Sweep) -> Dict[str, Any]:
+    import sparsecoord
+
+    return {
+        "versions": {"sparsecoord": sparsecoord.__version__, "numpy": np.__version__,
+                     "python": platform.python_version(), "platform": platform.platform()},
+        "seed": sweep.protocol.seed,
+        "protocol": sweep.protocol.identity(),
+        "runs": sweep.protocol.runs,
+        "learners": sweep.learners,
+        "games": [{"name": g.name, "source": g.source} for g in sweep.games],
+        "scenarios": [asdict(s) for s in sweep.scenarios],
+        "overrides": sweep.overrides,
+        "params": resolved_parameters(sweep.learners, sweep.overrides),
+    }
+
+
+def _invocation(tally: Tally, args: argparse.Namespace) -> Dict[str, Any]:
+    options = {k: v for k, v in vars(args).items() if k != "handler"}
+    return {"finished_at": _now(), "options": options, "planned": tally.planned,
+            "skipped": tally.skipped, "finished": tally.finished, "failed": tally.failed,
+            "interrupted": tally.interrupted, "seconds": round(tally.seconds, 3)}

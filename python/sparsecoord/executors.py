@@ -1,0 +1,161 @@
+"""Where the runs of a sweep execute, behind the standard ``concurrent.futures`` interface:
+this process (one worker), a pool of local processes (default), or a Dask cluster (extra
+``dask``: ``Client.get_executor()``).
+
+``open_pool`` yields a Pool: ``submit(fn, arg)`` returns a ``concurrent.futures.Future``,
+``slots`` is how many runs to keep in flight, ``abort()`` stops everything at once (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, Optional
+
+
+def cpu_count() -> int:
+    """CPUs this process may use."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
+class InProcessExecutor(Executor):
+    """Runs each call in ``submit`` itself, in this process (``--workers 1``): simplest to
+    debug, and Ctrl-C reaches the run directly. Exceptions go into the future; a
+    KeyboardInterrupt propagates."""
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:  # type: ignore[override]
+        future: Future = Future()
+        future.set_running_or_notify_cancel()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except Exception as exc:
+            future.set_exception(exc)
+        return future
+
+
+def _ignore_sigint() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle; it terminates the workers."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalProcessExecutor(ProcessPoolExecutor):
+    """A process pool whose workers are started fresh ('spawn': no state inherited from the
+    parent's threads) and ignore Ctrl-C, with ``terminate`` to stop running work at once."""
+
+    def __init__(self, workers: int):
+        super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                         initializer=_ignore_sigint)
+
+    def terminate(self) -> None:
+        processes = list((getattr(self, "_processes", None) or {}).values())
+        self.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(timeout=5)
+
+
+class Pool:
+    """An executor plus what the sweep driver needs to know about it."""
+
+    def __init__(self, executor: Executor, description: str, slots: int,
+                 restart: Optional[Callable[[], Executor]] = None,
+                 abort: Optional[Callable[[], None]] = None):
+        self.executor = executor
+        self.description = description
+        self.slots = slots
+        self._restart = restart
+        self._abort = abort
+
+    def submit(self, fn: Callable[[Any], Any], arg: Any) -> Future:
+        """``fn(arg)`` on the executor; a local pool broken by a dead worker is replaced once."""
+        try:
+            return self.executor.submit(fn, arg)
+        except BrokenProcessPool:
+            if self._restart is None:
+                raise
+            self.executor = self._restart()
+            return self.executor.submit(fn, arg)
+
+    def abort(self) -> None:
+        """Cancels pending work and stops running work as far as the executor allows."""
+        if self._abort is not None:
+            self._abort()
+        else:
+            self.executor.shutdown(wait=False, cancel_futures=True)
+
+
+@contextmanager
+def open_pool(workers: Optional[int] = None, dask: Optional[str] = None, runs: Optional[int] = None) -> Iterator[Pool]:
+    """A Pool: Dask when ``dask`` is an address or 'local', else ``workers`` local processes
+    (default the CPU count, never more than ``runs``), or this process for one worker."""
+    if workers is not None and workers < 1:
+        raise ValueError(f"--workers must be an integer >= 1, got {workers}")
+    if dask:
+        with _dask_pool(dask, workers) as pool:
+            yield pool
+        return
+    count = workers if workers is not None else cpu_count()
+    if runs is not None:
+        count = max(1, min(count, runs))
+    if count == 1:
+        yield Pool(InProcessExecutor(), "this process (1 worker)", slots=1)
+        return
+    with _process_pool(count) as pool:
+        yield pool
+
+
+@contextmanager
+def _process_pool(count: int) -> Iterator[Pool]:
+    holder = {"executor": LocalProcessExecutor(count)}
+
+    def restart() -> Executor:
+        holder["executor"].shutdown(wait=False, cancel_futures=True)
+        holder["executor"] = LocalProcessExecutor(count)
+        return holder["executor"]
+
+    def abort() -> None:
+        holder["executor"].terminate()
+
+    pool = Pool(holder["executor"], f"{count} local worker processes", slots=count, restart=restart, abort=abort)
+    try:
+        yield pool
+    finally:
+        holder["executor"].shutdown(wait=True, cancel_futures=True)
+
+
+@contextmanager
+def _dask_pool(address: str, workers: Optional[int]) -> Iterator[Pool]:
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError as exc:
+        raise ImportError("--dask needs the 'dask' extra: pip install 'sparsecoord[dask]'") from exc
+    cluster = None
+    if address == "local":
+        count = workers if workers is not None else cpu_count()
+        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(address, timeout=30)
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"--dask: cannot connect to a Dask scheduler at {address!r} ({exc}); "
+                             "give its address (tcp://host:8786) or 'local'") from None
+    try:
+        threads = sum(client.nthreads().values()) or 1
+        executor = client.get_executor(pure=False)
+        where = "a local Dask cluster" if cluster is not None else f"the Dask cluster at {address}"
+        pool = Pool(executor, f"{where} ({threads} worker threads)", slots=2 * threads,
+                    abort=lambda: executor.shutdown(wait=False))
+        yield pool
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

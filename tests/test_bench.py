@@ -1,0 +1,266 @@
+"""``sparsecoord bench``: sweeps through the CLI, seeds, resume, executors, failures, Ctrl-C."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+from sparsecoord import bench, plugins
+from sparsecoord.cli import main
+from sparsecoord.store import ResultsStore
+
+TINY = ["--episodes", "100", "--eval-episodes", "20", "--set", "sampling_episodes=50"]
+TIMINGS = ("seconds", "learning_agent_steps_per_second")
+
+
+def sweep_args(out, *extra):
+    return ["bench", "--learners", "ddl,ddl-ni", "--games", "TTG,ISR", "--runs", "2", *TINY,
+            "--out", str(out), "--no-report", *extra]
+
+
+def summaries(out):
+    """Summaries by run key, without the wall-clock fields."""
+    return {key: {k: v for k, v in r["summary"].items() if k not in TIMINGS}
+            for key, r in ResultsStore(out).finished().items()}
+
+
+# -- seeds and scenarios ------------------------------------------------------------------------
+def test_seeds_are_stable_across_processes_and_shared_by_learners():
+    assert bench.derive_seed(0, "TTG", "stochastic", 0) == 12952239861595749808
+    assert bench.derive_seed(7, "ISR", "no-penalty", 3) == 18029809589074307212
+    sweep = bench.Sweep(["ddl", "ddl-ni"], bench.select_games(["TTG", "ISR"]),
+                        [bench.SCENARIOS["stochastic"]], bench.Protocol(runs=3))
+    seeds = {}
+    for spec in sweep.runs():
+        seeds.setdefault((spec.game, spec.run), set()).add(spec.seed)
+    assert all(len(s) == 1 for s in seeds.values())  # every learner sees the same streams
+    assert len({s.pop() for s in seeds.values()}) == 6
+
+
+def test_scenarios_and_explicit_values():
+    assert bench.select_scenarios(["no-penalty"]) == [bench.Scenario("no-penalty", 1.0, 0.0)]
+    [unilateral] = bench.select_scenarios(["unilateral"])
+    assert (unilateral.rho, unilateral.sigma, unilateral.unilateral) == (1.0, -10.0, True)
+    assert [s.name for s in bench.select_scenarios(["all"])] == ["no-penalty", "unilateral", "stochastic"]
+    [custom] = bench.select_scenarios(["stochastic"], rho=0.9)
+    assert (custom.name, custom.rho, custom.sigma) == ("rho=0.9,sigma=-10", 0.9, -10.0)
+    assert bench.select_scenarios(["stochastic"], rho=0.8) == [bench.SCENARIOS["stochastic"]]
+    with pytest.raises(ValueError, match="--scenario must be among no-penalty, unilateral, stochastic"):
+        bench.select_scenarios(["windy"])
+    with pytest.raises(ValueError, match=r"--rho must be a number in \[0, 1\]"):
+        bench.select_scenarios(["stochastic"], rho=1.5)
+
+
+# -- the command end to end ---------------------------------------------------------------------
+def test_sweep_runs_resumes_reports_and_plots(tmp_path, capsys):
+    out = tmp_path / "results"
+    assert main(sweep_args(out, "--workers", "1", "--set", "knowledge=solo_q_learning",
+                           "--set", "solo_episodes=200")) == 0
+    text = capsys.readouterr().out
+    assert "runs: 8 in total, 0 already" in text and "8 finished, 0 failed" in text
+    store = ResultsStore(out)
+    records = store.records()
+    assert len(records) == 8 and all(r["status"] == "ok" for r in records)
+    ddl = next(r for r in records if r["learner"] == "ddl")
+    ddl_ni = next(r for r in records if r["learner"] == "ddl-ni")
+    assert ddl["params"]["knowledge"] == "solo_q_learning" and "knowledge" not in ddl_ni["params"]
+    assert ddl["params"]["sampling_episodes"] == ddl_ni["params"]["sampling_episodes"] == 50
+    assert set(ddl["summary"]) >= {"steps", "reward", "collisions", "arps", "augmented_states", "seconds"}
+    assert ddl["wall_seconds"] > 0 and ddl["seed"] == bench.derive_seed(0, ddl["game"], "stochastic", ddl["run"])
+    curves = store.load_curves(ddl)
+    assert curves["arps"].shape == (100, 2) and curves["arps"].dtype == np.float32
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["seed"] == 0 and manifest["protocol"]["episodes"] == 100
+    assert {"sparsecoord", "numpy", "python"} <= set(manifest["versions"])
+    assert manifest["params"]["ddl-ni"]["sampling_episodes"] == 50
+
+    assert main(sweep_args(out, "--workers", "1", "--set", "knowledge=solo_q_learning",
+                           "--set", "solo_episodes=200")) == 0
+    assert "8 already in" in capsys.readouterr().out
+    assert len(store.records()) == 8  # nothing ran again
+
+    assert main(["report", str(out)]) == 0
+    report = capsys.readouterr().out
+    assert "Table 1" in report and "Table 2" in report and "| TTG | ddl | 2 |" in report
+    assert (out / "table1.md").is_file() and (out / "table2.md").is_file()
+    rows = (out / "table1.csv").read_text().splitlines()
+    assert len(rows) == 5 and rows[0].startswith("scenario,game,learner,runs,actions,augmented_states_mean")
+    pytest.importorskip("matplotlib")
+    assert main(["plot", str(out), "--window", "10"]) == 0
+    assert sorted(p.name for p in (out / "plots").iterdir()) == ["arps_stochastic_ISR.png", "arps_stochastic_TTG.png"]
+
+
+def test_bad_options_are_clean_errors(tmp_path, capsys):
+    assert main(["bench", "--learners", "ddl,nope", "--out", str(tmp_path)]) == 2
+    assert "nope not registered; registered learners: " in capsys.readouterr().err
+    assert main(["bench", "--learners", "ddl", "--set", "nonsense=1", "--out", str(tmp_path)]) == 2
+    assert "--set nonsense: no selected learner declares it; their parameters: ddl: " in capsys.readouterr().err
+    assert main(["bench", "--learners", "ddl", "--set", "tau=2", "--out", str(tmp_path)]) == 2
+    assert "tau must be a number in [0, 1]" in capsys.readouterr().err
+    assert main(["bench", "--quick", "--workers", "0", "--out", str(tmp_path)]) == 2
+    assert "--workers must be an integer >= 1" in capsys.readouterr().err
+
+
+def test_a_directory_holds_one_protocol(tmp_path, capsys):
+    out = tmp_path / "r"
+    args = ["bench", "--learners", "ddl", "--games", "TTG", "--runs", "1", "--out", str(out), "--no-report",
+            "--workers", "1", "--set", "sampling_episodes=50", "--eval-episodes", "10"]
+    assert main(args + ["--episodes", "50"]) == 0
+    assert main(args + ["--episodes", "60"]) == 2
+    assert "holds results of another protocol: episodes 50 (this command: 60)" in capsys.readouterr().err
+    assert main(args + ["--episodes", "50", "--set", "tau=0.3"]) == 2
+    assert "made with other settings (overrides" in capsys.readouterr().err
+
+
+def test_quick_preset_and_paper_defaults():
+    from sparsecoord.cli import build_parser
+
+    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench", "--quick"]))
+    assert [g.name for g in sweep.games] == ["TTG", "ISR"] and [s.name for s in sweep.scenarios] == ["stochastic"]
+    assert sweep.protocol == bench.Protocol(episodes=1_000, eval_episodes=200, runs=2)
+    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench", "--quick", "--runs", "1", "--games", "HG"]))
+    assert [g.name for g in sweep.games] == ["HG"] and sweep.protocol.runs == 1
+    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench"]))
+    assert sweep.protocol == bench.Protocol(episodes=10_000, eval_episodes=1_000, runs=10, seed=0)
+    assert [g.name for g in sweep.games] == ["TTG", "TR", "HG", "ISR", "CIT", "CMU"]
+
+
+def test_default_learners_are_the_registered_paper_ones():
+    chosen, missing = bench.select_learners(None)
+    assert chosen == [n for n in bench.PAPER_LEARNERS if n in plugins.registry().learners]
+    assert sorted(chosen + missing) == sorted(bench.PAPER_LEARNERS)
+
+
+# -- executors give the same results ------------------------------------------------------------
+def test_results_do_not_depend_on_the_executor(tmp_path):
+    assert main(sweep_args(tmp_path / "one", "--workers", "1")) == 0
+    assert main(sweep_args(tmp_path / "two", "--workers", "2")) == 0
+    expected = summaries(tmp_path / "one")
+    assert len(expected) == 8 and summaries(tmp_path / "two") == expected
+    pytest.importorskip("distributed")
+    assert main(sweep_args(tmp_path / "dask", "--dask", "local", "--workers", "2")) == 0
+    assert summaries(tmp_path / "dask") == expected
+
+
+# -- failures and interruptions -----------------------------------------------------------------
+FLAKY_PLUGIN = """
+    from sparsecoord import hookimpl
+    from sparsecoord_learners.ddl import DDL
+
+    class Flaky(DDL):
+        "DDL that breaks on ISR."
+        name = "flaky"
+
+        def run(self, game, **kwargs):
+            if game.name == "ISR":
+                raise RuntimeError("flaky learner cannot handle ISR")
+            return super().run(game, **kwargs)
+
+    @hookimpl
+    def register_learners(register):
+        register(Flaky)
+"""
+
+
+@pytest.fixture
+def flaky_learner(tmp_path, monkeypatch, fresh_plugins):
+    """A learner from a fake installed distribution, visible to worker processes too."""
+    site = tmp_path / "site"
+    info = site / "flaky_plugin-1.0.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: flaky-plugin\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text("[sparsecoord]\nflaky = flaky_plugin\n")
+    (site / "flaky_plugin.py").write_text(textwrap.dedent(FLAKY_PLUGIN))
+    monkeypatch.syspath_prepend(str(site))
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH")])))
+
+
+def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path, capsys, flaky_learner):
+    out = tmp_path / "r"
+    args = ["bench", "--learners", "flaky,ddl", "--games", "TTG,ISR", "--runs", "1", *TINY, "--out", str(out),
+            "--workers", "2"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "3 finished, 1 failed" in text and "flaky ISR stochastic #0: RuntimeError" in text
+    assert "Failed runs (1;" in text  # the report lists it
+    [failed] = ResultsStore(out).failed().values()
+    assert failed["key"] == "flaky/ISR/stochastic/0" and failed["error"]["type"] == "RuntimeError"
+    assert failed["error"]["message"] == "flaky learner cannot handle ISR"
+    assert "flaky_plugin.py" in failed["error"]["traceback"] and "curves" not in failed
+    assert set(ResultsStore(out).finished()) == {"flaky/TTG/stochastic/0", "ddl/TTG/stochastic/0",
+                                                 "ddl/ISR/stochastic/0"}
+
+    assert main(args + ["--workers", "1"]) == 0  # a re-run retries the failed run only
+    assert "3 already in" in capsys.readouterr().out
+    records = ResultsStore(out).records()
+    assert len(records) == 5 and records[-1]["key"] == "flaky/ISR/stochastic/0"
+
+
+def test_ctrl_c_keeps_finished_runs_and_a_rerun_resumes(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "r"
+    calls = []
+    real = bench.execute_run
+
+    def interrupted_on_third(spec):
+        calls.append(spec.key)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(spec)
+
+    monkeypatch.setattr(bench, "execute_run", interrupted_on_third)
+    assert main(sweep_args(out, "--workers", "1")) == 130
+    assert "interrupted: 2 runs finished" in capsys.readouterr().out
+    assert len(ResultsStore(out).finished()) == 2
+    monkeypatch.setattr(bench, "execute_run", real)
+    assert main(sweep_args(out, "--workers", "1")) == 0
+    assert "2 already in" in capsys.readouterr().out
+    assert len(ResultsStore(out).finished()) == 8
+
+
+def test_ctrl_c_on_a_terminal_stops_the_worker_pool(tmp_path):
+    """SIGINT to the whole process group (what a terminal's Ctrl-C does) while workers run."""
+    out = tmp_path / "r"
+    command = [sys.executable, "-c", "import sys; from sparsecoord.cli import main; sys.exit(main())",
+               "bench", "--learners", "ddl", "--games", "CMU", "--runs", "2", "--episodes", "2000000",
+               "--eval-episodes", "0", "--workers", "2", "--out", str(out)]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        for line in proc.stdout:
+            if line.startswith("executor:"):
+                break
+        time.sleep(1.5)
+        workers = _children(proc.pid)
+        sent = time.monotonic()
+        os.killpg(proc.pid, signal.SIGINT)
+        rest, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    if workers is not None:  # psutil (it comes with dask[distributed]) lists the worker processes
+        assert len(workers) == 2 and _all_gone(workers, timeout=5)
+    assert "interrupted: 0 runs finished" in rest
+    assert time.monotonic() - sent < 15
+    assert "Traceback" not in err
+
+
+def _children(pid):
+    try:
+        import psutil
+    except ImportError:
+        return None
+    return [p for p in psutil.Process(pid).children(recursive=True) if "spawn_main" in " ".join(p.cmdline())]
+
+
+def _all_gone(processes, timeout):
+    import psutil
+
+    _, alive = psutil.wait_procs(processes, timeout=timeout)
+    return not alive

@@ -1,0 +1,193 @@
+"""Reports of a results directory (Tables 1 and 2, learning curves), the store and progress."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+from sparsecoord import report
+from sparsecoord.cli import main
+from sparsecoord.plot import moving_average, smoothed_band
+from sparsecoord.progress import Progress, format_duration
+from sparsecoord.store import ResultsStore, run_id
+
+
+def record(learner, game, run, *, states, coll, steps, reward, seconds=1.0, scenario="stochastic"):
+    arps = [r / s for r, s in zip(reward, steps)]
+    return {"key": f"{learner}/{game}/{scenario}/{run}", "learner": learner, "game": game, "scenario": scenario,
+            "run": run, "seed": run, "status": "ok", "wall_seconds": seconds,
+            "summary": {"augmented_states": states, "collisions": coll, "steps": steps, "reward": reward,
+                        "arps": arps, "reached": [1.0] * len(steps), "seconds": {"total": seconds}}}
+
+
+RECORDS = [
+    record("ddl", "TTG", 0, states=[10, 20], coll=[0, 1], steps=[12, 14], reward=[20, 18], seconds=2.0),
+    record("ddl", "TTG", 1, states=[15, 25], coll=[0, 0], steps=[13, 13], reward=[20, 20], seconds=4.0),
+    record("cq", "TTG", 0, states=[5, 5], coll=[1, 1], steps=[20, 30], reward=[10, 12], seconds=8.0),
+    record("ddl", "CMU", 0, states=[100, 80], coll=[0, 0], steps=[40, 42], reward=[200, 190], seconds=30.0),
+]
+
+
+def test_table1_averages_agents_then_runs_and_sums_states():
+    rows = {(r["game"], r["learner"]): r for r in report.table1(RECORDS)}
+    ddl = rows[("TTG", "ddl")]
+    assert ddl["runs"] == 2 and ddl["actions"] == 4
+    assert ddl["augmented_states_mean"] == 35.0  # (30 + 40) / 2
+    assert ddl["augmented_states_std"] == pytest.approx(np.std([30, 40], ddof=1))
+    assert ddl["collisions_mean"] == 0.25 and ddl["steps_mean"] == 13.0 and ddl["reward_mean"] == 19.5
+    assert rows[("TTG", "cq")]["runs"] == 1 and rows[("TTG", "cq")]["steps_std"] == 0.0
+    # the paper's order: games TTG before CMU, learners cq, mtga, ddl, ddl-ni
+    assert [(r["game"], r["learner"]) for r in report.table1(RECORDS)] == [("TTG", "cq"), ("TTG", "ddl"),
+                                                                           ("CMU", "ddl")]
+
+
+def test_markdown_tables_have_the_papers_shape():
+    text = report.markdown_table1(report.table1(RECORDS))
+    lines = text.splitlines()
+    assert lines[0] == "### Table 1: final greedy policy, scenario stochastic"
+    assert lines[2].startswith("| Env | Alg | runs | # state | # actions | # coll | # step | # reward | ARPS |")
+    assert lines[4].startswith("| TTG | cq | 1 | 10.0 ± 0.0 | 4 | 1.000 ± 0.000 | 25.000 ± 0.000 |")
+    assert lines[5].startswith("|  | ddl | 2 | 35.0 ± 7.1 |")  # the game is named once per group
+    table2 = report.markdown_table2(report.table2(RECORDS)).splitlines()
+    assert table2[2] == "| Algorithm | TTG | CMU |"
+    assert table2[4] == "| cq | 8.00 ± 0.00 | - |"
+    assert table2[5] == "| ddl | 3.00 ± 1.41 | 30.00 ± 0.00 |"
+
+
+def make_directory(tmp_path):
+    store = ResultsStore(tmp_path)
+    with store.writing():
+        rng = np.random.default_rng(0)
+        for r in RECORDS:
+            store.append(r, {"arps": rng.random((50, 2)).astype(np.float32)})
+        failed = {k: v for k, v in RECORDS[0].items() if k not in ("summary",)}
+        store.append({**failed, "key": "mtga/TTG/stochastic/0", "learner": "mtga", "status": "error",
+                      "error": {"type": "RuntimeError", "message": "boom", "traceback": "..."}})
+    return store
+
+
+def test_report_command_writes_markdown_and_csv(tmp_path, capsys):
+    make_directory(tmp_path)
+    assert main(["report", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "### Table 1" in out and "### Table 2" in out and "mtga/TTG/stochastic/0: RuntimeError: boom" in out
+    with open(tmp_path / "table1.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [(r["game"], r["learner"], r["runs"]) for r in rows] == [("TTG", "cq", "1"), ("TTG", "ddl", "2"),
+                                                                    ("CMU", "ddl", "1")]
+    assert float(rows[1]["augmented_states_mean"]) == 35.0
+    with open(tmp_path / "table2.csv") as handle:
+        assert len(list(csv.DictReader(handle))) == 3
+    assert "Failed runs (1;" in (tmp_path / "table1.md").read_text()
+    assert "| ddl | 3.00 ± 1.41 | 30.00 ± 0.00 |" in (tmp_path / "table2.md").read_text()
+
+
+def test_report_of_an_empty_directory_is_a_clean_error(tmp_path, capsys):
+    assert main(["report", str(tmp_path)]) == 2
+    assert "holds no runs" in capsys.readouterr().err
+
+
+def test_plot_command_draws_one_figure_per_game(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    make_directory(tmp_path)
+    assert main(["plot", str(tmp_path), "--window", "5"]) == 0
+    names = sorted(p.name for p in (tmp_path / "plots").iterdir())
+    assert names == ["arps_stochastic_CMU.png", "arps_stochastic_TTG.png"]
+    assert (tmp_path / "plots" / names[0]).read_bytes()[:4] == b"\x89PNG"
+    assert main(["plot", str(tmp_path), "--agent", "3"]) == 2
+    assert "--agent must be in 1..2, got 3" in capsys.readouterr().err
+
+
+def test_moving_average_and_band():
+    assert moving_average(np.array([1.0, 3.0, 5.0, 7.0]), 2).tolist() == [1.0, 2.0, 4.0, 6.0]
+    assert moving_average(np.array([[2.0, 4.0, 6.0]]), 10).tolist() == [[2.0, 3.0, 4.0]]
+    runs = [np.array([[1.0, 3.0], [1.0, 3.0]]), np.array([[3.0, 5.0], [3.0, 5.0]])]
+    episodes, mean, std = smoothed_band(runs, window=1)
+    assert episodes.tolist() == [1, 2] and mean.tolist() == [3.0, 3.0]
+    assert std == pytest.approx([np.sqrt(2.0)] * 2)
+    _, agent_two, _ = smoothed_band(runs, window=1, agent=1)
+    assert agent_two.tolist() == [4.0, 4.0]
+
+
+# -- the store ----------------------------------------------------------------------------------
+def test_store_skips_a_line_cut_short_and_appends_on_a_new_line(tmp_path):
+    store = ResultsStore(tmp_path)
+    with store.writing():
+        store.append(RECORDS[0])
+    with open(store.runs_path, "a") as handle:
+        handle.write('{"key": "cut sh')  # a crash in the middle of a write
+    with store.writing():
+        store.append(RECORDS[1])
+    assert [r["key"] for r in store.records()] == [RECORDS[0]["key"], RECORDS[1]["key"]]
+    assert store.unreadable == 1
+
+
+def test_latest_record_decides_finished_or_failed(tmp_path):
+    store = ResultsStore(tmp_path)
+    error = {**RECORDS[0], "status": "error", "error": {"type": "E", "message": "m", "traceback": ""}}
+    with store.writing():
+        store.append(error)
+        assert list(store.failed()) == [RECORDS[0]["key"]] and not store.finished()
+        store.append(RECORDS[0])
+    assert list(store.finished()) == [RECORDS[0]["key"]] and not store.failed()
+
+
+def test_one_writer_per_directory(tmp_path):
+    with ResultsStore(tmp_path).writing():
+        with pytest.raises(ValueError, match="another sweep is writing to"):
+            with ResultsStore(tmp_path).writing():
+                pass
+
+
+def test_run_ids_are_file_names_unique_per_key():
+    assert run_id("ddl-ni/TTG/stochastic/3").startswith("ddl-ni_TTG_stochastic_003_")
+    custom = run_id("ddl/TTG/rho=0.9,sigma=-10/0")
+    assert "/" not in custom and "," not in custom and "=" not in custom
+    assert run_id("a_b/c/s/0") != run_id("a/b_c/s/0")
+
+
+def test_manifest_merges_sweeps(tmp_path):
+    store = ResultsStore(tmp_path)
+    with store.writing():
+        store.update_manifest({"learners": ["ddl"], "games": [{"name": "TTG"}], "runs": 2, "params": {"ddl": {}}})
+        store.update_manifest({"learners": ["cq"], "games": [{"name": "TTG"}], "runs": 1, "params": {"cq": {}}})
+        store.record_invocation({"finished": 3})
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert manifest["learners"] == ["ddl", "cq"] and manifest["games"] == [{"name": "TTG"}]
+    assert manifest["runs"] == 2 and set(manifest["params"]) == {"ddl", "cq"}
+    assert manifest["invocations"] == [{"finished": 3}] and "created" in manifest
+
+
+# -- progress -----------------------------------------------------------------------------------
+def test_progress_without_a_terminal_prints_a_line_per_run():
+    now = [0.0]
+    stream = io.StringIO()
+    progress = Progress(4, stream=stream, interactive=False, clock=lambda: now[0])
+    progress.started("ddl TTG stochastic #0")
+    now[0] = 10.0
+    progress.finished("ddl TTG stochastic #0", True, 9.5)
+    progress.finished("cq TTG stochastic #0", False, 1.0, "RuntimeError: boom")
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "[1/4] ok     ddl TTG stochastic #0  9.5 s  (elapsed 10s, ETA 30s)"
+    assert lines[1].startswith("[2/4] FAILED cq TTG stochastic #0  1.0 s  RuntimeError: boom")
+    assert "\r" not in stream.getvalue()
+
+
+def test_progress_bar_on_a_terminal():
+    now = [0.0]
+    stream = io.StringIO()
+    progress = Progress(10, stream=stream, interactive=True, clock=lambda: now[0])
+    progress.started("ddl CMU stochastic #0")
+    progress.started("ddl CMU stochastic #1")
+    now[0] = 125.0
+    progress.finished("ddl CMU stochastic #0", True, 120.0)
+    bar = progress.bar(200)
+    assert bar.startswith("[##") and "1/10" in bar and "2m05s elapsed, ETA 18m45s" in bar
+    assert bar.endswith("running ddl CMU stochastic #1")
+    assert len(progress.bar(30)) == 30 and stream.getvalue().startswith("\r\x1b[2K")
+
+
+def test_format_duration():
+    assert [format_duration(s) for s in (4.4, 65, 3 * 3600 + 125)] == ["4s", "1m05s", "3h02m"]
