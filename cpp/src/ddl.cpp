@@ -72,20 +72,31 @@ std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<S
   return q;
 }
 
-IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
-  validate(config.sampling);
-  IdentifiedModel model{{}, {}, PairwiseCoordination(game.n_agents(), game.n_states())};
-  auto start = Clock::now();
-  const std::vector<SoloModel> solo = solo_models(game);
-  model.individual_q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
-                                            config.sampling.gamma, derive_seed(seed, 2));
-  const SampleSet samples = sample(game, model.individual_q, config.sampling, derive_seed(seed, 0), interrupted);
-  model.sampling_steps = samples.steps;
-  model.sampling_seconds = seconds_since(start);
+KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowledge, std::int64_t solo_episodes,
+                                          const SamplingConfig& sampling, std::uint64_t seed,
+                                          const InterruptCheck& interrupted) {
+  validate(sampling);
+  const auto start = Clock::now();
+  KnowledgeAndSamples out;
+  out.solo = solo_models(game);
+  out.individual_q = individual_knowledge(game, out.solo, knowledge, solo_episodes, sampling.gamma, derive_seed(seed, 2));
+  out.samples = sample(game, out.individual_q, sampling, derive_seed(seed, 0), interrupted);
+  out.seconds = seconds_since(start);
+  return out;
+}
 
-  start = Clock::now();
+IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
+  IdentifiedModel model{{}, {}, PairwiseCoordination(game.n_agents(), game.n_states())};
+  KnowledgeAndSamples sampled =
+      sample_with_knowledge(game, config.knowledge, config.solo_episodes, config.sampling, seed, interrupted);
+  const std::vector<SoloModel>& solo = sampled.solo;
+  model.individual_q = std::move(sampled.individual_q);
+  model.sampling_steps = sampled.samples.steps;
+  model.sampling_seconds = sampled.seconds;
+
+  const auto start = Clock::now();
   const std::vector<MatrixRM> metrics = ground_metrics(game, solo, config.metric, config.metric_options);
-  model.degrees = grouped_degrees(samples, solo, metrics, config.degree);
+  model.degrees = grouped_degrees(sampled.samples, solo, metrics, config.degree);
   model.coordination = coordinated_states(model.degrees, game.n_agents(), game.n_states(), config.tau, config.scope);
   model.identification_seconds = seconds_since(start);
   return model;

@@ -142,15 +142,15 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   validate(config);
   const int n = game.n_agents();
   MtgaModel model{{}, {}, {}, JointCoordination(n, game.n_states())};
-  auto start = Clock::now();
-  const std::vector<SoloModel> solo = solo_models(game);
-  model.individual_q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
-                                            config.sampling.gamma, derive_seed(seed, 2));
-  const SampleSet samples = sample(game, model.individual_q, config.sampling, derive_seed(seed, 0), interrupted);
+  KnowledgeAndSamples sampled =
+      sample_with_knowledge(game, config.knowledge, config.solo_episodes, config.sampling, seed, interrupted);
+  const std::vector<SoloModel>& solo = sampled.solo;
+  const SampleSet& samples = sampled.samples;
+  model.individual_q = std::move(sampled.individual_q);
   model.sampling_steps = samples.steps;
-  model.sampling_seconds = seconds_since(start);
+  model.sampling_seconds = sampled.seconds;
 
-  start = Clock::now();
+  const auto start = Clock::now();
   const std::vector<MatrixRM> metrics = config.distance == StateDistance::OneStep
                                             ? ground_metrics(game, solo, config.metric, config.metric_options)
                                             : std::vector<MatrixRM>(n);

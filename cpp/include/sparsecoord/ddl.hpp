@@ -59,6 +59,18 @@ IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed
 // Algorithm 2 after Algorithm 1. Learning runs on derive_seed(seed, 1).
 DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted = {});
 
+// Algorithm 1, lines 1-7, as DDL and MTGA share them: individual knowledge (on
+// derive_seed(seed, 2)) and then sampling with it (on derive_seed(seed, 0)).
+struct KnowledgeAndSamples {
+  std::vector<SoloModel> solo;
+  std::vector<MatrixRM> individual_q;  // after sampling (DDL-NI: what was learned)
+  SampleSet samples;
+  double seconds = 0.0;
+};
+KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowledge, std::int64_t solo_episodes,
+                                          const SamplingConfig& sampling, std::uint64_t seed,
+                                          const InterruptCheck& interrupted = {});
+
 // The solo models and ground metrics of every agent, as the degrees use them.
 std::vector<SoloModel> solo_models(const Game& game);
 std::vector<MatrixRM> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
