@@ -1,3 +1,4 @@
+import signal
 import textwrap
 
 import pytest
@@ -32,3 +33,9 @@ def fresh_plugins(monkeypatch):
     yield
     for name in ("_manager", "_registry"):
         setattr(plugins, name, None)
+
+
+def default_sigint():
+    """A shell running us in the background ignores SIGINT, and children inherit that; a
+    terminal's Ctrl-C reaches a foreground job with the default disposition, so restore it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -15,6 +15,8 @@ from sparsecoord import bench, plugins
 from sparsecoord.cli import main
 from sparsecoord.store import ResultsStore
 
+from conftest import default_sigint
+
 TINY = ["--episodes", "100", "--eval-episodes", "20", "--set", "sampling_episodes=50"]
 TIMINGS = ("seconds", "learning_agent_steps_per_second")
 
@@ -230,7 +232,7 @@ def test_ctrl_c_on_a_terminal_stops_the_worker_pool(tmp_path):
                "bench", "--learners", "ddl", "--games", "CMU", "--runs", "2", "--episodes", "2000000",
                "--eval-episodes", "0", "--workers", "2", "--out", str(out)]
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=default_sigint)
     try:
         for line in proc.stdout:
             if line.startswith("executor:"):

@@ -5,6 +5,8 @@ import subprocess
 import sys
 import time
 
+from conftest import default_sigint
+
 LONG_RUN = """
 import sys, sparsecoord
 print("started", flush=True)
@@ -18,7 +20,7 @@ except KeyboardInterrupt:
 
 def test_ctrl_c_interrupts_a_training_run_promptly():
     proc = subprocess.Popen([sys.executable, "-c", LONG_RUN], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, preexec_fn=default_sigint)
     assert proc.stdout.readline().strip() == "started"
     time.sleep(1.0)
     sent = time.monotonic()

@@ -2,19 +2,9 @@
 
 #include "sparsecoord/individual.hpp"
 #include "sparsecoord/solo_model.hpp"
-
-#include <chrono>
+#include "sparsecoord/stopwatch.hpp"
 
 namespace sparsecoord {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
 
 DdlConfig ddl_ni_defaults() {
   DdlConfig config;
@@ -76,12 +66,12 @@ KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowle
                                           const SamplingConfig& sampling, std::uint64_t seed,
                                           const InterruptCheck& interrupted) {
   validate(sampling);
-  const auto start = Clock::now();
+  const Stopwatch clock;
   KnowledgeAndSamples out;
   out.solo = solo_models(game);
   out.individual_q = individual_knowledge(game, out.solo, knowledge, solo_episodes, sampling.gamma, derive_seed(seed, 2));
   out.samples = sample(game, out.individual_q, sampling, derive_seed(seed, 0), interrupted);
-  out.seconds = seconds_since(start);
+  out.seconds = clock.seconds();
   return out;
 }
 
@@ -94,11 +84,11 @@ IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed
   model.sampling_steps = sampled.samples.steps;
   model.sampling_seconds = sampled.seconds;
 
-  const auto start = Clock::now();
+  const Stopwatch clock;
   const std::vector<MatrixRM> metrics = ground_metrics(game, solo, config.metric, config.metric_options);
   model.degrees = grouped_degrees(sampled.samples, solo, metrics, config.degree);
   model.coordination = coordinated_states(model.degrees, game.n_agents(), game.n_states(), config.tau, config.scope);
-  model.identification_seconds = seconds_since(start);
+  model.identification_seconds = clock.seconds();
   return model;
 }
 

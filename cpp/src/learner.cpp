@@ -1,18 +1,12 @@
 #include "sparsecoord/learner.hpp"
 
 #include "sparsecoord/errors.hpp"
+#include "sparsecoord/stopwatch.hpp"
 
-#include <chrono>
 #include <string>
 
 namespace sparsecoord {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Where each agent stands in the coordination at one moment.
 struct AgentView {
@@ -169,15 +163,15 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   result.tables.augmented.resize(n);
   EpisodeRunner runner(game, result.tables, coordination, observer, config);
 
-  auto start = Clock::now();
+  Stopwatch clock;
   result.learning.start(n, config.episodes);
   for (std::int64_t e = 0; e < config.episodes; ++e) {
     poll_interrupt(interrupted);
     runner.run(true, derive_seed(seed, 2 * e), derive_seed(seed, 2 * e + 1), result.learning, result.agent_steps);
   }
-  result.learning_seconds = seconds_since(start);
+  result.learning_seconds = clock.seconds();
 
-  start = Clock::now();
+  clock = Stopwatch();
   const std::uint64_t eval_root = derive_seed(seed, 1ULL << 62);
   std::int64_t ignored = 0;
   result.evaluation.start(n, config.eval_episodes);
@@ -185,7 +179,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
     poll_interrupt(interrupted);
     runner.run(false, derive_seed(eval_root, 2 * e), derive_seed(eval_root, 2 * e + 1), result.evaluation, ignored);
   }
-  result.evaluation_seconds = seconds_since(start);
+  result.evaluation_seconds = clock.seconds();
   return result;
 }
 

@@ -2,21 +2,15 @@
 
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/metric.hpp"
+#include "sparsecoord/stopwatch.hpp"
 #include "sparsecoord/transport.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 
 namespace sparsecoord {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 constexpr double kRoundOff = 1e-9;  // distance differences below this are solver noise
 
@@ -150,7 +144,7 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   model.sampling_steps = samples.steps;
   model.sampling_seconds = sampled.seconds;
 
-  const auto start = Clock::now();
+  const Stopwatch clock;
   const std::vector<MatrixRM> metrics = config.distance == StateDistance::OneStep
                                             ? ground_metrics(game, solo, config.metric, config.metric_options)
                                             : std::vector<MatrixRM>(n);
@@ -166,7 +160,7 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   for (int i = 0; i < n; ++i)
     for (int s = 0; s < game.n_states(); ++s)
       if (model.similarity[i][s] > model.threshold[i]) model.coordination.set_related(i, s);
-  model.identification_seconds = seconds_since(start);
+  model.identification_seconds = clock.seconds();
   return model;
 }
 
