@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 
 import sparsecoord
+from sparsecoord import _core
 from sparsecoord.transport import MASS_BALANCE_TOLERANCE, TransportResult
 
 FAST = settings(max_examples=60, deadline=None)
@@ -407,3 +408,18 @@ def test_batch_rejects_bad_rows_naming_the_row():
         sparsecoord.kantorovich_batch(P, Q, np.ones((3, 2)))
     with pytest.raises(ValueError, match=r"cost\[0, 1\]"):
         sparsecoord.kantorovich_batch(P, np.array([GOOD_Q] * 3), [[0, -1], [1, 0]])
+
+
+def test_hitting_the_pivot_cap_is_an_error_not_a_wrong_answer():
+    rng = np.random.default_rng(5)
+    p, q = rng.random(30), rng.random(30)
+    q *= p.sum() / q.sum()
+    cost = rng.random((30, 30))
+    distance, *_, pivots = _core.transport(p, q, cost)
+    assert pivots > 1
+    with pytest.raises(RuntimeError, match="pivot"):
+        _core.transport(p, q, cost, max_pivots=1)
+    # the cap does not leak into later solves on the same thread
+    assert _core.transport(p, q, cost)[0] == pytest.approx(distance, rel=1e-12)
+    with pytest.raises(ValueError, match="max_pivots must be >= 0"):
+        _core.transport(p, q, cost, max_pivots=-1)

@@ -46,10 +46,11 @@ double py_kantorovich(Array1 p, Array1 q, Array2 cost) {
   return kantorovich(p.data(), checked_size(p.shape(0), "p"), q.data(), checked_size(q.shape(0), "q"), cost.data());
 }
 
-std::tuple<double, MatrixRM, Vector, Vector, std::int64_t> py_transport(Array1 p, Array1 q, Array2 cost) {
+std::tuple<double, MatrixRM, Vector, Vector, std::int64_t> py_transport(Array1 p, Array1 q, Array2 cost,
+                                                                        std::int64_t max_pivots) {
   check_cost_shape(cost, p.shape(0), q.shape(0), "len(p)", "len(q)");
-  TransportResult r =
-      solve_transport(p.data(), checked_size(p.shape(0), "p"), q.data(), checked_size(q.shape(0), "q"), cost.data());
+  TransportResult r = solve_transport(p.data(), checked_size(p.shape(0), "p"), q.data(),
+                                      checked_size(q.shape(0), "q"), cost.data(), max_pivots);
   return {r.distance, std::move(r.plan), std::move(r.u), std::move(r.v), r.pivots};
 }
 
@@ -105,8 +106,8 @@ void bind_transport(nb::module_& m) {
   m.attr("MASS_BALANCE_TOLERANCE") = kMassBalanceTolerance;
   m.def("kantorovich", &py_kantorovich, "p"_a, "q"_a, "cost"_a,
         "Exact Kantorovich distance between histograms p (n) and q (m) under cost (n, m).");
-  m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a,
-        "Exact transport: (distance, plan, u, v, pivots).");
+  m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a, "max_pivots"_a = 0,
+        "Exact transport: (distance, plan, u, v, pivots); max_pivots caps the simplex (0: automatic).");
   m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a, "metric"_a.none() = nb::none(),
         "Kantorovich distance of each row pair (P[r], Q[r]) under one cost matrix; runs without the GIL.");
   m.def("bisimulation_metric", &py_bisimulation_metric, "transition"_a, "reward"_a, "terminal"_a.none(), "c_r"_a,

@@ -821,10 +821,15 @@ double kantorovich(const double* p, int n, const double* q, int m, const double*
   return solver.distance();
 }
 
-TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost) {
+TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost,
+                                std::int64_t max_pivots) {
+  if (max_pivots < 0) throw InputError("max_pivots must be >= 0 (0: automatic), got " + std::to_string(max_pivots));
   TransportSolver& solver = thread_solver();
   solver.set_checked_cost_bound(check_cost_matrix(cost, n, m, m, "cost"));
-  require_optimal(solver.solve(p, n, q, m, cost, m), solver, n, m);
+  solver.set_max_pivots(max_pivots);
+  const TransportStatus status = solver.solve(p, n, q, m, cost, m);
+  solver.set_max_pivots(0);  // the thread's solver is shared: later calls get the automatic cap
+  require_optimal(status, solver, n, m);
   TransportResult result;
   result.distance = solver.distance();
   result.pivots = solver.pivots();

@@ -175,7 +175,9 @@ double kantorovich(const double* p, int n, const double* q, int m, const double*
 
 // Distance, plan and dual potentials. Potentials of zero-mass rows and columns are extended
 // so that dual feasibility holds on the whole matrix.
-TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost);
+// `max_pivots` caps the simplex (0: the automatic cap); hitting it throws SolverError.
+TransportResult solve_transport(const double* p, int n, const double* q, int m, const double* cost,
+                                std::int64_t max_pivots = 0);
 
 // Whether a batch may cancel the common mass of each pair (TransportSolver::solve_metric).
 enum class MetricShortcut {
