@@ -1,6 +1,5 @@
 """Plugins: entry points load one at a time, failures are reported, duplicates named."""
 
-import sys
 import textwrap
 
 import pytest

@@ -20,6 +20,7 @@
 namespace nb = nanobind;
 using namespace nb::literals;
 using namespace sparsecoord;
+using bindings::column;
 using bindings::to_numpy;
 
 namespace {
@@ -56,22 +57,13 @@ nb::dict learning_with_keys(const LearningResult& learning, int n_agents) {
 }
 
 nb::dict detections_dict(const std::vector<CqDetection>& detections) {
-  std::vector<std::int64_t> agent, state, partner, partner_state, episode, step;
-  for (const CqDetection& d : detections) {
-    agent.push_back(d.agent);
-    state.push_back(d.state);
-    partner.push_back(d.partner);
-    partner_state.push_back(d.partner_state);
-    episode.push_back(d.episode);
-    step.push_back(d.step);
-  }
   nb::dict out;
-  out["agent"] = to_numpy(std::move(agent));
-  out["state"] = to_numpy(std::move(state));
-  out["partner"] = to_numpy(std::move(partner));
-  out["partner_state"] = to_numpy(std::move(partner_state));
-  out["episode"] = to_numpy(std::move(episode));
-  out["step"] = to_numpy(std::move(step));
+  out["agent"] = column(detections, &CqDetection::agent);
+  out["state"] = column(detections, &CqDetection::state);
+  out["partner"] = column(detections, &CqDetection::partner);
+  out["partner_state"] = column(detections, &CqDetection::partner_state);
+  out["episode"] = column(detections, &CqDetection::episode);
+  out["step"] = column(detections, &CqDetection::step);
   return out;
 }
 

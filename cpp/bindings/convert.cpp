@@ -32,25 +32,14 @@ nb::dict records_dict(const EpisodeRecords& r) {
 }
 
 nb::dict degrees_dict(const std::vector<DegreeEntry>& degrees) {
-  std::vector<std::int64_t> agent, state, partner, partner_state, samples, actions;
-  std::vector<double> degree;
-  for (const DegreeEntry& e : degrees) {
-    agent.push_back(e.agent);
-    state.push_back(e.state);
-    partner.push_back(e.partner);
-    partner_state.push_back(e.partner_state);
-    samples.push_back(e.samples);
-    actions.push_back(e.actions);
-    degree.push_back(e.degree);
-  }
   nb::dict out;
-  out["agent"] = to_numpy(std::move(agent));
-  out["state"] = to_numpy(std::move(state));
-  out["partner"] = to_numpy(std::move(partner));
-  out["partner_state"] = to_numpy(std::move(partner_state));
-  out["degree"] = to_numpy(std::move(degree));
-  out["samples"] = to_numpy(std::move(samples));
-  out["actions"] = to_numpy(std::move(actions));
+  out["agent"] = column(degrees, &DegreeEntry::agent);
+  out["state"] = column(degrees, &DegreeEntry::state);
+  out["partner"] = column(degrees, &DegreeEntry::partner);
+  out["partner_state"] = column(degrees, &DegreeEntry::partner_state);
+  out["degree"] = column(degrees, &DegreeEntry::degree);
+  out["samples"] = column(degrees, &DegreeEntry::samples);
+  out["actions"] = column(degrees, &DegreeEntry::actions);
   return out;
 }
 

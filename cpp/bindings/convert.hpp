@@ -5,12 +5,25 @@
 #include "sparsecoord/ddl.hpp"
 #include "sparsecoord/learner.hpp"
 
+#include "support.hpp"
+
 #include <nanobind/nanobind.h>
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace sparsecoord::bindings {
+
+// One field of a table of records as a numpy column (integers widened to int64).
+template <class Record, class Field>
+auto column(const std::vector<Record>& records, Field Record::*field) {
+  using Value = std::conditional_t<std::is_floating_point_v<Field>, double, std::int64_t>;
+  std::vector<Value> values;
+  values.reserve(records.size());
+  for (const Record& r : records) values.push_back(static_cast<Value>(r.*field));
+  return to_numpy(std::move(values));
+}
 
 // {"length", "steps", "reward", "collisions", "reached"}: (episodes,) and (episodes, agents).
 nanobind::dict records_dict(const EpisodeRecords& records);

@@ -4,10 +4,10 @@ a parameter means the same thing for every learner, and the learning configurati
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any, Dict, Mapping
+from typing import Any, Dict
 
 from sparsecoord import _core
-from sparsecoord.identification import ddl_parameters
+from sparsecoord.identification import ddl_parameters, learning_config  # noqa: F401 (re-exported)
 from sparsecoord.params import Param
 
 KNOWLEDGE = ("value_iteration", "solo_q_learning")
@@ -17,20 +17,6 @@ def ddl_parameter(name: str, **changes: Any) -> Param:
     """DDL's parameter ``name``, with ``changes`` (e.g. another default or doc) applied."""
     declared = {p.name: p for p in ddl_parameters(no_prior=False)}
     return replace(declared[name], **changes)
-
-
-def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
-                    eval_episodes: int) -> "_core.LearningConfig":
-    """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
-    declared) augmented_init."""
-    learning.episodes = episodes
-    learning.eval_episodes = eval_episodes
-    learning.alpha = params["alpha"]
-    learning.gamma = params["gamma"]
-    learning.epsilon = params["epsilon"]
-    if "augmented_init" in params:
-        learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
-    return learning
 
 
 def knowledge(params: Dict[str, Any]) -> "_core.IndividualKnowledge":

@@ -3,13 +3,12 @@ Q-learning (the others are part of the environment) and Q-learning on the full j
 
 from __future__ import annotations
 
-from typing import Any, Callable, Dict
+from typing import Any, Dict, Mapping
 
 from sparsecoord import _core
 from sparsecoord.game import Game
-from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.learner import CoreLearner
 from sparsecoord.params import Param
-from sparsecoord.results import RunResult
 
 from sparsecoord_learners._common import KNOWLEDGE, ddl_parameter, learning_config
 
@@ -29,18 +28,9 @@ def baseline_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int
     return config
 
 
-class _Baseline(Learner):
-    core_run: Callable[..., Dict[str, Any]]
-
-    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
-            params: Dict[str, Any]) -> RunResult:
-        config = baseline_config(params, episodes=episodes, eval_episodes=eval_episodes)
-        with Stopwatch() as clock:
-            raw = type(self).core_run(game._core, config, seed)
-        return result_from_core(self, game, seed, params, raw, self.augmented(raw, game), clock.seconds)
-
-    def augmented(self, raw: Dict[str, Any], game: Game) -> Any:
-        return raw["augmented_entries"]
+class _Baseline(CoreLearner):
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> Any:
+        return baseline_config(params, episodes=episodes, eval_episodes=eval_episodes)
 
 
 class IQL(_Baseline):
@@ -52,7 +42,7 @@ class IQL(_Baseline):
     counts = "always 0: independent learners never augment a state"
     core_run = staticmethod(_core.run_independent)
 
-    def augmented(self, raw: Dict[str, Any], game: Game) -> Any:
+    def augmented_states(self, raw: Mapping[str, Any], game: Game) -> Any:
         return [0] * game.n_agents
 
 

@@ -4,15 +4,14 @@ only augmented Q-values learn, bootstrapping from the prior individual Q. Runs i
 
 from __future__ import annotations
 
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Mapping
 
 import numpy as np
 
 from sparsecoord import _core
 from sparsecoord.game import Game
-from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.learner import CoreLearner
 from sparsecoord.params import Param
-from sparsecoord.results import RunResult
 
 from sparsecoord_learners._common import ddl_parameter, knowledge, learning_config
 
@@ -29,7 +28,7 @@ def cq_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "
     return config
 
 
-class CQ(Learner):
+class CQ(CoreLearner):
     """CQ-learning: augments (s_k, (l, s_l)) when both t-tests reject (ALGORITHMS.md)."""
 
     name = "cq"
@@ -51,15 +50,18 @@ class CQ(Learner):
     counts = ("augmented states (s_k, l, s_l) added online by the second t-test, per agent "
               "(the same unit as DDL's coordinated states)")
 
-    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
-            params: Dict[str, Any]) -> RunResult:
-        config = cq_config(params, episodes=episodes, eval_episodes=eval_episodes)
-        with Stopwatch() as clock:
-            raw = _core.run_cq(game._core, config, seed)
-        result = result_from_core(self, game, seed, params, raw, raw["coordinated_states"], clock.seconds)
-        result.summary["t_test_rejections"] = [int(x) for x in raw["rejections"]]
-        result.summary["augmentation_episodes"] = augmentation_episodes(raw["detections"], game.n_agents)
-        return result
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.CqConfig":
+        return cq_config(params, episodes=episodes, eval_episodes=eval_episodes)
+
+    def core_run(self, core_game: Any, config: "_core.CqConfig", seed: int) -> Dict[str, Any]:
+        return _core.run_cq(core_game, config, seed)
+
+    def augmented_states(self, raw: Mapping[str, Any], game: Game) -> Any:
+        return raw["coordinated_states"]
+
+    def extend_summary(self, summary: Dict[str, Any], raw: Mapping[str, Any], game: Game) -> None:
+        summary["t_test_rejections"] = [int(x) for x in raw["rejections"]]
+        summary["augmentation_episodes"] = augmentation_episodes(raw["detections"], game.n_agents)
 
 
 def augmentation_episodes(detections: Dict[str, np.ndarray], n_agents: int) -> List[List[int]]:

@@ -3,16 +3,14 @@ samples, then coordinated Q-learning by rules (5)-(8). All of it runs in the C++
 
 from __future__ import annotations
 
-from typing import Any, Dict
+from typing import Any, Dict, Mapping
 
 from sparsecoord import _core
-from sparsecoord.game import Game
 from sparsecoord.identification import ddl_config, ddl_parameters
-from sparsecoord.learner import Learner, Stopwatch, result_from_core
-from sparsecoord.results import RunResult
+from sparsecoord.learner import CoreLearner
 
 
-class DDL(Learner):
+class DDL(CoreLearner):
     """Difference degree learning with prior individual optimal Q (paper §3.1-3.2)."""
 
     name = "ddl"
@@ -20,12 +18,14 @@ class DDL(Learner):
     counts = "coordinated states (s_i, j, s_j) identified by Algorithm 1, per agent"
     no_prior = False
 
-    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
-            params: Dict[str, Any]) -> RunResult:
-        config = ddl_config(params, no_prior=self.no_prior, episodes=episodes, eval_episodes=eval_episodes)
-        with Stopwatch() as clock:
-            raw = _core.run_ddl(game._core, config, seed)
-        return result_from_core(self, game, seed, params, raw, raw["coordinated_states"], clock.seconds)
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.DdlConfig":
+        return ddl_config(params, no_prior=self.no_prior, episodes=episodes, eval_episodes=eval_episodes)
+
+    def core_run(self, core_game: Any, config: "_core.DdlConfig", seed: int) -> Dict[str, Any]:
+        return _core.run_ddl(core_game, config, seed)
+
+    def augmented_states(self, raw: Mapping[str, Any], game: Any) -> Any:
+        return raw["coordinated_states"]
 
 
 class DDLNI(DDL):

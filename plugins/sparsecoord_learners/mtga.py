@@ -4,16 +4,15 @@ tau x max, and learning over the joint state of all related agents. Runs in the 
 
 from __future__ import annotations
 
-from typing import Any, Dict, Union
+from typing import Any, Dict, Mapping, Union
 
 import numpy as np
 
 from sparsecoord import _core
 from sparsecoord.game import Game, check_seed, make_game
 from sparsecoord.identification import ddl_config
-from sparsecoord.learner import Learner, Stopwatch, result_from_core
+from sparsecoord.learner import CoreLearner
 from sparsecoord.params import Param, resolve
-from sparsecoord.results import RunResult
 
 from sparsecoord_learners._common import ddl_parameter
 
@@ -59,7 +58,7 @@ def mtga_config(params: Dict[str, Any], *, episodes: int = 0, eval_episodes: int
     return config
 
 
-class MTGA(Learner):
+class MTGA(CoreLearner):
     """MTGA with the DDL paper's action selection on the joint coordinated state."""
 
     name = "mtga"
@@ -67,14 +66,14 @@ class MTGA(Learner):
     counts = ("joint states created during learning (where two or more related agents met), per agent; "
               "summary['related_states'] has the related local states")
 
-    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
-            params: Dict[str, Any]) -> RunResult:
-        config = mtga_config(params, episodes=episodes, eval_episodes=eval_episodes)
-        with Stopwatch() as clock:
-            raw = _core.run_mtga(game._core, config, seed)
-        result = result_from_core(self, game, seed, params, raw, raw["augmented_entries"], clock.seconds)
-        result.summary["related_states"] = [int(x) for x in raw["related_states"]]
-        return result
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.MtgaConfig":
+        return mtga_config(params, episodes=episodes, eval_episodes=eval_episodes)
+
+    def core_run(self, core_game: Any, config: "_core.MtgaConfig", seed: int) -> Dict[str, Any]:
+        return _core.run_mtga(core_game, config, seed)
+
+    def extend_summary(self, summary: Dict[str, Any], raw: Mapping[str, Any], game: Game) -> None:
+        summary["related_states"] = [int(x) for x in raw["related_states"]]
 
 
 def similarities(game: Union[str, Game], *, seed: int = 0, **params: Any) -> Dict[str, np.ndarray]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from os import PathLike
-from typing import Any, Dict, List, Tuple, Union
+from typing import Any, Dict, List, Mapping, Tuple, Union
 
 import numpy as np
 
@@ -67,15 +67,22 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
     config.metric = getattr(_core.GroundMetric, params["metric"])
     config.tau = params["tau"]
     config.scope = _core.ThresholdScope.agent if params["threshold_scope"] == "agent" else _core.ThresholdScope.global_
-    learning = config.learning
+    config.learning = learning_config(config.learning, params, episodes=episodes, eval_episodes=eval_episodes)
+    return config
+
+
+def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
+                    eval_episodes: int) -> "_core.LearningConfig":
+    """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
+    declared) augmented_init."""
     learning.episodes = episodes
     learning.eval_episodes = eval_episodes
     learning.alpha = params["alpha"]
     learning.gamma = params["gamma"]
     learning.epsilon = params["epsilon"]
-    learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
-    config.learning = learning
-    return config
+    if "augmented_init" in params:
+        learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
+    return learning
 
 
 @dataclass

@@ -28,6 +28,32 @@ class Learner:
         raise NotImplementedError
 
 
+class CoreLearner(Learner):
+    """A learner whose run is one call into the C++ core. Subclasses name the call, build its
+    configuration and say which of its counts is ``augmented_states``."""
+
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> Any:
+        raise NotImplementedError
+
+    def core_run(self, core_game: Any, config: Any, seed: int) -> Dict[str, Any]:
+        raise NotImplementedError
+
+    def augmented_states(self, raw: Mapping[str, Any], game: Game) -> Any:
+        return raw["augmented_entries"]
+
+    def extend_summary(self, summary: Dict[str, Any], raw: Mapping[str, Any], game: Game) -> None:
+        """Learner-specific additions to the summary (none by default)."""
+
+    def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
+            params: Dict[str, Any]) -> RunResult:
+        config = self.core_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        with Stopwatch() as clock:
+            raw = self.core_run(game._core, config, seed)
+        result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
+        self.extend_summary(result.summary, raw, game)
+        return result
+
+
 LearnerSpec = Union[str, Type[Learner], Learner]
 
 
