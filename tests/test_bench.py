@@ -237,8 +237,12 @@ def test_ctrl_c_on_a_terminal_stops_the_worker_pool(tmp_path):
         for line in proc.stdout:
             if line.startswith("executor:"):
                 break
-        time.sleep(1.5)
         workers = _children(proc.pid)
+        deadline = time.monotonic() + 20  # spawned workers take a while to start on a loaded machine
+        while workers is not None and len(workers) < 2 and time.monotonic() < deadline:
+            time.sleep(0.2)
+            workers = _children(proc.pid)
+        time.sleep(0.5)
         sent = time.monotonic()
         os.killpg(proc.pid, signal.SIGINT)
         rest, err = proc.communicate(timeout=30)
@@ -266,3 +270,84 @@ def _all_gone(processes, timeout):
 
     _, alive = psutil.wait_procs(processes, timeout=timeout)
     return not alive
+
+
+# -- --out checks and games given as layout files (issue 10) -------------------------------------
+QUICK_RUN = ["--learners", "iql", "--runs", "1", "--episodes", "50", "--eval-episodes", "5", "--workers", "1",
+             "--no-report"]
+
+
+def one_error_line(capsys, *names):
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sparsecoord: error: ") and len(lines[0]) <= 400, lines
+    assert all(str(name) in lines[0] for name in names), lines[0]
+    return lines[0]
+
+
+def test_out_that_is_not_a_results_directory_is_one_line(tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    assert main(["bench", "--games", "TTG", *QUICK_RUN, "--out", str(afile)]) == 2
+    one_error_line(capsys, f"--out {afile} is a file")
+    assert main(["bench", "--games", "TTG", *QUICK_RUN, "--out", str(afile / "x")]) == 2
+    one_error_line(capsys, f"--out {afile / 'x'} is under {afile}")
+    for text, problem in (("[1, 2]", "not a JSON object but an array"), ("garbage", "not valid JSON"),
+                          ('{"protocol": 3}', "'protocol' is a number, not an object")):
+        out = tmp_path / f"m{len(text)}"
+        out.mkdir()
+        (out / "manifest.json").write_text(text)
+        assert main(["bench", "--games", "TTG", *QUICK_RUN, "--out", str(out)]) == 2
+        one_error_line(capsys, out / "manifest.json", problem, "--out")
+        assert not (out / "runs.jsonl").exists()
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_a_full_disk_is_one_line(tmp_path, capsys):
+    out = tmp_path / "full"
+    out.mkdir()
+    (out / "runs.jsonl").symlink_to("/dev/full")  # every write: ENOSPC
+    assert main(["bench", "--games", "TTG", *QUICK_RUN, "--out", str(out)]) == 2
+    one_error_line(capsys, f"cannot write {out / 'runs.jsonl'}: No space left on device")
+
+
+def fake_ttg(directory, source="ISR", name="TTG"):
+    """A layout file whose name: line says ``name`` (the map is ``source``'s)."""
+    text = plugins.registry().games[source].path.read_text()
+    path = directory / f"{source.lower()}_as_{name.lower()}.txt"
+    path.write_text(text.replace(f"name: {source}", f"name: {name}", 1))
+    return path
+
+
+def test_a_layout_file_named_like_a_registered_game_is_its_own_game(tmp_path, capsys):
+    fake = fake_ttg(tmp_path)
+    [choice] = bench.select_games([str(fake), str(fake), os.path.relpath(fake)])  # one game, however named
+    assert choice.name.startswith("TTG@") and choice.name != "TTG" and choice.source == str(fake.resolve())
+    [ttg] = bench.select_games(["TTG", "ttg"])  # a registered game keeps its plain name
+    assert (ttg.name, ttg.source, ttg.title) == ("TTG", "TTG", "TTG")
+    out = tmp_path / "r"
+    assert main(["bench", "--games", str(fake), *QUICK_RUN, "--out", str(out)]) == 0
+    assert f"games: {choice.name};" in capsys.readouterr().out
+    assert main(["bench", "--games", "TTG", *QUICK_RUN, "--out", str(out)]) == 0
+    assert "1 in total, 0 already in" in capsys.readouterr().out  # the file's run is not TTG's
+    records = ResultsStore(out).records()
+    assert [r["game"] for r in records] == [choice.name, "TTG"]
+    assert records[0]["config"]["game_source"] == str(fake.resolve()) and "game_source" not in records[1]["config"]
+    assert records[0]["summary"]["steps"] != records[1]["summary"]["steps"]  # ISR's map, not TTG's
+    assert main(["report", str(out)]) == 0
+    report = capsys.readouterr().out
+    assert "| TTG | iql | 1 |" in report and f"| {choice.name} | iql | 1 |" in report
+
+    fake.write_text(fake.read_text() + "\n")  # an edited file is another game
+    assert bench.select_games([str(fake)])[0].name != choice.name
+
+
+def test_two_games_with_one_name_in_a_sweep_are_an_error(tmp_path, capsys):
+    fake = fake_ttg(tmp_path)
+    with pytest.raises(ValueError, match=rf"--games: registered game TTG and layout file {fake} are both named 'TTG'"):
+        bench.select_games(["TTG", str(fake)])
+    assert main(["bench", "--games", f"TTG,{fake}", *QUICK_RUN, "--out", str(tmp_path / "r")]) == 2
+    one_error_line(capsys, "--games", "TTG", str(fake), "both named")
+    (tmp_path / "b").mkdir()
+    other = fake_ttg(tmp_path / "b", source="HG")
+    with pytest.raises(ValueError, match="both named 'TTG'"):
+        bench.select_games([str(fake), str(other)])

@@ -2,6 +2,8 @@
 learner (online detection, CQ's update rule, validation)."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -222,6 +224,23 @@ def test_only_augmented_values_learn(ttg):
 def test_a_window_that_never_fills_detects_nothing(ttg):
     result = sparsecoord.train("cq", ttg, seed=0, episodes=300, eval_episodes=5, window=100_000)
     assert result.summary["augmented_states"] == [0, 0] and result.summary["t_test_rejections"] == [0, 0]
+
+
+def test_a_huge_window_costs_memory_for_the_rewards_seen_only():
+    # Windows used to be allocated at full size: window=10**9 reached 5 GB within seconds.
+    script = ("import resource, sparsecoord\n"
+              "sparsecoord.train('cq', 'TTG', seed=0, episodes=200, eval_episodes=5, window=10**9)\n"
+              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=True)
+    peak_mib = int(out.stdout.split()[-1]) / 1024
+    assert peak_mib < 400, f"peak resident memory {peak_mib:.0f} MiB"
+
+
+def test_counts_beyond_the_documented_bound_are_refused_naming_the_option(ttg):
+    with pytest.raises(ValueError, match=r"window must be an integer in \[2, 1000000000\], got 1099511627776"):
+        sparsecoord.train("cq", ttg, episodes=1, eval_episodes=1, window=2**40)
+    with pytest.raises(ValueError, match=r"episodes must be an integer in \[0, 1000000000\], got 9223372036854775808"):
+        sparsecoord.train("cq", ttg, episodes=2**63, eval_episodes=1)
 
 
 def test_stricter_significance_detects_later(ttg):

@@ -43,6 +43,17 @@ def test_degree_is_zero_where_the_other_agent_never_interferes():
     assert grid[0, 0] == 0.0
 
 
+def test_the_cell_map_of_an_agent_the_game_does_not_have_is_an_error():
+    table = sparsecoord.degrees("TTG", seed=0, sampling_episodes=20)
+    with pytest.raises(ValueError, match=r"agent must be an integer in \[0, 1\], got 5"):
+        table.cell_map(5)
+
+
+def test_train_names_what_it_accepts_as_a_learner():
+    with pytest.raises(TypeError, match="learner must be a registered learner's name.*got int"):
+        sparsecoord.train(123, "TTG")
+
+
 def test_ddl_finds_coordinated_states_at_the_tunnel_without_a_collision_penalty():
     game = sparsecoord.make_game("TTG", rho=1.0, sigma=0.0)
     table = sparsecoord.degrees(game, seed=0)
@@ -144,7 +155,7 @@ def test_unknown_and_bad_parameters_are_rejected_with_the_list():
         sparsecoord.train("ddl-ni", "TTG", knowledge="value_iteration")
     with pytest.raises(ValueError, match="unknown learner 'nope'"):
         sparsecoord.train("nope", "TTG")
-    with pytest.raises(ValueError, match="episodes must be an integer in \\[0, inf\\]"):
+    with pytest.raises(ValueError, match="episodes must be an integer in \\[0, 1000000000\\]"):
         sparsecoord.train("ddl", "TTG", episodes=-1)
 
 

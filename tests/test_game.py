@@ -240,7 +240,7 @@ def test_solo_model_is_the_agent_alone(reward_model, paid):
     ("collisions", "sometimes", ValueError, "collisions must be one of"),
     ("reset", "home", ValueError, "reset must be one of 'previous', 'start'"),
     ("unilateral", "yes", TypeError, "unilateral must be True or False"),
-    ("max_steps", 0, ValueError, "max_steps must be an integer in [1, inf]"),
+    ("max_steps", 0, ValueError, "max_steps must be an integer in [1, 1000000000]"),
     ("speed", 3, ValueError, "unknown game option(s) speed"),
 ])
 def test_options_are_validated(option, value, error, words):
@@ -256,8 +256,51 @@ def test_bad_actions_and_seeds_are_rejected():
     game.reset(0)
     with pytest.raises(ValueError, match="action of agent 1 must be in 0..3"):
         game.step([0, 4])
-    with pytest.raises(ValueError, match="one action per agent"):
+    with pytest.raises(ValueError, match="one per agent, got 1 actions"):
         game.step([0])
+
+
+@pytest.mark.parametrize("actions, error, words", [
+    ([2**32 + 1, 2**32 + 3], ValueError, "action of agent 0 must be in 0..3 (up, down, left, right), got 4294967297"),
+    (np.array([2**64 - 1, 0], dtype=np.uint64), ValueError, "got 18446744073709551615"),
+    ([-1, 0], ValueError, "action of agent 0 must be in 0..3"),
+    ([1.0, 2.0], TypeError, "action of agent 0 must be an integer in 0..3, got 1.0 (float)"),
+    (np.array([1.5, 2.0]), TypeError, "got 1.5 (float)"),
+    ([True, 0], TypeError, "got True (bool)"),
+    (np.array([True, False]), TypeError, "got True (bool)"),
+    (["1", 0], TypeError, "got '1' (str)"),
+    ("12", TypeError, "actions must be a sequence of 2 integers in 0..3, one per agent, got str"),
+    (np.array([[1, 2]]), TypeError, "got ndarray of shape (1, 2)"),
+    ([1, 2, 3], ValueError, "got 3 actions"),
+])
+def test_actions_are_checked_before_any_narrowing(actions, error, words):
+    game = sparsecoord.make_game("TTG")
+    game.reset(0)
+    with pytest.raises(error) as info:
+        game.step(actions)
+    assert words in str(info.value)
+    assert game.steps == 0  # nothing moved
+
+
+def test_integer_actions_of_any_width_are_accepted():
+    game = sparsecoord.make_game("TTG")
+    for actions in ([1, 3], (1, 3), np.array([1, 3], dtype=np.int8), np.array([1, 3], dtype=np.uint64),
+                    [np.int32(1), np.int64(3)]):
+        game.reset(0)
+        assert game.step(actions).states.tolist() == game_after_one_step([1, 3])
+
+
+def game_after_one_step(actions):
+    game = sparsecoord.make_game("TTG")
+    game.reset(0)
+    return game.step(actions).states.tolist()
+
+
+def test_counts_have_a_documented_upper_bound():
+    with pytest.raises(ValueError, match=r"max_steps must be an integer in \[1, 1000000000\], got 1000000001"):
+        sparsecoord.make_game("TTG", max_steps=10**9 + 1)
+    with pytest.raises(ValueError, match=r"episodes must be an integer in \[0, 1000000000\], got 9223372036854775808"):
+        sparsecoord.make_game("TTG").random_rollouts(2**63, seed=0)
 
 
 def test_unknown_game_lists_registered_ones():

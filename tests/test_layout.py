@@ -1,6 +1,13 @@
 """The layout format: what a valid file means and how a bad one is reported."""
 
+import json
+import re
+import tempfile
+from pathlib import Path
+
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import sparsecoord
 from sparsecoord.plugins import registry
@@ -88,3 +95,104 @@ def test_built_in_layouts_match_the_design_notes(name):
     assert (layout.n_agents, layout.n_states, layout.faithful) == PAPER_GAMES[name]
     assert layout.provenance
     assert entry.source.plugin == "games"
+
+
+# -- hostile input (issue 10) ----------------------------------------------------------------
+CORPUS = Path(__file__).parent / "corpus" / "layouts"
+EXPECTED = {name: what for name, what in json.loads((CORPUS / "expected.json").read_text()).items()
+            if not name.startswith("_")}
+LOCATION = re.compile(r"^.+:\d+:\d+: ")
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_the_corpus_of_once_bad_files_is_read_or_rejected_as_recorded(name):
+    path = CORPUS / name
+    if EXPECTED[name] == "ok":
+        assert sparsecoord.load_layout(path).n_agents == 2
+        return
+    with pytest.raises(ValueError) as info:
+        sparsecoord.load_layout(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}:"), message
+    assert EXPECTED[name] in message
+    assert len(message) < 400 and "\n" not in message
+
+
+def test_non_finite_goal_rewards_and_fractional_agent_counts_are_refused():
+    for header, words in [({"goal_reward": "nan"}, "finite number for goal_reward"),
+                          ({"goal_reward": "-inf"}, "finite number for goal_reward"),
+                          ({"agents": "2.9"}, "whole number of agents in 1..8, got '2.9'"),
+                          ({"agents": "0"}, "whole number of agents in 1..8, got '0'")]:
+        with pytest.raises(ValueError, match=re.escape(words)):
+            parse(layout_text("1.a\n2.b", **header))
+
+
+def test_a_byte_order_mark_is_not_part_of_the_first_key():
+    assert parse("\ufeff" + layout_text("1.a", name="bommed")).name == "bommed"
+
+
+def test_a_map_larger_than_the_documented_bound_is_refused_before_it_is_built():
+    side = 4097
+    row = "1" + "." * (side - 2) + "a"
+    with pytest.raises(ValueError, match=f"map too large: {side} rows of {side} columns; at most 16777216 cells"):
+        parse("map:\n" + "\n".join([row] * side) + "\n")
+
+
+BUILT_IN_TEXTS = sorted(entry.path.read_text() for entry in registry().games.values())
+
+
+def check_parse(data: bytes) -> None:
+    """Reading the bytes as a file either gives a consistent Layout or a one-line ValueError
+    at FILE:LINE:COL (raw bytes reach the parser as they are, invalid UTF-8 included)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "fuzz.txt"
+        path.write_bytes(data)
+        try:
+            layout = sparsecoord.load_layout(path)
+        except ValueError as exc:
+            message = str(exc)
+            assert message.startswith(f"{path}:"), message
+            assert LOCATION.match(message) and "\n" not in message and len(message) < 600, message
+            return
+    check_consistent(layout)
+
+
+def check_consistent(layout) -> None:
+    assert 1 <= layout.n_agents <= 8
+    assert len(layout.cells) == layout.n_states == len(layout.neighbour)
+    assert all(0 <= s < layout.n_states for s in list(layout.starts) + list(layout.goals))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(max_size=300))
+def test_random_text_parses_or_fails_with_a_located_message(text):
+    try:
+        layout = sparsecoord.parse_layout(text, "fuzz.txt")
+    except ValueError as exc:
+        message = str(exc)
+        assert LOCATION.match(message), message
+        assert "\n" not in message and len(message) < 600, message
+        return
+    check_consistent(layout)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.binary(max_size=400))
+def test_random_bytes_parse_or_fail_with_a_located_message(data):
+    check_parse(data)
+
+
+def mutate(text: str, edits: "list[tuple[int, str]]") -> bytes:
+    chars = list(text)
+    for position, replacement in edits:
+        if chars:
+            chars[position % len(chars)] = replacement
+    return "".join(chars).encode("utf-8")
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(BUILT_IN_TEXTS),
+       st.lists(st.tuples(st.integers(0, 10**6), st.sampled_from(list("#.*12345678Gabcdefgh:,\n x9-é\t\r\x00"))),
+                min_size=1, max_size=6))
+def test_near_valid_maps_parse_or_fail_with_a_located_message(text, edits):
+    check_parse(mutate(text, edits))

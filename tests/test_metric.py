@@ -179,7 +179,7 @@ def test_bisimulation_validation():
         sparsecoord.bisimulation_metric(transition, reward, c_r=-1.0)
     with pytest.raises(ValueError, match="tol must be finite and > 0"):
         sparsecoord.bisimulation_metric(transition, reward, tol=0.0)
-    with pytest.raises(ValueError, match="max_iter must be >= 1"):
+    with pytest.raises(ValueError, match=r"max_iter must be an integer in \[1, 1000000000\], got 0"):
         sparsecoord.bisimulation_metric(transition, reward, max_iter=0)
 
 

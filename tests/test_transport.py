@@ -2,6 +2,7 @@
 the batch form and input validation."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -423,3 +424,43 @@ def test_hitting_the_pivot_cap_is_an_error_not_a_wrong_answer():
     assert _core.transport(p, q, cost)[0] == pytest.approx(distance, rel=1e-12)
     with pytest.raises(ValueError, match="max_pivots must be >= 0"):
         _core.transport(p, q, cost, max_pivots=-1)
+
+
+# -- hostile input (issue 10): every input is solved exactly or refused with ValueError/TypeError
+def hostile_array():
+    entries = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5),
+                        st.sampled_from([2**70, -(2**70), True, 1e308, 5e-324]))
+    shapes = st.lists(st.integers(0, 4), min_size=0, max_size=3)
+    return st.one_of(
+        shapes.flatmap(lambda shape: st.lists(entries, min_size=int(np.prod(shape)), max_size=int(np.prod(shape)))
+                       .map(lambda flat: np.array(flat, dtype=object).reshape(shape) if shape else
+                            (flat[0] if flat else 0.0))),
+        st.sampled_from(["abc", None, [[1, 2], [3]], {"p": 1}, np.array(["1", "2"]), np.array([1 + 2j]),
+                         np.zeros((2, 2), dtype=np.float32)[:, :1]]),
+    )
+
+
+@FAST
+@given(p=hostile_array(), q=hostile_array(), cost=hostile_array())
+def test_any_input_is_solved_or_refused_with_a_value_or_type_error(p, q, cost):
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # a cast that drops information (complex, ...) is a failure
+            distance = sparsecoord.kantorovich(p, q, cost)
+    except (ValueError, TypeError) as exc:
+        assert str(exc)
+        return
+    assert math.isfinite(distance) and distance >= 0
+
+
+@FAST
+@given(P=hostile_array(), Q=hostile_array(), cost=hostile_array())
+def test_any_batch_is_solved_or_refused_with_a_value_or_type_error(P, Q, cost):
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            distances = sparsecoord.kantorovich_batch(P, Q, cost)
+    except (ValueError, TypeError) as exc:
+        assert str(exc)
+        return
+    assert np.all(np.isfinite(distances)) and np.all(distances >= 0)

@@ -21,47 +21,49 @@ constexpr int kMaxKeyField = 65535;  // GroupKey packs states into 16 bits
 
 }  // namespace
 
-RewardWindow::RewardWindow(int capacity) {
+RewardWindow::RewardWindow(int capacity) : capacity_(capacity) {
   if (capacity < 0) throw InputError("window must be >= 0, got " + std::to_string(capacity));
-  values_.assign(static_cast<std::size_t>(capacity), 0.0);
 }
 
 void RewardWindow::push(double value) {
-  if (values_.empty()) return;
+  if (capacity_ == 0) return;
+  if (size() < capacity_) {
+    values_.push_back(value);
+    return;
+  }
   values_[static_cast<std::size_t>(next_)] = value;
-  next_ = (next_ + 1) % capacity();
-  size_ = std::min(size_ + 1, capacity());
+  next_ = (next_ + 1) % capacity_;
 }
 
 double RewardWindow::mean() const {
-  if (size_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (values_.empty()) return std::numeric_limits<double>::quiet_NaN();
   double sum = 0.0;
-  for (int k = 0; k < size_; ++k) sum += values_[static_cast<std::size_t>(k)];
-  return sum / size_;
+  for (int k = 0; k < size(); ++k) sum += values_[static_cast<std::size_t>(k)];
+  return sum / size();
 }
 
 bool RewardWindow::constant() const {
-  if (size_ == 0) return false;
-  return std::all_of(values_.begin(), values_.begin() + size_, [&](double v) { return v == values_[0]; });
+  if (values_.empty()) return false;
+  return std::all_of(values_.begin(), values_.end(), [&](double v) { return v == values_[0]; });
 }
 
 double RewardWindow::variance() const {
-  if (size_ < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
   if (constant()) return 0.0;
   const double m = mean();
   double squares = 0.0;
-  for (int k = 0; k < size_; ++k) {
+  for (int k = 0; k < size(); ++k) {
     const double d = values_[static_cast<std::size_t>(k)] - m;
     squares += d * d;
   }
-  return squares / (size_ - 1);
+  return squares / (size() - 1);
 }
 
 double RewardWindow::t_statistic(double expected, double variance_floor) const {
-  if (size_ < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
   const double spread = std::max(variance(), variance_floor);
   const double gap = mean() - expected;
-  if (spread > 0.0) return gap / std::sqrt(spread / size_);
+  if (spread > 0.0) return gap / std::sqrt(spread / size());
   if (std::abs(gap) <= kEqualRewardTolerance * std::max(1.0, std::abs(expected))) return 0.0;
   return gap > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <queue>
@@ -12,6 +13,8 @@ namespace {
 
 constexpr const char* kMapChars = "'#' wall, '.' free, '*' shaded, '1'-'8' start, 'G' shared goal, 'a'-'h' goal of agent 1-8";
 constexpr const char* kKeys = "name, provenance, faithful, goal_reward, collisions, agents, goals, goal N, thin_wall";
+constexpr std::size_t kQuoteLimit = 60;  // characters of the offending text an error repeats
+constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
 
 struct Location {
   int line = 0;
@@ -35,17 +38,61 @@ std::string lower(std::string s) {
   return s;
 }
 
+std::string hex_digits(unsigned char byte) {
+  static constexpr const char* kDigits = "0123456789abcdef";
+  return {kDigits[byte >> 4], kDigits[byte & 0xF]};
+}
+
+// The offending text for an error message: shortened, so a huge line is not echoed whole.
+// Control characters are escaped (\xNN) so that the message prints as one clean line.
+std::string quote(const std::string& text) {
+  std::size_t cut = std::min(text.size(), kQuoteLimit);
+  while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
+  std::string shown;
+  for (std::size_t i = 0; i < cut; ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    shown += (byte < 0x20 || byte == 0x7F) ? "\\x" + hex_digits(byte) : std::string(1, text[i]);
+  }
+  if (cut == text.size()) return "'" + shown + "'";
+  return "'" + shown + "...' (" + std::to_string(text.size()) + " bytes)";
+}
+
+// Byte offset of the first byte that is not part of well-formed UTF-8, or npos.
+std::size_t invalid_utf8_at(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const std::size_t length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
+// The whole (already validated) UTF-8 character starting at byte `at`.
+std::string utf8_character(const std::string& text, std::size_t at) {
+  std::size_t end = at + 1;
+  while (end < text.size() && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) ++end;
+  return text.substr(at, end - at);
+}
+
+std::string hex_byte(unsigned char byte) { return "0x" + hex_digits(byte); }
+
 // Builds a Layout from text, keeping line/column context for error messages.
 class Parser {
  public:
   Parser(const std::string& text, std::string source) : source_(std::move(source)) {
-    std::istringstream in(text);
+    const bool bom = text.compare(0, 3, kUtf8Bom) == 0;
+    std::istringstream in(bom ? text.substr(3) : text);
     std::string line;
     while (std::getline(in, line)) lines_.push_back(line);
     layout_.source = source_;
   }
 
   Layout run() {
+    check_encoding();
     std::size_t i = parse_header();
     parse_map(i);
     index_states();
@@ -62,6 +109,16 @@ class Parser {
     throw LayoutError(msg.str());
   }
 
+  void check_encoding() const {
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      const std::size_t at = invalid_utf8_at(lines_[i]);
+      if (at != std::string::npos)
+        fail({static_cast<int>(i) + 1, static_cast<int>(at) + 1},
+             "not UTF-8 text (byte " + hex_byte(static_cast<unsigned char>(lines_[i][at])) +
+                 "); layout files are UTF-8");
+    }
+  }
+
   // Header: `key: value` lines (and `#` comments) up to the line `map:`.
   std::size_t parse_header() {
     for (std::size_t i = 0; i < lines_.size(); ++i) {
@@ -70,7 +127,7 @@ class Parser {
       if (line.empty() || line[0] == '#') continue;
       const auto colon = line.find(':');
       if (colon == std::string::npos)
-        fail({number, 1}, "expected 'key: value' or 'map:', got '" + line + "'");
+        fail({number, 1}, "expected 'key: value' or 'map:', got " + quote(line));
       const std::string key = lower(trim(line.substr(0, colon)));
       const std::string value = trim(line.substr(colon + 1));
       const auto value_start = lines_[i].find_first_not_of(" \t", lines_[i].find(':') + 1);
@@ -94,25 +151,26 @@ class Parser {
       const std::string v = lower(value);
       if (v == "yes" || v == "true") layout_.faithful = true;
       else if (v == "no" || v == "false") layout_.faithful = false;
-      else fail(at, "expected 'yes' or 'no' for faithful, got '" + value + "'");
+      else fail(at, "expected 'yes' or 'no' for faithful, got " + quote(value));
     } else if (key == "goal_reward") {
       layout_.goal_reward = parse_number(value, at, "goal_reward");
+      if (!std::isfinite(layout_.goal_reward)) fail(at, "expected a finite number for goal_reward, got " + quote(value));
     } else if (key == "collisions") {
       const std::string v = lower(value);
       if (v == "anywhere") layout_.collisions = CollisionScope::Anywhere;
       else if (v == "shaded") layout_.collisions = CollisionScope::Shaded;
-      else fail(at, "expected 'anywhere' or 'shaded' for collisions, got '" + value + "'");
+      else fail(at, "expected 'anywhere' or 'shaded' for collisions, got " + quote(value));
     } else if (key == "agents") {
-      declared_agents_ = static_cast<int>(parse_number(value, at, "agents"));
+      declared_agents_ = parse_agent_count(value, at);
       declared_agents_at_ = at;
     } else if (key == "goals") {
-      if (lower(value) != "swapped") fail(at, "expected 'swapped' for goals, got '" + value + "'");
+      if (lower(value) != "swapped") fail(at, "expected 'swapped' for goals, got " + quote(value));
       goals_swapped_ = true;
       goals_swapped_at_ = at;
     } else if (key.rfind("goal ", 0) == 0) {
       const std::string agent_text = trim(key.substr(5));
       if (agent_text.size() != 1 || agent_text[0] < '1' || agent_text[0] > '8')
-        fail(at, "expected 'goal N' with N in 1..8, got 'goal " + agent_text + "'");
+        fail(at, "expected 'goal N' with N in 1..8, got " + quote("goal " + agent_text));
       explicit_goals_[agent_text[0] - '1'] = GoalSpec{parse_cell(value, at), at};
     } else if (key == "thin_wall") {
       std::istringstream parts(value);
@@ -122,7 +180,7 @@ class Parser {
         fail(at, "expected 'thin_wall: ROW,COL ROW,COL' (two adjacent cells)");
       thin_walls_.push_back({parse_cell(a, at), parse_cell(b, at), at});
     } else {
-      fail(at, "unknown key '" + key + "'; expected one of: " + kKeys);
+      fail(at, "unknown key " + quote(key) + "; expected one of: " + kKeys);
     }
   }
 
@@ -133,7 +191,16 @@ class Parser {
       if (used == value.size()) return x;
     } catch (const std::exception&) {
     }
-    fail(at, "expected a number for " + what + ", got '" + value + "'");
+    fail(at, "expected a number for " + what + ", got " + quote(value));
+  }
+
+  int parse_agent_count(const std::string& value, Location at) const {
+    const bool digits = !value.empty() && value.size() <= 2 &&
+                        std::all_of(value.begin(), value.end(), [](unsigned char c) { return std::isdigit(c); });
+    const int count = digits ? std::stoi(value) : 0;
+    if (count < 1 || count > kMaxAgents)
+      fail(at, "expected a whole number of agents in 1.." + std::to_string(kMaxAgents) + ", got " + quote(value));
+    return count;
   }
 
   Cell parse_cell(const std::string& value, Location at) const {
@@ -141,7 +208,7 @@ class Parser {
     char comma = 0, rest = 0;
     std::istringstream in(value);
     if (!(in >> row >> comma >> col) || comma != ',' || (in >> rest))
-      fail(at, "expected a cell as 'ROW,COL', got '" + value + "'");
+      fail(at, "expected a cell as 'ROW,COL', got " + quote(value));
     return {row, col};
   }
 
@@ -150,11 +217,21 @@ class Parser {
     while (last > first && trim(lines_[last - 1]).empty()) --last;
     if (last == first) fail({static_cast<int>(first) + 1, 1}, "expected map rows after 'map:'");
     map_first_line_ = static_cast<int>(first) + 1;
+    const std::size_t width = lines_[first].size();
+    if (width > 0 && last - first > kMaxLayoutCells / width)
+      fail({map_first_line_, 1}, "map too large: " + std::to_string(last - first) + " rows of " + std::to_string(width) +
+                                     " columns; at most " + std::to_string(kMaxLayoutCells) + " cells");
     layout_.rows = static_cast<int>(last - first);
     for (std::size_t i = first; i < last; ++i) {
       std::string row = lines_[i];
       while (!row.empty() && (row.back() == '\r' || row.back() == ' ' || row.back() == '\t')) row.pop_back();
       const int number = static_cast<int>(i) + 1;
+      const auto non_ascii = std::find_if(row.begin(), row.end(), [](unsigned char c) { return c >= 0x80; });
+      if (non_ascii != row.end()) {
+        const auto at = static_cast<std::size_t>(non_ascii - row.begin());
+        fail({number, static_cast<int>(at) + 1},
+             "unknown map character " + quote(utf8_character(row, at)) + "; expected " + kMapChars);
+      }
       if (i == first) layout_.cols = static_cast<int>(row.size());
       if (static_cast<int>(row.size()) != layout_.cols) {
         std::ostringstream what;
@@ -187,7 +264,7 @@ class Parser {
           if (map_goals_[agent]) fail(at, std::string("duplicate goal '") + ch + "' of agent " + std::to_string(agent + 1));
           map_goals_[agent] = GoalSpec{{r, c}, at};
         } else {
-          fail(at, std::string("unknown map character '") + ch + "'; expected " + kMapChars);
+          fail(at, "unknown map character " + quote(utf8_character(map_[r], c)) + "; expected " + kMapChars);
         }
       }
     }

@@ -1,5 +1,7 @@
 #include "sparsecoord/learner.hpp"
 
+#include <algorithm>
+
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/stopwatch.hpp"
 
@@ -127,9 +129,13 @@ class EpisodeRunner {
 void EpisodeRecords::start(int agents, std::int64_t capacity) {
   n_agents = agents;
   episodes = 0;
-  const auto cells = static_cast<std::size_t>(capacity) * agents;
+  // Reserve what a typical run needs at most; beyond it the records grow with the episodes
+  // actually played, so a huge episode budget costs nothing up front.
+  constexpr std::int64_t kReservedEpisodes = std::int64_t{1} << 16;
+  const std::int64_t reserved = std::min(capacity, kReservedEpisodes);
+  const auto cells = static_cast<std::size_t>(reserved) * agents;
   length.clear();
-  length.reserve(capacity);
+  length.reserve(static_cast<std::size_t>(reserved));
   for (auto* v : {&steps, &collisions}) {
     v->clear();
     v->reserve(cells);

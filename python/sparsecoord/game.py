@@ -13,9 +13,9 @@ import numpy as np
 
 from sparsecoord import _core
 from sparsecoord.layout import Layout, load_layout
+from sparsecoord.limits import MAX_COUNT, MAX_SEED
 
 ACTIONS = ("up", "down", "left", "right")
-MAX_SEED = 2**64 - 1
 
 
 class StepResult(NamedTuple):
@@ -46,11 +46,9 @@ class Game:
         return self.states
 
     def step(self, actions: Any) -> StepResult:
-        """Moves all agents at once; ``actions`` holds one action (0-3) per agent."""
-        array = np.ascontiguousarray(actions, dtype=np.int64)
-        if array.ndim != 1:
-            raise ValueError(f"actions must be a 1-d sequence of {self.n_agents} ints in 0..3")
-        states, rewards, collided, done, truncated = self._core.step(array)
+        """Moves all agents at once; ``actions`` holds one action (an integer in 0..3) per
+        agent. Anything else (floats, booleans, strings, out-of-range integers) is refused."""
+        states, rewards, collided, done, truncated = self._core.step(check_actions(actions, self.n_agents))
         return StepResult(states, rewards, collided.astype(bool), done, truncated)
 
     @property
@@ -114,7 +112,7 @@ class Game:
 
     def random_rollouts(self, episodes: int, seed: int) -> Dict[str, int]:
         """Plays episodes with uniform random actions in C++; returns step and collision counts."""
-        episodes = check_int("episodes", episodes, minimum=0)
+        episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT)
         return dict(self._core.random_rollouts(episodes, check_seed(seed)))
 
     @property
@@ -157,7 +155,7 @@ def make_game(name_or_path: Union[str, PathLike], *, rho: float = 1.0, sigma: fl
     ('previous' or 'start': where a colliding agent goes), ``swap_collisions`` (agents that
     swap cells collide), ``standing_collisions`` (moving into the cell of an agent that stays
     collides; if False only two movers collide), ``unilateral`` (only agent 1 is affected by
-    collisions), ``max_steps`` (>= 1).
+    collisions), ``max_steps`` (1..10**9, ``limits.MAX_COUNT``).
     """
     unknown = sorted(set(options) - set(OPTION_DEFAULTS))
     if unknown:
@@ -177,7 +175,7 @@ def make_game(name_or_path: Union[str, PathLike], *, rho: float = 1.0, sigma: fl
         swap_collisions=check_bool("swap_collisions", opts["swap_collisions"]),
         standing_collisions=check_bool("standing_collisions", opts["standing_collisions"]),
         unilateral=check_bool("unilateral", opts["unilateral"]),
-        max_steps=check_int("max_steps", opts["max_steps"], minimum=1),
+        max_steps=check_int("max_steps", opts["max_steps"], minimum=1, maximum=MAX_COUNT),
     )
     return Game(core, name)
 
@@ -235,6 +233,31 @@ def check_choice(name: str, value: Any, allowed: "tuple[str, ...]") -> str:
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
     return value
+
+
+def check_actions(actions: Any, n_agents: int) -> np.ndarray:
+    """``actions`` as an int64 array of one action in 0..3 per agent, checked before any
+    narrowing: ValueError or TypeError naming the agent and the value otherwise."""
+    allowed = f"a sequence of {n_agents} integers in 0..{len(ACTIONS) - 1}, one per agent"
+    if isinstance(actions, np.ndarray) and actions.ndim == 1:
+        values = actions.tolist()  # numpy scalars become Python ints, floats and bools
+    elif isinstance(actions, (list, tuple)):
+        values = list(actions)
+    else:
+        shape = f" of shape {actions.shape}" if isinstance(actions, np.ndarray) else ""
+        raise TypeError(f"actions must be {allowed}, got {type(actions).__name__}{shape}")
+    if len(values) != n_agents:
+        raise ValueError(f"actions must be {allowed}, got {len(values)} actions")
+    checked = []
+    for agent, value in enumerate(values):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+            raise TypeError(f"action of agent {agent} must be an integer in 0..{len(ACTIONS) - 1}, "
+                            f"got {value!r} ({type(value).__name__})")
+        if not 0 <= int(value) < len(ACTIONS):
+            raise ValueError(f"action of agent {agent} must be in 0..{len(ACTIONS) - 1} "
+                             f"({', '.join(ACTIONS)}), got {int(value)}")
+        checked.append(int(value))
+    return np.asarray(checked, dtype=np.int64)
 
 
 def check_seed(seed: Any) -> int:

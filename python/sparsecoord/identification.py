@@ -12,7 +12,7 @@ from typing import Any, Dict, List, Mapping, Tuple, Union
 import numpy as np
 
 from sparsecoord import _core
-from sparsecoord.game import Game, check_seed, make_game
+from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.params import Param, resolve
 
 METRICS = ("discrete", "shortest_path", "bisimulation")
@@ -104,14 +104,14 @@ class DegreeTable:
 
     def cell_map(self, agent: int = 0) -> np.ndarray:
         """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls."""
+        check_int("agent", agent, minimum=0, maximum=self.game.n_agents - 1)
         layout = self.game.layout
         grid = np.full((layout.rows, layout.cols), np.nan)
         cells = layout.cells
         grid[cells[:, 0], cells[:, 1]] = 0.0
         mine = self.agent == agent
-        for s, d in zip(self.state[mine], self.degree[mine]):
-            r, c = cells[s]
-            grid[r, c] = max(grid[r, c], d)
+        states = self.state[mine]
+        np.maximum.at(grid, (cells[states, 0], cells[states, 1]), self.degree[mine])
         return grid
 
     def rows(self) -> List[Dict[str, Any]]:

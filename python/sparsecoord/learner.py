@@ -8,6 +8,7 @@ from typing import Any, ClassVar, Dict, Mapping, Tuple, Type, Union
 import numpy as np
 
 from sparsecoord.game import Game, check_int, check_seed, make_game
+from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import Param, resolve
 from sparsecoord.results import RunResult, episode_table, evaluation_summary
 
@@ -74,14 +75,29 @@ def train(learner: LearnerSpec, game: Union[str, Game], *, seed: int = 0, episod
           eval_episodes: int = 1_000, **params: Any) -> RunResult:
     """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
     episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad
-    values raise ValueError listing the learner's parameters."""
-    cls = get_learner(learner) if isinstance(learner, str) else learner
-    instance = cls() if isinstance(cls, type) else cls
+    values raise ValueError listing the learner's parameters; ``episodes`` and ``eval_episodes``
+    are integers in [0, limits.MAX_COUNT]."""
+    instance = learner_instance(learner)
     if not isinstance(game, Game):
         game = make_game(game)
     resolved = resolve(instance.name, instance.parameters, params)
-    return instance.run(game, seed=check_seed(seed), episodes=check_int("episodes", episodes, minimum=0),
-                        eval_episodes=check_int("eval_episodes", eval_episodes, minimum=0), params=resolved)
+    # counts are bounded (limits.MAX_COUNT): a huge budget is refused before the core sees it
+    return instance.run(game, seed=check_seed(seed),
+                        episodes=check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT),
+                        eval_episodes=check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT),
+                        params=resolved)
+
+
+def learner_instance(learner: LearnerSpec) -> Learner:
+    """The learner to run: from a registered name, a learner class or an instance (anything
+    with a string ``name``, ``parameters`` and a ``run`` method, as ``Learner`` has)."""
+    spec = get_learner(learner) if isinstance(learner, str) else learner
+    instance = spec() if isinstance(spec, type) else spec
+    if not (isinstance(getattr(instance, "name", None), str) and callable(getattr(instance, "run", None))
+            and hasattr(instance, "parameters")):
+        raise TypeError(f"learner must be a registered learner's name, a sparsecoord.Learner subclass or an "
+                        f"instance of one, got {type(learner).__name__}")
+    return instance
 
 
 def result_from_core(learner: Learner, game: Game, seed: int, params: Mapping[str, Any],

@@ -7,10 +7,13 @@ import numbers
 from dataclasses import dataclass
 from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
 
+from sparsecoord.limits import MAX_COUNT
+
 
 @dataclass(frozen=True)
 class Param:
-    """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'."""
+    """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'. An 'int' without
+    an upper bound gets ``limits.MAX_COUNT``: every count the core receives is bounded."""
 
     name: str
     default: Any
@@ -22,13 +25,18 @@ class Param:
     high_open: bool = False
     choices: Tuple[str, ...] = ()
 
+    def __post_init__(self) -> None:
+        if self.kind == "int" and self.high is None:
+            object.__setattr__(self, "high", MAX_COUNT)
+
     def allowed(self) -> str:
         if self.kind == "choice":
             return "one of " + ", ".join(map(repr, self.choices))
         if self.kind == "bool":
             return "true or false"
-        low = "-inf" if self.low is None else f"{self.low:g}"
-        high = "inf" if self.high is None else f"{self.high:g}"
+        number = (lambda x: f"{int(x)}") if self.kind == "int" else (lambda x: f"{x:g}")
+        low = "-inf" if self.low is None else number(self.low)
+        high = "inf" if self.high is None else number(self.high)
         kind = "an integer" if self.kind == "int" else "a number"
         return f"{kind} in {'(' if self.low_open else '['}{low}, {high}{')' if self.high_open else ']'}"
 

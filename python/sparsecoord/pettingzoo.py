@@ -60,12 +60,12 @@ class SparsecoordParallelEnv(ParallelEnv):
         return {a: obs.copy() for a in self.agents}, {a: {} for a in self.agents}
 
     def step(self, actions: Dict[str, int]):
-        joint = np.zeros(self.game.n_agents, dtype=np.int64)
+        joint: list = [0] * self.game.n_agents  # agents at their goal stay put whatever they get
         for agent in self.agents:
             if agent not in actions:
                 raise ValueError(f"actions must include every live agent; missing {agent!r}")
-            joint[self._index[agent]] = int(actions[agent])
-        result = self.game.step(joint)
+            joint[self._index[agent]] = actions[agent]
+        result = self.game.step(joint)  # checks each action: an integer in 0..3
         acting = list(self.agents)
         obs = self._observation()
         absorbed = self.game.absorbed

@@ -1,12 +1,16 @@
-"""Drawing a game's map as text for the terminal."""
+"""Drawing a game's map as text for the terminal, in time linear in the map's cells."""
 
 from __future__ import annotations
 
 from typing import Optional, Sequence
 
+import numpy as np
+
 from sparsecoord.layout import Layout
 
 WALL, FREE, SHADED = "#", ".", "*"
+UP, DOWN, LEFT, RIGHT = range(4)
+STEP = np.array([(-1, 0), (1, 0), (0, -1), (0, 1)])  # (row, col) offset of each action
 
 
 def render(layout: Layout, positions: Optional[Sequence[int]] = None) -> str:
@@ -16,57 +20,53 @@ def render(layout: Layout, positions: Optional[Sequence[int]] = None) -> str:
     a-h (upper case 'G' when all agents share it); '#' is a wall and '*' a shaded cell.
     """
     glyphs = _cell_glyphs(layout, positions)
-    if not has_thin_walls(layout):
+    blocked = thin_walls(layout)
+    if not blocked.any():
         return "\n".join("".join(row) for row in glyphs)
     lines = []
     for r in range(layout.rows):
-        lines.append(_cell_row(layout, glyphs, r))
+        lines.append(_cell_row(glyphs[r], blocked[r, :, RIGHT]))
         if r + 1 < layout.rows:
-            lines.append(_wall_row(layout, r))
+            lines.append(" ".join("-" if wall else " " for wall in blocked[r, :, DOWN]))
     return "\n".join(line.rstrip() for line in lines)
+
+
+def thin_walls(layout: Layout) -> np.ndarray:
+    """(rows, cols, 4) booleans: True where a move from a free cell into the neighbouring
+    free cell is blocked by a thin wall."""
+    cells = layout.cells  # each property access copies the table once; read it once
+    neighbour = layout.neighbour
+    grid = np.full((layout.rows + 2, layout.cols + 2), -1, dtype=np.int64)  # a border of walls
+    grid[cells[:, 0] + 1, cells[:, 1] + 1] = np.arange(len(cells))
+    blocked = np.zeros((layout.rows, layout.cols, 4), dtype=bool)
+    for action, (dr, dc) in enumerate(STEP):
+        target = grid[cells[:, 0] + 1 + dr, cells[:, 1] + 1 + dc]
+        blocked[cells[:, 0], cells[:, 1], action] = (target >= 0) & (neighbour[:, action] != target)
+    return blocked
 
 
 def has_thin_walls(layout: Layout) -> bool:
     """True when some move between two free neighbouring cells is blocked."""
-    cells = layout.cells
-    for s in range(layout.n_states):
-        r, c = cells[s]
-        for action, (dr, dc) in enumerate(((-1, 0), (1, 0), (0, -1), (0, 1))):
-            t = layout.state_at(int(r + dr), int(c + dc))
-            if t >= 0 and layout.neighbour[s, action] != t:
-                return True
-    return False
+    return bool(thin_walls(layout).any())
 
 
 def _cell_glyphs(layout: Layout, positions: Optional[Sequence[int]]) -> "list[list[str]]":
-    glyphs = [[WALL] * layout.cols for _ in range(layout.rows)]
     cells = layout.cells
-    shaded = layout.shaded
-    for s in range(layout.n_states):
-        glyphs[cells[s, 0]][cells[s, 1]] = SHADED if shaded[s] else FREE
+    glyphs = np.full((layout.rows, layout.cols), WALL)
+    glyphs[cells[:, 0], cells[:, 1]] = np.where(layout.shaded.astype(bool), SHADED, FREE)
     goals = list(layout.goals)
     shared = len(goals) > 1 and len(set(goals)) == 1
     for agent, goal in enumerate(goals):
-        glyphs[cells[goal, 0]][cells[goal, 1]] = "G" if shared else "abcdefgh"[agent]
+        glyphs[cells[goal, 0], cells[goal, 1]] = "G" if shared else "abcdefgh"[agent]
     for agent, state in enumerate(positions if positions is not None else layout.starts):
-        glyphs[cells[state, 0]][cells[state, 1]] = str(agent + 1)
-    return glyphs
+        glyphs[cells[state, 0], cells[state, 1]] = str(agent + 1)
+    return glyphs.tolist()
 
 
-def _cell_row(layout: Layout, glyphs: "list[list[str]]", r: int) -> str:
+def _cell_row(glyphs: "list[str]", wall_on_right: np.ndarray) -> str:
     out = []
-    for c in range(layout.cols):
-        out.append(glyphs[r][c])
-        if c + 1 < layout.cols:
-            out.append("|" if _thin_wall(layout, (r, c), (r, c + 1), action=3) else " ")
+    for c, glyph in enumerate(glyphs):
+        out.append(glyph)
+        if c + 1 < len(glyphs):
+            out.append("|" if wall_on_right[c] else " ")
     return "".join(out)
-
-
-def _wall_row(layout: Layout, r: int) -> str:
-    return " ".join("-" if _thin_wall(layout, (r, c), (r + 1, c), action=1) else " "
-                    for c in range(layout.cols))
-
-
-def _thin_wall(layout: Layout, a: "tuple[int, int]", b: "tuple[int, int]", action: int) -> bool:
-    s, t = layout.state_at(*a), layout.state_at(*b)
-    return s >= 0 and t >= 0 and layout.neighbour[s, action] != t

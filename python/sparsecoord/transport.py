@@ -21,12 +21,14 @@ Input rules, enforced with ``ValueError``:
 
 from __future__ import annotations
 
+import numbers
 import operator
 from typing import Any, NamedTuple, Optional, Union, overload
 
 import numpy as np
 
 from sparsecoord import _core
+from sparsecoord.limits import MAX_COUNT
 
 try:  # Python >= 3.8
     from typing import Literal
@@ -63,10 +65,21 @@ class TransportResult(NamedTuple):
 
 
 def _float_array(value: Any, name: str, ndim: int) -> np.ndarray:
-    array = np.asarray(value, dtype=np.float64)
-    if array.ndim != ndim:
-        raise ValueError(f"{name} must be a {ndim}-d array, got shape {array.shape}")
-    return np.ascontiguousarray(array)
+    """``value`` as a contiguous float64 array of ``ndim`` dimensions; anything that is not
+    real numbers (strings, complex values, None, ragged lists) is refused, never cast."""
+    try:
+        raw = np.asarray(value)
+    except ValueError as exc:  # ragged nested lists
+        raise ValueError(f"{name} must be a {ndim}-d array of real numbers ({exc})") from None
+    if raw.dtype == object:
+        if not all(isinstance(x, numbers.Real) for x in raw.flat):
+            bad = next(x for x in raw.flat if not isinstance(x, numbers.Real))
+            raise TypeError(f"{name} must hold real numbers, got {type(bad).__name__} {bad!r}")
+    elif raw.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must hold real numbers, got an array of dtype {raw.dtype}")
+    if raw.ndim != ndim:
+        raise ValueError(f"{name} must be a {ndim}-d array, got shape {raw.shape}")
+    return np.ascontiguousarray(raw, dtype=np.float64)
 
 
 @overload
@@ -156,9 +169,23 @@ def bisimulation_metric(
         _float_array(transition, "transition", 3),
         _float_array(reward, "reward", 2),
         flags,
-        float(c_r),
-        float(c_t),
-        float(tol),
-        operator.index(max_iter),
+        _real("c_r", c_r),
+        _real("c_t", c_t),
+        _real("tol", tol),
+        _count("max_iter", max_iter),
     )
     return metric
+
+
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    return float(value)
+
+
+def _count(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if not 1 <= int(value) <= MAX_COUNT:
+        raise ValueError(f"{name} must be an integer in [1, {MAX_COUNT}], got {int(value)}")
+    return int(value)

@@ -34,15 +34,16 @@
 
 namespace sparsecoord {
 
-// The last `capacity` values pushed (a ring buffer).
+// The last `capacity` values pushed (a ring buffer that grows with the values pushed, so
+// memory follows what was observed, not the capacity).
 class RewardWindow {
  public:
   explicit RewardWindow(int capacity = 0);
 
   void push(double value);
-  int size() const { return size_; }
-  int capacity() const { return static_cast<int>(values_.size()); }
-  bool full() const { return size_ == capacity(); }
+  int size() const { return static_cast<int>(values_.size()); }
+  int capacity() const { return capacity_; }
+  bool full() const { return size() == capacity_; }
 
   double mean() const;
   double variance() const;  // sample variance (divisor n - 1); 0 for a constant window
@@ -53,8 +54,8 @@ class RewardWindow {
 
  private:
   std::vector<double> values_;
-  int next_ = 0;
-  int size_ = 0;
+  int capacity_ = 0;
+  int next_ = 0;  // the slot the next value overwrites, once full
 };
 
 // A one-sample two-sided t-test with a fixed number of samples: p < significance exactly

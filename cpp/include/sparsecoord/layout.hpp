@@ -6,10 +6,14 @@
 #include "sparsecoord/types.hpp"
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace sparsecoord {
+
+// Largest map (rows x cols, walls included) the parser accepts: 4096 x 4096.
+constexpr std::size_t kMaxLayoutCells = std::size_t{1} << 24;
 
 // Where agents can collide: in any cell, or only in shaded cells.
 enum class CollisionScope { Anywhere, Shaded };

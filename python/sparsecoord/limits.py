@@ -1,0 +1,13 @@
+"""The documented ranges of what the public API accepts (docs/limits.md).
+
+Every count (episodes, evaluation episodes, sampling and solo episodes, steps per episode,
+window sizes, sample minima, re-identification periods) is an integer of at most
+``MAX_COUNT``: well inside the core's integer types, and far beyond any run this machine
+finishes. Memory grows with what a run observes (episodes played, states visited, rewards
+seen), never with a count's value, so a large bound costs nothing until it is used.
+"""
+
+MAX_COUNT = 10**9
+MAX_SEED = 2**64 - 1  # seeds are unsigned 64-bit integers
+MAX_AGENTS = 8  # the layout format's starts '1'..'8'
+MAX_LAYOUT_CELLS = 2**24  # rows x cols of a map, walls included (4096 x 4096)
