@@ -30,6 +30,8 @@ def fresh_plugins(monkeypatch):
         monkeypatch.setattr(plugins, name, None)
     monkeypatch.setattr(plugins, "_distributions", {})
     monkeypatch.setattr(plugins, "_failures", [])
+    monkeypatch.setattr(plugins, "_disabled", [])
+    monkeypatch.setattr(plugins, "_reported", set())
     yield
     for name in ("_manager", "_registry"):
         setattr(plugins, name, None)

@@ -41,3 +41,124 @@ def test_demo_plays_episodes(capsys):
     assert main(["demo", "HG", "--episodes", "2", "--seed", "1"]) == 0
     out = capsys.readouterr().out
     assert out.count("episode ") == 2 and "collisions" in out
+
+
+# -- errors: one line on stderr, a non-zero status, --debug for the traceback (issue 10) ---------
+import errno
+import os
+import subprocess
+import sys
+
+import pytest
+
+from sparsecoord import cli
+
+
+def one_error(capsys, *names):
+    """The command's stderr is exactly one 'sparsecoord: error:' line naming ``names``."""
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("sparsecoord: error: ") and len(lines[0]) <= 400, lines[0]
+    for name in names:
+        assert str(name) in lines[0], (name, lines[0])
+    return lines[0]
+
+
+def test_degree_out_creates_missing_directories_and_names_what_it_wrote(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "new" / "dirs" / "ttg"  # no suffix: the PNG is ttg.png
+    assert main(["degree", "TTG", "--out", str(out)]) == 0
+    assert f"wrote {out}.png and {out}.csv" in capsys.readouterr().out
+    assert (out.parent / "ttg.png").read_bytes()[:4] == b"\x89PNG" and (out.parent / "ttg.csv").is_file()
+    assert main(["degree", "TTG", "--agent", "1", "--out", str(tmp_path)]) == 0  # a directory: files inside
+    assert f"wrote {tmp_path / 'degree_TTG_agent2.png'} and " in capsys.readouterr().out
+
+
+def test_degree_out_under_a_file_is_one_line(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    assert main(["degree", "TTG", "--out", str(tmp_path / "afile" / "x.png")]) == 2
+    one_error(capsys, "--out", tmp_path / "afile", "is a file")
+    assert main(["degree", "TTG", "--out", str(tmp_path / "heat.csv")]) == 2
+    one_error(capsys, "--out", "heat.csv")
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_degree_out_under_dev_full(capsys):
+    assert main(["degree", "TTG", "--out", "/dev/full/x"]) == 2
+    one_error(capsys, "--out /dev/full/x", "/dev/full is a file")
+
+
+def test_huge_episode_budgets_are_refused_before_the_core(capsys):
+    import sparsecoord
+    from sparsecoord.limits import MAX_COUNT
+
+    assert main(["run", "iql", "TTG", "--episodes", "3000000000"]) == 2
+    one_error(capsys, "--episodes", f"[0, {MAX_COUNT}]", "3000000000")
+    assert main(["run", "iql", "TTG", "--eval-episodes", str(MAX_COUNT + 1)]) == 2
+    one_error(capsys, "--eval-episodes")
+    with pytest.raises(ValueError, match=r"episodes must be an integer in \[0, 1000000000\], got 3000000000"):
+        sparsecoord.train("iql", "TTG", episodes=3_000_000_000)
+    with pytest.raises(ValueError, match="eval_episodes must be an integer in"):
+        sparsecoord.train("iql", "TTG", episodes=10, eval_episodes=2**40)
+
+
+def test_argparse_errors_and_no_command_are_one_line(capsys):
+    assert main(["run", "iql", "TTG", "--episodes", "lots"]) == 2
+    one_error(capsys, "--episodes", "invalid int value", "sparsecoord run --help")
+    assert main([]) == 2
+    one_error(capsys, "no command given", "bench")
+    assert main(["nonsense"]) == 2
+    one_error(capsys, "invalid choice: 'nonsense'")
+
+
+def test_debug_shows_the_traceback_before_or_after_the_command(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    out = str(tmp_path / "afile" / "x.png")
+    for argv in (["--debug", "degree", "TTG", "--out", out], ["degree", "TTG", "--out", out, "--debug"]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("Traceback (most recent call last):") and "prepare_directory" in err
+        assert err.splitlines()[-1].startswith("sparsecoord: error: --out ")
+
+
+@pytest.mark.parametrize("exc, status, words", [
+    (KeyError("summary"), 1, ["internal error: KeyError: 'summary'", "--debug"]),
+    (RuntimeError("boom"), 1, ["internal error: RuntimeError: boom", "--debug"]),
+    (MemoryError("std::bad_alloc"), 1, ["out of memory (std::bad_alloc)", "--episodes"]),
+    (OSError(errno.ENOSPC, "No space left on device", "/data/x.csv"), 2, ["/data/x.csv: No space left on device"]),
+    (PermissionError(errno.EACCES, "Permission denied", "/etc/x"), 2, ["/etc/x: Permission denied"]),
+    (ValueError("first line\nsecond line " + "x" * 5000), 2, ["first line second line xxx", "..."]),
+    (ImportError("plots need the 'plot' extra"), 2, ["plots need the 'plot' extra"]),
+])
+def test_any_exception_is_one_line_with_its_status(monkeypatch, capsys, exc, status, words):
+    def failing(args):
+        raise exc
+
+    monkeypatch.setattr(cli, "cmd_list", failing)
+    assert main(["list"]) == status
+    one_error(capsys, *words)
+
+
+def test_ctrl_c_is_status_130(monkeypatch, capsys):
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "cmd_list", interrupted)
+    assert main(["list"]) == 130
+    assert capsys.readouterr().err == "sparsecoord: interrupted\n"
+
+
+def test_stdout_closed_early_is_quiet():
+    """`sparsecoord list --json | head -1`: the reader is gone before we write."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    env = {**os.environ, "SKBUILD_EDITABLE_VERBOSE": "0"}  # no rebuild log of an editable install
+    try:
+        proc = subprocess.run([sys.executable, "-c", "import sys; from sparsecoord.cli import main; sys.exit(main())",
+                               "list", "--json"], stdout=write_end, stderr=subprocess.PIPE, text=True, env=env,
+                              timeout=300)
+    finally:
+        os.close(write_end)
+    assert proc.returncode == 141, proc.stderr
+    assert "Traceback" not in proc.stderr and "Exception ignored" not in proc.stderr
+    assert "BrokenPipe" not in proc.stderr and "error" not in proc.stderr

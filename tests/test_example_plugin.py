@@ -45,3 +45,16 @@ def test_pure_python_learner_runs_through_train(with_example):
 def test_core_learner_runs_on_the_plugin_map(with_example):
     result = sparsecoord.train("ddl", "CORRIDORS", seed=0, episodes=300, eval_episodes=20)
     assert min(result.summary["reached"]) == 1.0
+
+
+def test_the_readme_commands_run_with_text_output(with_example, capsys):
+    from sparsecoord.cli import main
+
+    assert main(["list"]) == 0
+    listing = capsys.readouterr().out
+    assert "CORRIDORS" in listing and "py-iql" in listing and "plugin example" in listing
+    assert main(["run", "py-iql", "CORRIDORS", "--episodes", "200", "--eval-episodes", "20"]) == 0
+    out = capsys.readouterr().out
+    assert "py-iql on CORRIDORS (seed 0): greedy policy over 20 episodes" in out
+    assert out.count("  agent ") == 2 and "reached goal" in out
+    assert "time: total " in out  # the framework times every learner's run

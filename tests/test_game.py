@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import sparsecoord
 
@@ -306,3 +308,25 @@ def test_counts_have_a_documented_upper_bound():
 def test_unknown_game_lists_registered_ones():
     with pytest.raises(ValueError, match="neither a registered game .*TTG"):
         sparsecoord.make_game("NOPE")
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(
+    st.lists(st.one_of(st.integers(-(2**65), 2**65), st.floats(), st.booleans(), st.text(max_size=2), st.none()),
+             max_size=3),
+    st.integers(), st.text(max_size=3), st.none(),
+    st.builds(lambda v, t: np.array(v).astype(t), st.lists(st.integers(0, 255), max_size=3),
+              st.sampled_from([np.int8, np.uint8, np.int64, np.uint64, np.float32, np.bool_, np.complex64])),
+))
+def test_any_actions_move_the_agents_or_are_refused_without_moving_them(actions):
+    game = sparsecoord.make_game("TTG")
+    game.reset(0)
+    before = game.states.tolist()
+    try:
+        result = game.step(actions)
+    except (ValueError, TypeError) as exc:
+        assert "action" in str(exc)
+        assert game.states.tolist() == before and game.steps == 0
+        return
+    assert len(actions) == 2 and all(int(a) == a and 0 <= a <= 3 for a in actions)
+    assert result.states.tolist() == game_after_one_step([int(a) for a in actions])

@@ -1,4 +1,5 @@
-"""Plugins: entry points load one at a time, failures are reported, duplicates named."""
+"""Plugins: entry points load one at a time; a failing, clashing or invalid plugin is
+recorded with its distribution and everything else keeps working."""
 
 import textwrap
 
@@ -37,6 +38,9 @@ MAP_PLUGIN = """
         class Walker:
             "Always walks right."
             name = "walker"
+            parameters = ()
+            def run(self, game, **kwargs):
+                raise NotImplementedError
         register(Walker)
 """
 
@@ -59,33 +63,49 @@ def test_third_party_plugin_adds_a_game_and_a_learner(tmp_path, monkeypatch, fre
     assert "TTG" in reg.games  # the built-ins still load
 
 
-def test_broken_plugin_is_reported_and_others_keep_working(tmp_path, monkeypatch, fresh_plugins):
+def test_broken_plugin_is_reported_and_others_keep_working(tmp_path, monkeypatch, fresh_plugins, capsys):
     install_fake_distribution(tmp_path, monkeypatch, "broken-plugin",
                               {"broken_plugin": "raise ImportError('missing dependency xyz')"},
                               {"broken": "broken_plugin"})
-    with pytest.warns(RuntimeWarning, match="broken"):
-        reg = plugins.registry()
+    reg = plugins.registry()
     assert "TTG" in reg.games
     [failure] = reg.failures
     assert failure.plugin == "broken" and failure.distribution == "broken-plugin 1.0"
     assert "missing dependency xyz" in failure.error
+    err = capsys.readouterr().err.splitlines()
+    assert err == ["sparsecoord: warning: skipped plugin 'broken' from broken-plugin 1.0: "
+                   "ImportError: missing dependency xyz"]
+    plugins.registry()
+    assert capsys.readouterr().err == ""  # once per process
 
 
-def test_duplicate_game_name_names_both_sources(tmp_path, monkeypatch, fresh_plugins):
+def test_a_clash_keeps_the_built_in_and_names_both_sources(tmp_path, monkeypatch, fresh_plugins):
     install_fake_distribution(tmp_path, monkeypatch, "dup-plugin",
                               {"dup_plugin": MAP_PLUGIN.replace("{name}", "TTG")}, {"dup": "dup_plugin"})
-    with pytest.raises(plugins.PluginError) as info:
-        plugins.registry()
-    message = str(info.value)
-    assert "game 'TTG' is registered twice" in message
-    assert "plugin 'games' (sparsecoord" in message and "plugin 'dup' (dup-plugin 1.0)" in message
+    reg = plugins.registry()
+    assert reg.games["TTG"].source.plugin == "games"
+    assert sparsecoord.make_game("TTG").layout.n_states == 25  # the built-in map
+    [failure] = reg.failures
+    assert failure.plugin == "dup" and failure.distribution == "dup-plugin 1.0"
+    assert "game 'TTG' is registered twice" in failure.error
+    assert "plugin 'games' (sparsecoord" in failure.error and "plugin 'dup' (dup-plugin 1.0)" in failure.error
+    assert "walker" in reg.learners and "ISR" in reg.games  # the rest of both plugins stays
+
+
+def test_plugins_can_be_disabled_by_entry_point_name(tmp_path, monkeypatch, fresh_plugins):
+    install_fake_distribution(tmp_path, monkeypatch, "dup-plugin",
+                              {"dup_plugin": MAP_PLUGIN.replace("{name}", "TTG")}, {"dup": "dup_plugin"})
+    monkeypatch.setenv("SPARSECOORD_DISABLE_PLUGINS", "dup, learners")
+    reg = plugins.registry()
+    assert reg.failures == [] and sorted(reg.disabled) == ["dup", "learners"]
+    assert "walker" not in reg.learners and "ddl" not in reg.learners and "TTG" in reg.games
 
 
 def test_in_process_plugin_registration(fresh_plugins):
     class Plugin:
         @sparsecoord.hookimpl
         def register_learners(self, register):
-            class Still:
+            class Still(sparsecoord.Learner):
                 name = "still"
             register(Still)
 
@@ -95,12 +115,62 @@ def test_in_process_plugin_registration(fresh_plugins):
     assert "still" not in plugins.registry().learners
 
 
-def test_learner_without_name_is_rejected(fresh_plugins):
+class Plain:
+    """Not a learner: no run method."""
+    name = "plain"
+
+
+class Declared(sparsecoord.Learner):
+    name = "declared"
+    parameters = (sparsecoord.Param("a", 1, "int", "a count", low=0),
+                  sparsecoord.Param("a", 2, "int", "the same name", low=0))
+
+
+@pytest.mark.parametrize("learner, words", [
+    (object(), "has no string 'name'"),
+    (Plain, "learner 'plain' has no 'run' method"),
+    (Declared, "parameter 'a' is declared twice"),
+])
+def test_an_invalid_learner_is_recorded_and_the_others_stay(fresh_plugins, learner, words):
     class Plugin:
         @sparsecoord.hookimpl
         def register_learners(self, register):
-            register(object())
+            register(learner)
 
-    sparsecoord.register_plugin(Plugin(), name="nameless")
-    with pytest.raises(plugins.PluginError, match="without a string 'name'"):
-        plugins.registry()
+    sparsecoord.register_plugin(Plugin(), name="bad")
+    reg = plugins.registry()
+    [failure] = reg.failures
+    assert failure.plugin == "bad" and words in failure.error
+    assert "ddl" in reg.learners
+
+
+def test_a_hook_that_raises_or_registers_a_bad_map_is_recorded(fresh_plugins, tmp_path):
+    bad_map = tmp_path / "BAD.txt"
+    bad_map.write_text("name: BAD\nmap:\n1.x\n")
+
+    class Plugin:
+        @sparsecoord.hookimpl
+        def register_games(self, register):
+            register(bad_map)
+            raise RuntimeError("oops")
+
+    sparsecoord.register_plugin(Plugin(), name="shaky")
+    reg = plugins.registry()
+    errors = sorted(f.error for f in reg.failures)
+    assert any("unknown map character 'x'" in e and "invalid game" in e for e in errors), errors
+    assert any("its hook raised RuntimeError: oops" in e for e in errors), errors
+    assert "BAD" not in reg.games and "TTG" in reg.games
+
+
+@pytest.mark.parametrize("kwargs, words", [
+    ({"kind": "str"}, "kind must be one of"),
+    ({"kind": "int", "default": 5, "low": 10}, "its default is not allowed"),
+    ({"kind": "float", "default": 1.5, "low": 2.0, "high": 1.0}, "low (2.0) is above high (1.0)"),
+    ({"kind": "choice", "default": "z", "choices": ("a", "b")}, "x must be one of 'a', 'b', got 'z'"),
+    ({"kind": "choice", "default": "a"}, "non-empty tuple of string choices"),
+])
+def test_parameter_declarations_are_checked_when_made(kwargs, words):
+    kwargs = {"default": 1, **kwargs}
+    with pytest.raises(ValueError) as info:
+        sparsecoord.Param("x", kwargs.pop("default"), kwargs.pop("kind"), "doc", **kwargs)
+    assert words in str(info.value) and "parameter 'x'" in str(info.value)

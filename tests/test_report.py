@@ -3,6 +3,7 @@
 import csv
 import io
 import json
+import re
 
 import numpy as np
 import pytest
@@ -193,3 +194,123 @@ def test_progress_bar_on_a_terminal():
 
 def test_format_duration():
     assert [format_duration(s) for s in (4.4, 65, 3 * 3600 + 125)] == ["4s", "1m05s", "3h02m"]
+
+
+# -- damaged results directories (issue 10) --------------------------------------------------------
+import errno
+import os
+
+
+def stderr_lines(capsys):
+    return capsys.readouterr().err.splitlines()
+
+
+def test_garbage_lines_and_records_missing_keys_are_skipped_with_a_warning(tmp_path, capsys):
+    make_directory(tmp_path)
+    with open(tmp_path / "runs.jsonl", "a", encoding="utf-8") as handle:
+        handle.write("garbage\n[1, 2]\n")
+        handle.write(json.dumps({k: v for k, v in RECORDS[0].items() if k != "scenario"}) + "\n")
+        handle.write(json.dumps({**RECORDS[0], "summary": None}) + "\n")
+        handle.write(json.dumps({**RECORDS[0], "key": "no-slashes"}) + "\n")
+    with open(tmp_path / "runs.jsonl", "ab") as handle:
+        handle.write(b"\xff\xfe not text\n")
+    assert main(["report", str(tmp_path)]) == 0
+    err = stderr_lines(capsys)
+    runs = tmp_path / "runs.jsonl"
+    assert err == [f"sparsecoord: warning: {runs}:6: not valid JSON (a write cut short?), skipped",
+                   f"sparsecoord: warning: {runs}:7: not a JSON object but an array, skipped",
+                   f"sparsecoord: warning: {runs}:8: record without 'scenario', skipped",
+                   f"sparsecoord: warning: {runs}:9: record's 'summary' is null, not an object, skipped",
+                   f"sparsecoord: warning: {runs}:10: record's 'key' 'no-slashes' is not "
+                   "learner/game/scenario/run, skipped",
+                   f"sparsecoord: warning: {runs}: 1 more lines that are not valid records skipped"]
+    with open(tmp_path / "table1.csv") as handle:  # the good records are all there
+        assert [(r["game"], r["learner"], r["runs"]) for r in csv.DictReader(handle)] == [
+            ("TTG", "cq", "1"), ("TTG", "ddl", "2"), ("CMU", "ddl", "1")]
+    store = ResultsStore(tmp_path, warn=None)  # quiet; the caller reads the problems
+    assert len(store.records()) == 5 and store.unreadable == 6
+    assert store.problems[0] == f"{runs}:6: not valid JSON (a write cut short?), skipped"
+
+
+def test_a_directory_of_nothing_but_garbage(tmp_path, capsys):
+    (tmp_path / "runs.jsonl").write_text("junk\n")
+    assert main(["report", str(tmp_path)]) == 2
+    err = stderr_lines(capsys)
+    assert len(err) == 2 and err[0].endswith("runs.jsonl:1: not valid JSON (a write cut short?), skipped")
+    assert err[1].startswith("sparsecoord: error: ") and "holds no runs" in err[1]
+    assert main(["report", str(tmp_path / "missing")]) == 2
+    assert stderr_lines(capsys) == [f"sparsecoord: error: {tmp_path / 'missing'}: no such directory "
+                                    "(give the --out directory of sparsecoord bench)"]
+    assert main(["plot", str(tmp_path / "runs.jsonl")]) == 2
+    assert "is not a directory" in stderr_lines(capsys)[0]
+
+
+def test_plot_skips_runs_whose_curves_are_missing_or_damaged(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    store = make_directory(tmp_path)
+    by_key = {r["key"]: r for r in store.records()}
+    missing = tmp_path / by_key["ddl/CMU/stochastic/0"]["curves"]
+    missing.unlink()
+    damaged = tmp_path / by_key["cq/TTG/stochastic/0"]["curves"]
+    damaged.write_bytes(b"garbage")
+    assert main(["plot", str(tmp_path), "--window", "5"]) == 0
+    err = stderr_lines(capsys)
+    assert err == [f"sparsecoord: warning: {damaged}: not a curves file (not an .npz archive); "
+                   "run cq/TTG/stochastic/0 not plotted",
+                   f"sparsecoord: warning: {missing}: no such curves file; run ddl/CMU/stochastic/0 not plotted"]
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["arps_stochastic_TTG.png"]
+    for record in by_key.values():
+        if record.get("curves"):
+            (tmp_path / record["curves"]).unlink(missing_ok=True)
+    assert main(["plot", str(tmp_path)]) == 2
+    err = stderr_lines(capsys)
+    assert err[-1] == (f"sparsecoord: error: {tmp_path} holds no successful runs with readable curves "
+                       "(see the warnings above)")
+    assert all(line.startswith("sparsecoord: warning: ") for line in err[:-1])
+
+
+def test_load_curves_names_the_file(tmp_path):
+    store = make_directory(tmp_path)
+    record = store.records()[0]
+    (tmp_path / record["curves"]).write_bytes(b"PK\x03\x04 cut short")
+    with pytest.raises(ValueError, match=r"\.npz: damaged curves file \(BadZipFile"):
+        store.load_curves(record)
+    with pytest.raises(ValueError, match="run ddl/TTG/stochastic/0 has no curves file"):
+        store.load_curves({"key": "ddl/TTG/stochastic/0"})
+
+
+def test_writes_that_fail_name_the_file(tmp_path, monkeypatch):
+    store = ResultsStore(tmp_path)
+
+    def full(fd):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    with store.writing():
+        monkeypatch.setattr(os, "fsync", full)
+        with pytest.raises(OSError) as info:
+            store.append(RECORDS[0])
+        assert info.value.errno == errno.ENOSPC
+        assert info.value.strerror == f"cannot write {tmp_path / 'runs.jsonl'}: No space left on device"
+        with pytest.raises(OSError) as info:
+            store.append(RECORDS[0], {"arps": np.zeros((3, 2))})
+        assert re.fullmatch(r"cannot write .*/curves/ddl_TTG_stochastic_000_\w+\.npz: No space left on device",
+                            info.value.strerror)
+        with pytest.raises(OSError) as info:
+            store.update_manifest({"learners": ["ddl"]})
+        assert info.value.strerror == f"cannot write {tmp_path / 'manifest.json'}: No space left on device"
+        monkeypatch.undo()
+    assert not list(tmp_path.glob(".*.tmp")) and not list((tmp_path / "curves").iterdir())  # no debris
+    assert not (tmp_path / "manifest.json").exists()
+
+
+def test_manifest_must_be_a_json_object(tmp_path):
+    store = ResultsStore(tmp_path)
+    for text, problem in (("[]", "not a JSON object but an array"), ("{", "not valid JSON"),
+                          ('{"learners": {}}', "'learners' is an object, not an array")):
+        (tmp_path / "manifest.json").write_text(text)
+        with pytest.raises(ValueError, match=rf"manifest.json: {re.escape(problem)}"):
+            store.read_manifest()
+    (tmp_path / "manifest.json").unlink()
+    (tmp_path / "manifest.json").mkdir()
+    with pytest.raises(ValueError, match="manifest.json: not a regular file"):
+        store.read_manifest()

@@ -5,6 +5,7 @@
 
 void bind_layout(nanobind::module_& m);
 void bind_game(nanobind::module_& m);
+void bind_vector_game(nanobind::module_& m);
 void bind_learner(nanobind::module_& m);
 void bind_transport(nanobind::module_& m);
 void bind_competitors(nanobind::module_& m);

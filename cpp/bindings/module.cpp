@@ -15,6 +15,7 @@ NB_MODULE(_core, m) {
   });
   bind_layout(m);
   bind_game(m);
+  bind_vector_game(m);
   bind_learner(m);
   bind_transport(m);
   bind_competitors(m);

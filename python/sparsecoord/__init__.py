@@ -14,6 +14,7 @@ from sparsecoord.params import Param
 from sparsecoord.plugins import register_plugin, registry, unregister_plugin
 from sparsecoord.results import RunResult
 from sparsecoord.transport import bisimulation_metric, discrete_metric, kantorovich, kantorovich_batch
+from sparsecoord.vector import VectorGame, VectorStep, make_vector_game
 
 __version__ = "0.1.0"
 
@@ -45,6 +46,9 @@ __all__ = [
     "register_plugin",
     "registry",
     "unregister_plugin",
+    "VectorGame",
+    "VectorStep",
+    "make_vector_game",
     "bisimulation_metric",
     "discrete_metric",
     "kantorovich",

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import platform
+import re
 import socket
 import sys
 import time
@@ -26,6 +27,7 @@ from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, 
 import numpy as np
 
 from sparsecoord.game import MAX_SEED
+from sparsecoord.limits import MAX_COUNT
 
 if TYPE_CHECKING:
     from sparsecoord.executors import Pool
@@ -131,7 +133,7 @@ class RunSpec:
     """One run: everything ``execute_run`` needs, as plain picklable data."""
 
     learner: str
-    game: str  # canonical name (a registered game's, or the layout's)
+    game: str  # the game's name in keys and records (GameChoice.name)
     game_source: str  # what make_game gets: the registered name or the layout file's path
     scenario: Scenario
     run: int
@@ -150,18 +152,33 @@ class RunSpec:
         return f"{self.learner} {self.game} {self.scenario.name} #{self.run}"
 
     def config(self) -> Dict[str, Any]:
-        """What a stored run must match to count as this one (JSON-native values)."""
-        return {"learner": self.learner, "game": self.game, "scenario": asdict(self.scenario),
-                "run": self.run, "seed": self.seed, "episodes": self.episodes,
-                "eval_episodes": self.eval_episodes, "max_steps": self.max_steps,
-                "overrides": dict(self.overrides)}
+        """What a stored run must match to count as this one (JSON-native values); a layout
+        file's path is recorded too (its content is in the game's name)."""
+        config = {"learner": self.learner, "game": self.game, "scenario": asdict(self.scenario),
+                  "run": self.run, "seed": self.seed, "episodes": self.episodes,
+                  "eval_episodes": self.eval_episodes, "max_steps": self.max_steps,
+                  "overrides": dict(self.overrides)}
+        if self.game_source != self.game:
+            config["game_source"] = self.game_source
+        return config
 
 
 @dataclass(frozen=True)
 class GameChoice:
+    """A game of a sweep. ``name`` keys its runs and records: a registered game's name, or for
+    a layout file ``<layout name>@<hash>``, the hash (sha256) of the file's resolved path and
+    content, so a file never shares keys with a registered game or another file, whatever
+    its ``name:`` line says, and an edited file is a new game."""
+
     name: str
-    source: str
+    source: str  # what make_game gets: the registered name, or the layout file's resolved path
     size: int  # cells x agents: larger games run first, so the last runs are the short ones
+    title: str = ""  # the registered name, or the layout's ``name:``
+    given: str = ""  # as the command line named it
+
+    @property
+    def is_file(self) -> bool:
+        return self.source != self.name
 
 
 @dataclass
@@ -209,19 +226,48 @@ def select_learners(names: Optional[Sequence[str]]) -> Tuple[List[str], List[str
 
 
 def select_games(names: Sequence[str]) -> List[GameChoice]:
-    """Registered games or layout files, resolved (unknown ones raise, listing the registered)."""
-    from pathlib import Path
+    """Registered games or layout files, resolved (unknown ones raise, listing the registered).
 
+    A game named twice (``TTG,ttg``, the same file twice) counts once; two different games
+    with the same name (a layout file whose ``name:`` is ``TTG`` beside the registered TTG,
+    two files both named ``maze``) are a ValueError naming both."""
     from sparsecoord.game import resolve_layout
     from sparsecoord.plugins import registry
 
     games = registry().games
     chosen: Dict[str, GameChoice] = {}
-    for name in names:
-        canonical, layout = resolve_layout(name)
-        source = canonical if name.upper() in games else str(Path(name).resolve())
-        chosen.setdefault(canonical, GameChoice(canonical, source, layout.n_states * layout.n_agents))
+    for given in names:
+        title, layout = resolve_layout(given)
+        size = layout.n_states * layout.n_agents
+        if given.upper() in games:
+            choice = GameChoice(title, title, size, title, given)
+        else:
+            path, digest = layout_file_digest(given)
+            name = f"{re.sub(r'[^A-Za-z0-9._+-]+', '-', title or path.stem)}@{digest[:10]}"
+            choice = GameChoice(name, str(path), size, title, given)
+        if choice.name in chosen:
+            continue
+        clash = next((c for c in chosen.values() if c.title.upper() == choice.title.upper()), None)
+        if clash is not None:
+            raise ValueError(f"--games: {_describe_game(clash)} and {_describe_game(choice)} are both named "
+                             f"{choice.title!r}; the games of a sweep need distinct names "
+                             "(change the layout file's name: line)")
+        chosen[choice.name] = choice
     return list(chosen.values())
+
+
+def layout_file_digest(path: Any) -> Tuple[Any, str]:
+    """(resolved path, sha256 hex of that path and the file's bytes) of a layout file."""
+    import hashlib
+    from pathlib import Path
+
+    resolved = Path(path).resolve()
+    digest = hashlib.sha256(str(resolved).encode("utf-8") + b"\0" + resolved.read_bytes())
+    return resolved, digest.hexdigest()
+
+
+def _describe_game(choice: GameChoice) -> str:
+    return f"layout file {choice.given}" if choice.is_file else f"registered game {choice.title}"
 
 
 def split_overrides(learners: Sequence[str], assignments: Sequence[str]) -> Dict[str, Dict[str, Any]]:
@@ -337,11 +383,13 @@ class Tally:
 
 def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", progress: "Progress") -> Tally:
     """Submits ``specs`` to ``pool`` (at most ``pool.slots`` in flight) and appends each
-    outcome to ``store`` as it arrives. Ctrl-C aborts the pool and keeps what finished."""
+    outcome to ``store`` as it arrives. Ctrl-C, or SIGTERM to this process, aborts the pool
+    and keeps what finished."""
     tally = Tally(planned=len(specs))
     start = time.perf_counter()
     queue = iter(specs)
     in_flight: Dict[Future, RunSpec] = {}
+    sigterm = _SigtermAsCtrlC()
     try:
         while True:
             _fill(queue, in_flight, pool, progress)
@@ -352,12 +400,40 @@ def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", pro
                 _collect(in_flight.pop(future), future, store, progress, tally)
             progress.tick()
     except KeyboardInterrupt:
+        sigterm.restore()  # a second SIGTERM while the pool stops ends this process (workers follow)
         tally.interrupted = True
         pool.abort()
     finally:
+        sigterm.restore()
         tally.seconds = time.perf_counter() - start
         progress.close()
     return tally
+
+
+class _SigtermAsCtrlC:
+    """From creation until ``restore``, SIGTERM raises KeyboardInterrupt as Ctrl-C does (so a
+    ``kill`` or a service manager stops a sweep like Ctrl-C); only in the main thread, where
+    Python runs signal handlers. ``restore`` puts the previous handler back (once)."""
+
+    def __init__(self) -> None:
+        import signal
+        import threading
+
+        self._previous: Any = None
+        self._installed = threading.current_thread() is threading.main_thread()
+        if self._installed:
+            self._previous = signal.signal(signal.SIGTERM, self._interrupt)
+
+    @staticmethod
+    def _interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    def restore(self) -> None:
+        import signal
+
+        if self._installed:
+            self._installed = False
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if self._previous is None else self._previous)
 
 
 def _fill(queue: Iterator[RunSpec], in_flight: Dict[Future, RunSpec], pool: "Pool", progress: "Progress") -> None:
@@ -469,18 +545,19 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
 
 def _pick(explicit: Optional[int], preset: Optional[int], default: int, option: str, minimum: int) -> int:
     value = explicit if explicit is not None else preset if preset is not None else default
-    if value < minimum:
-        raise ValueError(f"{option} must be an integer >= {minimum}, got {value}")
+    if not minimum <= value <= MAX_COUNT:
+        raise ValueError(f"{option} must be an integer in [{minimum}, {MAX_COUNT}], got {value}")
     return value
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from sparsecoord.store import ResultsStore
+    from sparsecoord.store import ResultsStore, prepare_directory
 
     sweep, missing = sweep_from_args(args)
     out = Path(args.out or (QUICK["out"] if args.quick else "results/bench"))
+    prepare_directory(out, "--out")  # a file in the way is an error naming --out
     specs = sweep.runs()
     with ResultsStore(out).writing() as store:
         store.check_protocol(sweep.protocol.identity())

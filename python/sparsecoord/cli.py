@@ -1,35 +1,156 @@
-"""The ``sparsecoord`` command line."""
+"""The ``sparsecoord`` command line.
+
+Every failure is one line on stderr, ``sparsecoord: error: ...`` naming the option or file
+at fault, and a non-zero exit status: 2 for an error the message explains (a bad option or
+input file, an unwritable path, a full disk, a missing extra), 1 for an unexpected internal
+error, 130 for Ctrl-C, 141 when stdout is a pipe closed early (``| head``), quietly.
+``--debug`` prints the traceback as well.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-from typing import List, Optional
+import traceback
+from pathlib import Path
+from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.game import make_game
 from sparsecoord.layout import load_layout
+from sparsecoord.limits import MAX_COUNT
 from sparsecoord.plugins import registry
+
+EXIT_ERROR = 2  # the message says what to change
+EXIT_INTERNAL = 1  # a bug, or the machine ran out of memory: --debug shows where
+EXIT_INTERRUPTED = 130  # 128 + SIGINT
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a C tool killed by the closed pipe reports
+MAX_MESSAGE = 300  # characters of an error message on its one line
+
+
+DESCRIPTION = """Coordinated multi-agent learning for sparse interactions (DDL, DDL-NI, CQ-learning, MTGA).
+
+On an error: one line on stderr, 'sparsecoord: error: ...', and exit status 2 (the message
+says what to change), 1 (an internal error or out of memory), 130 (Ctrl-C) or 141 (stdout
+closed early, as by '| head'). --debug prints the traceback as well."""
+
+
+class UsageError(Exception):
+    """A command line argparse refused (exit status 2)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with its errors as one ``sparsecoord: error:`` line instead of usage text."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see {self.prog} --help)")
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not hasattr(args, "handler"):
-        parser.print_help()
-        return 2
+    debug = "--debug" in (sys.argv[1:] if argv is None else argv)
     try:
-        return args.handler(args) or 0
-    except (ValueError, TypeError) as exc:
-        print(f"sparsecoord: error: {exc}", file=sys.stderr)
-        return 2
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        debug = bool(getattr(args, "debug", False))
+        if not hasattr(args, "handler"):
+            commands = ", ".join(_commands(parser))
+            raise UsageError(f"no command given; commands: {commands} (see sparsecoord --help)")
+        status = args.handler(args) or 0
+        sys.stdout.flush()  # a closed pipe shows here rather than at exit
+        return status
     except KeyboardInterrupt:
+        _report_traceback(debug)
         print("sparsecoord: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except BrokenPipeError as exc:
+        if _stdout_is_broken():
+            _silence_stdout()
+            return EXIT_BROKEN_PIPE
+        return _fail(exc, debug)
+    except Exception as exc:
+        return _fail(exc, debug)
+
+
+def _fail(exc: BaseException, debug: bool) -> int:
+    status, message = describe_error(exc)
+    _report_traceback(debug)
+    try:
+        print(f"sparsecoord: error: {message}", file=sys.stderr)
+    except OSError:  # stderr is gone too: the status is all there is
+        pass
+    return status
+
+
+def describe_error(exc: BaseException) -> Tuple[int, str]:
+    """(exit status, one-line message) for an exception that ends a command."""
+    text = one_line(str(exc))
+    if isinstance(exc, UsageError):
+        return EXIT_ERROR, text
+    if isinstance(exc, MemoryError):
+        detail = f" ({text})" if text else ""
+        return EXIT_INTERNAL, (f"out of memory{detail}; a smaller budget (--episodes, --eval-episodes, "
+                               "the game) may fit; --debug shows where")
+    if isinstance(exc, OSError):
+        return EXIT_ERROR, one_line(_os_message(exc))
+    if isinstance(exc, (ValueError, TypeError, ImportError)):
+        return EXIT_ERROR, text or type(exc).__name__
+    name = type(exc).__name__
+    return EXIT_INTERNAL, f"internal error: {name}{': ' + text if text else ''} (run with --debug for the traceback)"
+
+
+def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` on one line (whitespace runs collapsed), cut to ``limit`` characters."""
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."
+
+
+def _os_message(exc: OSError) -> str:
+    reason = exc.strerror or str(exc)
+    if exc.filename is not None:
+        where = str(exc.filename) + (f" -> {exc.filename2}" if exc.filename2 is not None else "")
+        return f"{where}: {reason}"
+    return reason
+
+
+def _report_traceback(debug: bool) -> None:
+    if debug:
+        traceback.print_exc()
+
+
+def _stdout_is_broken() -> bool:
+    """Whether stdout is a pipe whose reader is gone (so the BrokenPipeError was ours)."""
+    try:
+        import select
+
+        poller = select.poll()
+        poller.register(sys.stdout.fileno(), select.POLLOUT)
+        return any(events & select.POLLERR for _, events in poller.poll(0))
+    except (AttributeError, OSError, ValueError):  # no poll, or stdout is no file
+        return True
+
+
+def _silence_stdout() -> None:
+    """Points stdout at devnull, so the flush at exit finds no closed pipe to complain about."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (AttributeError, OSError, ValueError):
+        pass
+
+
+def _commands(parser: argparse.ArgumentParser) -> List[str]:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return list(action.choices)
+    return []
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sparsecoord", description=__doc__)
+    parser = Parser(prog="sparsecoord", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--debug", action="store_true",
+                        help="on an error, print the traceback as well (also accepted after the command)")
     commands = parser.add_subparsers(title="commands")
 
     listing = commands.add_parser("list", help="registered games and learners")
@@ -53,8 +174,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("learner", help="a registered learner (sparsecoord list)")
     run.add_argument("game", help="a registered game or a layout file")
     run.add_argument("--seed", type=int, default=0)
-    run.add_argument("--episodes", type=int, default=10_000)
-    run.add_argument("--eval-episodes", type=int, default=1_000)
+    run.add_argument("--episodes", type=int, default=10_000, help=f"learning episodes (0..{MAX_COUNT:,})")
+    run.add_argument("--eval-episodes", type=int, default=1_000,
+                     help=f"greedy evaluation episodes (0..{MAX_COUNT:,})")
     add_game_options(run)
     run.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                      help="a learner parameter (repeatable)")
@@ -68,7 +190,10 @@ def build_parser() -> argparse.ArgumentParser:
     degree.add_argument("--seed", type=int, default=0)
     add_game_options(degree, rho=1.0, sigma=0.0)
     degree.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE")
-    degree.add_argument("--out", default=None, help="PNG heatmap path (needs matplotlib); CSV beside it")
+    degree.add_argument("--out", default=None,
+                        help="PNG heatmap path (needs matplotlib; .png is added to a path without an image "
+                             "suffix; an existing directory gets degree_GAME_agentK.png); the CSV beside it. "
+                             "Missing directories are created")
     degree.set_defaults(handler=cmd_degree)
 
     from sparsecoord.bench import add_bench_command
@@ -77,6 +202,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_bench_command(commands)  # sweeps, their results directory, tables and figures
     add_report_command(commands)
     add_plot_command(commands)
+    for command in commands.choices.values():  # --debug after the command too
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                             help="on an error, print the traceback as well")
     return parser
 
 
@@ -159,6 +287,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from sparsecoord.learner import get_learner, train
     from sparsecoord.params import parse_assignments
 
+    check_count("--episodes", args.episodes)
+    check_count("--eval-episodes", args.eval_episodes)
     learner = get_learner(args.learner)
     params = parse_assignments(learner.name, learner.parameters, args.assignments)
     result = train(learner, game_from_args(args), seed=args.seed, episodes=args.episodes,
@@ -179,8 +309,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_degree(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from sparsecoord.identification import ddl_parameters, degrees
     from sparsecoord.params import parse_assignments
 
@@ -188,6 +316,11 @@ def cmd_degree(args: argparse.Namespace) -> int:
     game = game_from_args(args)
     if not 0 <= args.agent < game.n_agents:
         raise ValueError(f"--agent must be in 0..{game.n_agents - 1}, got {args.agent}")
+    if args.out:  # before the work: a path that cannot be written fails at once
+        from sparsecoord.store import prepare_directory
+
+        image, csv_path = degree_paths(Path(args.out), game.name, args.agent)
+        prepare_directory(image.parent, f"--out {args.out}: directory")
     table = degrees(game, seed=args.seed, variant=args.variant, **params)
     grid = table.cell_map(args.agent)
     print(f"largest model difference degree per cell, agent {args.agent + 1} ({game.name}, rho {args.rho}, "
@@ -195,14 +328,43 @@ def cmd_degree(args: argparse.Namespace) -> int:
     for row in grid:
         print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
     if args.out:
-        out = Path(args.out)
-        csv_path = out.with_suffix(".csv")
-        table.to_csv(csv_path)
         from sparsecoord.plot import degree_heatmap
+        from sparsecoord.store import write_error
 
-        degree_heatmap(game, grid, out, title=f"{game.name}: model difference degree, agent {args.agent + 1}")
-        print(f"wrote {out} and {csv_path}")
+        try:
+            table.to_csv(csv_path)
+        except OSError as exc:
+            raise write_error(csv_path, exc) from exc
+        try:
+            degree_heatmap(game, grid, image, title=f"{game.name}: model difference degree, agent {args.agent + 1}")
+        except ImportError as exc:
+            raise ImportError(f"{exc} (wrote {csv_path} only)") from exc
+        print(f"wrote {image} and {csv_path}")
     return 0
+
+
+#: file suffixes matplotlib writes an image for; any other --out gets .png appended
+IMAGE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps", ".ps")
+
+
+def degree_paths(out: Path, game: str, agent: int) -> Tuple[Path, Path]:
+    """(image, CSV) that ``degree --out OUT`` writes: OUT itself if it has an image suffix,
+    else OUT.png; inside OUT if it is a directory; the CSV beside the image."""
+    import re
+
+    if out.is_dir():
+        out = out / f"degree_{re.sub(r'[^A-Za-z0-9.+-]+', '-', game)}_agent{agent + 1}.png"
+    if out.suffix.lower() == ".csv":
+        raise ValueError(f"--out {out} names the heatmap image; the CSV is written beside it (use {out.stem}.png)")
+    image = out if out.suffix.lower() in IMAGE_SUFFIXES else out.with_name(out.name + ".png")
+    return image, image.with_suffix(".csv")
+
+
+def check_count(option: str, value: int) -> int:
+    """An episode count of the command line: an integer in 0..MAX_COUNT (sparsecoord.limits)."""
+    if not 0 <= value <= MAX_COUNT:
+        raise ValueError(f"{option} must be an integer in [0, {MAX_COUNT}], got {value}")
+    return value
 
 
 if __name__ == "__main__":

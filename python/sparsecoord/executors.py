@@ -11,6 +11,9 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
+import threading
+import time
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
@@ -39,18 +42,53 @@ class InProcessExecutor(Executor):
         return future
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: Ctrl-C is the parent's to handle; it terminates the workers."""
+#: how often a worker's watchdog checks that the driver is still its parent (seconds)
+WATCHDOG_INTERVAL = 0.5
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def _init_worker(parent: int) -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle (it terminates the workers), and
+    the worker ends itself when the parent ``parent`` dies, even by SIGKILL: at once on Linux
+    (the kernel's parent-death signal), else within ``WATCHDOG_INTERVAL`` (a watchdog thread;
+    it runs while a long run is in the core, which releases the GIL)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _kill_me_with_parent()
+    if os.getppid() != parent:  # the parent died before the signal was asked for
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="sparsecoord-watchdog", daemon=True).start()
+
+
+def _kill_me_with_parent() -> None:
+    """Linux: SIGKILL this process when its parent dies. Strictly, when the parent's thread
+    that started it ends: the pool starts its 'spawn' workers in ``submit``, from the sweep's
+    main thread (no ``max_tasks_per_child``, whose replacements the pool's own thread starts)."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):  # no prctl: the watchdog alone
+        pass
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        if os.getppid() != parent:  # reparented: the driver is gone
+            os._exit(1)
+        time.sleep(WATCHDOG_INTERVAL)
 
 
 class LocalProcessExecutor(ProcessPoolExecutor):
     """A process pool whose workers are started fresh ('spawn': no state inherited from the
-    parent's threads) and ignore Ctrl-C, with ``terminate`` to stop running work at once."""
+    parent's threads), ignore Ctrl-C and end when this process dies, with ``terminate`` to
+    stop running work at once."""
 
     def __init__(self, workers: int):
         super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                         initializer=_ignore_sigint)
+                         initializer=_init_worker, initargs=(os.getpid(),))
 
     def terminate(self) -> None:
         processes = list((getattr(self, "_processes", None) or {}).values())

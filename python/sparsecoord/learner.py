@@ -7,6 +7,7 @@ from typing import Any, ClassVar, Dict, Mapping, Tuple, Type, Union
 
 import numpy as np
 
+from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import Param, resolve
@@ -18,7 +19,9 @@ class Learner:
 
     ``run`` gets a game, the run's seed (every random draw must flow from it), the numbers of
     learning and greedy evaluation episodes, and the checked parameters; it returns a
-    RunResult. A pure-Python learner can drive ``Game.step``; the built-in ones call the core.
+    RunResult whose tables ``train`` checks and whose common summary keys and timing it
+    fills in (``sparsecoord.contract``). A pure-Python learner can drive ``Game.step`` or,
+    much faster, a ``VectorGame``; the built-in ones call the core.
     """
 
     name: ClassVar[str] = ""
@@ -82,10 +85,13 @@ def train(learner: LearnerSpec, game: Union[str, Game], *, seed: int = 0, episod
         game = make_game(game)
     resolved = resolve(instance.name, instance.parameters, params)
     # counts are bounded (limits.MAX_COUNT): a huge budget is refused before the core sees it
-    return instance.run(game, seed=check_seed(seed),
-                        episodes=check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT),
-                        eval_episodes=check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT),
-                        params=resolved)
+    seed = check_seed(seed)
+    episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT)
+    eval_episodes = check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT)
+    with Stopwatch() as clock:
+        result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved)
+    return conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
+                   eval_episodes=eval_episodes, wall_seconds=clock.seconds)
 
 
 def learner_instance(learner: LearnerSpec) -> Learner:

@@ -10,6 +10,9 @@ from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
 from sparsecoord.limits import MAX_COUNT
 
 
+KINDS = ("int", "float", "bool", "choice")
+
+
 @dataclass(frozen=True)
 class Param:
     """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'. An 'int' without
@@ -28,6 +31,25 @@ class Param:
     def __post_init__(self) -> None:
         if self.kind == "int" and self.high is None:
             object.__setattr__(self, "high", MAX_COUNT)
+        problem = self.problem()
+        if problem:
+            raise ValueError(f"parameter {self.name!r}: {problem}")
+
+    def problem(self) -> str:
+        """What is wrong with this declaration ('' when nothing)."""
+        if not isinstance(self.name, str) or not self.name.isidentifier():
+            return "the name must be an identifier"
+        if self.kind not in KINDS:
+            return f"kind must be one of {', '.join(map(repr, KINDS))}, got {self.kind!r}"
+        if self.kind == "choice" and (not self.choices or not all(isinstance(c, str) for c in self.choices)):
+            return "a 'choice' parameter needs a non-empty tuple of string choices"
+        if self.low is not None and self.high is not None and self.low > self.high:
+            return f"low ({self.low}) is above high ({self.high})"
+        try:
+            self.check(self.default)
+        except (TypeError, ValueError) as exc:
+            return f"its default is not allowed: {exc}"
+        return ""
 
     def allowed(self) -> str:
         if self.kind == "choice":
@@ -85,6 +107,21 @@ class Param:
                 raise ValueError(f"{self.name} must be true or false, got {text!r}")
             return lowered in ("true", "1", "yes")
         return self.check(text)
+
+
+def declaration_problem(learner: str, declared: Any) -> str:
+    """What is wrong with a learner's ``parameters`` ('' when nothing): a tuple or list of
+    ``Param`` with unique names."""
+    if not isinstance(declared, (tuple, list)):
+        return f"learner {learner!r}: parameters must be a tuple of sparsecoord.Param, got {type(declared).__name__}"
+    names = set()
+    for param in declared:
+        if not isinstance(param, Param):
+            return f"learner {learner!r}: parameters must be sparsecoord.Param, got {param!r}"
+        if param.name in names:
+            return f"learner {learner!r}: parameter {param.name!r} is declared twice"
+        names.add(param.name)
+    return ""
 
 
 def resolve(learner: str, declared: Iterable[Param], given: Mapping[str, Any]) -> Dict[str, Any]:

@@ -21,6 +21,18 @@ def _pyplot():
     return plt
 
 
+def _save(plt, fig, path: Union[str, PathLike]) -> None:
+    """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``."""
+    from sparsecoord.store import write_error
+
+    try:
+        fig.savefig(path, dpi=120)
+    except OSError as exc:
+        raise write_error(path, exc) from exc
+    finally:
+        plt.close(fig)
+
+
 def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], title: str = "") -> None:
     """The largest model difference degree per cell (walls blank), numbers in the cells."""
     plt = _pyplot()
@@ -45,8 +57,7 @@ def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], tit
     ax.set_title(title, fontsize=9)
     fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 def moving_average(values: np.ndarray, window: int) -> np.ndarray:
@@ -98,5 +109,4 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(plt, fig, path)

@@ -2,15 +2,22 @@
 built-in games and learners come in the same way as any third-party package) and builds
 the registries of games and learners from their hooks.
 
-Entry points load one at a time, so a plugin that fails to import is reported (name and
-distribution) and the others keep working. Two plugins registering the same name is an
-error that names both.
+One bad plugin never stops the others. A plugin that fails to import, whose hook raises, or
+that registers something invalid (a learner without a name or ``run``, a bad ``Param``
+declaration, a layout file that does not parse) or a name already taken is recorded under
+``Registry.failures`` (``sparsecoord list`` shows them) with one line on stderr, and
+everything else keeps working. In a clash the built-in registration (else the first one)
+is kept and the failure names both sources.
+
+``SPARSECOORD_DISABLE_PLUGINS=name,...`` skips plugins by entry-point name (``sparsecoord
+list --json`` shows each plugin's name).
 """
 
 from __future__ import annotations
 
 import importlib.metadata
-import warnings
+import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional
@@ -20,10 +27,12 @@ import pluggy
 from sparsecoord import hookspecs
 
 ENTRY_POINT_GROUP = hookspecs.PROJECT
+DISABLE_VARIABLE = "SPARSECOORD_DISABLE_PLUGINS"
+BUILT_IN_DISTRIBUTION = "sparsecoord"
 
 
 class PluginError(ValueError):
-    """A plugin registered something invalid, or a name twice."""
+    """A plugin registered something invalid, or a name twice (recorded as a failure)."""
 
 
 @dataclass(frozen=True)
@@ -68,11 +77,14 @@ class Registry:
     games: Dict[str, GameEntry] = field(default_factory=dict)  # keyed by upper-case name
     learners: Dict[str, LearnerEntry] = field(default_factory=dict)  # keyed by lower-case name
     failures: List[PluginFailure] = field(default_factory=list)
+    disabled: List[str] = field(default_factory=list)  # entry-point names skipped on request
 
 
 _manager: Optional[pluggy.PluginManager] = None
 _distributions: Dict[str, str] = {}
 _failures: List[PluginFailure] = []
+_disabled: List[str] = []
+_reported: set = set()  # failures already written to stderr in this process
 _registry: Optional[Registry] = None
 
 
@@ -87,8 +99,12 @@ def plugin_manager() -> pluggy.PluginManager:
 
 
 def _load_entry_points(manager: pluggy.PluginManager) -> None:
+    disabled = disabled_plugins()
     for entry_point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
         distribution = _distribution_name(entry_point)
+        if entry_point.name in disabled:
+            _disabled.append(entry_point.name)
+            continue
         if manager.get_plugin(entry_point.name) is not None:
             _failures.append(PluginFailure(entry_point.name, distribution,
                                            "another plugin already uses this entry-point name"))
@@ -97,11 +113,14 @@ def _load_entry_points(manager: pluggy.PluginManager) -> None:
             plugin = entry_point.load()
             manager.register(plugin, name=entry_point.name)
         except Exception as exc:  # a broken third-party plugin must not disable the rest
-            failure = PluginFailure(entry_point.name, distribution, f"{type(exc).__name__}: {exc}")
-            _failures.append(failure)
-            warnings.warn(f"sparsecoord: could not load {failure}", RuntimeWarning, stacklevel=2)
+            _failures.append(PluginFailure(entry_point.name, distribution, f"{type(exc).__name__}: {exc}"))
             continue
         _distributions[entry_point.name] = distribution
+
+
+def disabled_plugins() -> List[str]:
+    """Entry-point names listed in ``SPARSECOORD_DISABLE_PLUGINS`` (comma-separated)."""
+    return [name.strip() for name in os.environ.get(DISABLE_VARIABLE, "").split(",") if name.strip()]
 
 
 def _distribution_name(entry_point: importlib.metadata.EntryPoint) -> str:
@@ -141,12 +160,21 @@ def registry() -> Registry:
 
 
 def _build_registry(manager: pluggy.PluginManager) -> Registry:
-    reg = Registry(failures=list(_failures))
+    reg = Registry(failures=list(_failures), disabled=list(_disabled))
     for impl in manager.hook.register_games.get_hookimpls():
         _call_hook(reg, impl, _game_registrar(reg, _source(manager, impl.plugin)))
     for impl in manager.hook.register_learners.get_hookimpls():
         _call_hook(reg, impl, _learner_registrar(reg, _source(manager, impl.plugin)))
+    for failure in reg.failures:
+        _report(failure)
     return reg
+
+
+def _report(failure: PluginFailure) -> None:
+    """One line on stderr per failure, once per process."""
+    if str(failure) not in _reported:
+        _reported.add(str(failure))
+        print(f"sparsecoord: warning: skipped {failure}", file=sys.stderr)
 
 
 def _source(manager: pluggy.PluginManager, plugin: Any) -> Source:
@@ -157,39 +185,68 @@ def _source(manager: pluggy.PluginManager, plugin: Any) -> Source:
 def _call_hook(reg: Registry, impl: Any, register: Callable[..., None]) -> None:
     try:
         impl.function(register=register)
-    except PluginError:
-        raise
-    except Exception as exc:
+    except Exception as exc:  # what it registered before failing stays
         name = impl.plugin_name
         reg.failures.append(PluginFailure(name, _distributions.get(name, "unknown distribution"),
-                                          f"{type(exc).__name__}: {exc}"))
-        warnings.warn(f"sparsecoord: plugin {name!r} failed in its hook: {exc}", RuntimeWarning, stacklevel=2)
+                                          f"its hook raised {type(exc).__name__}: {exc}"))
+
+
+def _is_built_in(source: Source) -> bool:
+    return source.distribution.split(" ")[0] == BUILT_IN_DISTRIBUTION
+
+
+def _claim(table: Dict[str, Any], key: str, entry: Any, kind: str, reg: Registry) -> None:
+    """Adds ``entry`` under ``key`` unless the name is taken; a clash keeps the built-in
+    registration (else the first) and records a failure naming both sources."""
+    held = table.get(key)
+    if held is None:
+        table[key] = entry
+        return
+    keep, drop = (entry, held) if _is_built_in(entry.source) and not _is_built_in(held.source) else (held, entry)
+    table[key] = keep
+    reg.failures.append(PluginFailure(drop.source.plugin, drop.source.distribution,
+                                      f"{kind} {entry.name!r} is registered twice, by {held.source} and by "
+                                      f"{entry.source}; kept the one from {keep.source}"))
+
+
+def _invalid(reg: Registry, source: Source, what: str) -> None:
+    reg.failures.append(PluginFailure(source.plugin, source.distribution, what))
 
 
 def _game_registrar(reg: Registry, source: Source) -> Callable[..., None]:
     from sparsecoord.layout import load_layout
 
     def register(path: "str | Path", *, name: Optional[str] = None) -> None:
-        path = Path(path)
-        game_name = name or load_layout(path).name
-        key = game_name.upper()
-        if key in reg.games:
-            raise PluginError(f"game {game_name!r} is registered twice: by {reg.games[key].source} "
-                              f"and by {source}")
-        reg.games[key] = GameEntry(game_name, path, source)
+        try:
+            path = Path(path)
+            game_name = name or load_layout(path).name
+        except (TypeError, ValueError, OSError) as exc:
+            _invalid(reg, source, f"registered an invalid game {path!r}: {exc}")
+            return
+        _claim(reg.games, game_name.upper(), GameEntry(game_name, path, source), "game", reg)
 
     return register
 
 
 def _learner_registrar(reg: Registry, source: Source) -> Callable[..., None]:
     def register(learner: Any) -> None:
-        name = getattr(learner, "name", None)
-        if not isinstance(name, str) or not name:
-            raise PluginError(f"{source} registered a learner without a string 'name': {learner!r}")
-        key = name.lower()
-        if key in reg.learners:
-            raise PluginError(f"learner {name!r} is registered twice: by {reg.learners[key].source} "
-                              f"and by {source}")
-        reg.learners[key] = LearnerEntry(name, learner, source)
+        problem = learner_problem(learner)
+        if problem:
+            _invalid(reg, source, f"registered an invalid learner {learner!r}: {problem}")
+            return
+        _claim(reg.learners, learner.name.lower(), LearnerEntry(learner.name, learner, source), "learner", reg)
 
     return register
+
+
+def learner_problem(learner: Any) -> str:
+    """What makes ``learner`` unusable as a learner ('' when it is fine): a string ``name``,
+    a callable ``run`` and valid ``parameters`` declarations are required."""
+    from sparsecoord.params import declaration_problem
+
+    name = getattr(learner, "name", None)
+    if not isinstance(name, str) or not name.strip():
+        return "it has no string 'name'"
+    if not callable(getattr(learner, "run", None)):
+        return f"learner {name!r} has no 'run' method (subclass sparsecoord.Learner)"
+    return declaration_problem(name, getattr(learner, "parameters", None))

@@ -21,7 +21,7 @@ import numpy as np
 
 from sparsecoord.bench import PAPER_GAMES, SCENARIOS
 from sparsecoord.game import ACTIONS
-from sparsecoord.store import ResultsStore
+from sparsecoord.store import ResultsStore, prepare_directory, write_error
 
 #: Table 1's measures: (column, CSV name, decimals)
 MEASURES: Tuple[Tuple[str, str, int], ...] = (
@@ -172,27 +172,48 @@ def _unique(items: Iterable[str]) -> List[str]:
 
 
 def write_csv(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
-    with open(path, "w", newline="", encoding="utf-8") as handle:
-        if not rows:
-            return
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    try:
+        with open(path, "w", newline="", encoding="utf-8") as handle:
+            if not rows:
+                return
+            writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+    except OSError as exc:
+        raise write_error(path, exc) from exc
+
+
+def write_text(path: Path, text: str) -> None:
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise write_error(path, exc) from exc
+
+
+def results_directory(directory: PathLike) -> Path:
+    """``directory`` as a Path; ValueError if it is missing or not a directory."""
+    root = Path(directory)
+    if not root.exists():
+        raise ValueError(f"{directory}: no such directory (give the --out directory of sparsecoord bench)")
+    if not root.is_dir():
+        raise ValueError(f"{directory} is not a directory (give the --out directory of sparsecoord bench)")
+    return root
 
 
 # -- the report command -----------------------------------------------------------------------
 def write_reports(directory: PathLike) -> Dict[str, Any]:
     """Writes table1.md/.csv and table2.md/.csv into ``directory``; returns their text."""
-    store = ResultsStore(directory)
+    root = results_directory(directory)
+    store = ResultsStore(root)
     records = store.records()
     if not records:
-        raise ValueError(f"{directory} holds no runs ({store.runs_path} is missing or empty)")
+        skipped = f"; lines that are not valid records skipped: {store.unreadable}" if store.unreadable else ""
+        raise ValueError(f"{directory} holds no runs ({store.runs_path} is missing or empty{skipped})")
     rows1, rows2 = table1(records), table2(records)
     failed = store.failed()
     text1, text2 = markdown_table1(rows1), markdown_table2(rows2)
-    root = Path(directory)
-    (root / "table1.md").write_text(text1 + ("\n" + failures_text(failed) if failed else ""), encoding="utf-8")
-    (root / "table2.md").write_text(text2, encoding="utf-8")
+    write_text(root / "table1.md", text1 + ("\n" + failures_text(failed) if failed else ""))
+    write_text(root / "table2.md", text2)
     write_csv(root / "table1.csv", rows1)
     write_csv(root / "table2.csv", rows2)
     return {"table1": text1, "table2": text2, "failures": failures_text(failed), "unreadable": store.unreadable,
@@ -206,8 +227,8 @@ def print_and_write_reports(directory: PathLike) -> None:
     print(report["table2"])
     if report["failures"]:
         print(report["failures"])
-    if report["unreadable"]:
-        print(f"({report['unreadable']} unreadable lines in runs.jsonl were skipped)\n")
+    if report["unreadable"]:  # each named on stderr as it was read
+        print(f"({report['unreadable']} lines of runs.jsonl that are not valid records were skipped)\n")
     print("wrote " + ", ".join(str(p) for p in report["paths"]))
 
 
@@ -225,13 +246,33 @@ def cmd_report(args: argparse.Namespace) -> int:
 # -- the plot command -------------------------------------------------------------------------
 def curve_groups(store: ResultsStore) -> Dict[Tuple[str, str], Dict[str, List[np.ndarray]]]:
     """ARPS learning curves (episodes, agents) of every successful run, by (scenario, game),
-    then learner."""
+    then learner. A run whose curves file is missing or unreadable is skipped with a warning
+    naming the file (``store.warn``)."""
     out: Dict[Tuple[str, str], Dict[str, List[np.ndarray]]] = {}
     for (scenario, game, learner), runs in group_runs(store.records()).items():
-        curves = [store.load_curves(r)["arps"] for r in runs if r.get("curves")]
+        curves = []
+        for record in runs:
+            if not record.get("curves"):
+                continue
+            arps = _arps(store, record)
+            if arps is not None:
+                curves.append(arps)
         if curves:
             out.setdefault((scenario, game), {})[learner] = curves
     return out
+
+
+def _arps(store: ResultsStore, record: Mapping[str, Any]) -> Optional[np.ndarray]:
+    try:
+        arps = store.load_curves(record).get("arps")
+        if arps is None:
+            raise ValueError(f"{store.root / record['curves']}: no 'arps' curve")
+        if arps.ndim != 2 or arps.shape[0] == 0 or arps.dtype.kind not in "fiu":
+            raise ValueError(f"{store.root / record['curves']}: 'arps' is not an (episodes, agents) array of numbers")
+    except ValueError as exc:
+        store.warn(f"{exc}; run {record['key']} not plotted")
+        return None
+    return arps
 
 
 def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = None) -> List[Path]:
@@ -240,19 +281,23 @@ def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = N
 
     if window < 1:
         raise ValueError(f"--window must be an integer >= 1, got {window}")
-    store = ResultsStore(directory)
+    store = ResultsStore(results_directory(directory))
     groups = curve_groups(store)
     if not groups:
-        raise ValueError(f"{directory} holds no successful runs with curves")
-    target = Path(directory) / "plots"
-    target.mkdir(exist_ok=True)
+        raise ValueError(f"{directory} holds no successful runs with readable curves"
+                         + (" (see the warnings above)" if store.warnings else ""))
+    target = prepare_directory(Path(directory) / "plots", "plots directory")
     paths = []
     for (scenario, game), series in groups.items():
         who = "mean over agents" if agent is None else f"agent {agent + 1}"
-        path = target / f"arps_{re.sub(r'[^A-Za-z0-9.+-]+', '-', scenario)}_{game}.png"
+        path = target / f"arps_{_file_part(scenario)}_{_file_part(game)}.png"
         arps_learning_curves(series, path, title=f"{game}, {scenario}: ARPS ({who})", window=window, agent=agent)
         paths.append(path)
     return paths
+
+
+def _file_part(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9.+@-]+", "-", name)
 
 
 def add_plot_command(commands: Any) -> None:

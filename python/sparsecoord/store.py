@@ -9,19 +9,26 @@
 A run's curves are written (atomically) before its record is appended, so a record always
 has its curves. A run counts as finished when its latest record has status ``ok``; a failed
 run is retried by the next sweep, its error record stays as history.
+
+Reading is forgiving, writing is not: a line of ``runs.jsonl`` that is not a valid record (a
+write cut short by a crash, a hand edit) is skipped with a warning naming the file and line;
+a manifest that is not a JSON object, or a failed write (a full disk, no permission), is an
+error naming the file.
 """
 
 from __future__ import annotations
 
 import json
+import numbers
 import os
 import re
+import sys
 import tempfile
 import zlib
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Union
 
 import numpy as np
 
@@ -30,13 +37,41 @@ RUNS = "runs.jsonl"
 CURVES = "curves"
 LOCK = ".lock"
 
+#: fields every record has (and their JSON types); a successful one also has OK_FIELDS
+RECORD_FIELDS = {"key": str, "learner": str, "game": str, "scenario": str, "run": int, "status": str}
+OK_FIELDS = {"summary": dict, "wall_seconds": numbers.Real}
+#: per-agent lists of numbers in a successful record's summary (where present)
+SUMMARY_LISTS = ("steps", "reward", "collisions", "arps", "reached", "augmented_states")
+#: the manifest's fields that earlier sweeps are merged from, and their JSON types
+MANIFEST_FIELDS = {"protocol": dict, "learners": list, "games": list, "scenarios": list, "runs": int,
+                   "params": dict, "overrides": dict, "invocations": list}
+#: warnings about skipped lines printed per reading, then one line for the rest
+MAX_WARNINGS = 5
+
+Warn = Callable[[str], None]
+
+
+def print_warning(message: str) -> None:
+    """The default ``warn`` of a store: one line on stderr."""
+    print(f"sparsecoord: warning: {message}", file=sys.stderr)
+
 
 class ResultsStore:
     """Reads and appends the results directory ``root``."""
 
-    def __init__(self, root: Union[str, os.PathLike]):
+    def __init__(self, root: Union[str, os.PathLike], warn: Optional[Warn] = print_warning):
         self.root = Path(root)
-        self.unreadable = 0  # lines of runs.jsonl that did not parse (a write cut short)
+        self.unreadable = 0  # lines of runs.jsonl skipped by the last read (not a valid record)
+        self.problems: List[str] = []  # why, one "path:line: ..., skipped" each
+        self.warnings: List[str] = []  # every warning given, each once however often it reads
+        self._warn = warn
+
+    def warn(self, message: str) -> None:
+        """Passes ``message`` to this store's ``warn``, once per store."""
+        if message not in self.warnings:
+            self.warnings.append(message)
+            if self._warn is not None:
+                self._warn(message)
 
     @property
     def runs_path(self) -> Path:
@@ -50,8 +85,12 @@ class ResultsStore:
     @contextmanager
     def writing(self) -> Iterator["ResultsStore"]:
         """Creates the directory and holds its lock: one sweep writes to a directory at a time."""
-        (self.root / CURVES).mkdir(parents=True, exist_ok=True)
-        with open(self.root / LOCK, "w") as handle:
+        prepare_directory(self.root / CURVES, "results directory")
+        try:
+            handle = open(self.root / LOCK, "w")
+        except OSError as exc:
+            raise write_error(self.root / LOCK, exc) from exc
+        with handle:
             _lock(handle, self.root)
             yield self
 
@@ -63,12 +102,15 @@ class ResultsStore:
             _write_atomically(path, lambda handle: np.savez_compressed(handle, **curves))
             record["curves"] = f"{CURVES}/{path.name}"
         line = json.dumps(record, default=_json_default) + "\n"
-        with open(self.runs_path, "a+", encoding="utf-8") as handle:
-            if handle.tell() > 0 and not _ends_with_newline(self.runs_path):
-                line = "\n" + line  # after a line cut short by a crash
-            handle.write(line)
-            handle.flush()
-            os.fsync(handle.fileno())
+        try:
+            with open(self.runs_path, "a+", encoding="utf-8") as handle:
+                if handle.tell() > 0 and not _ends_with_newline(self.runs_path):
+                    line = "\n" + line  # after a line cut short by a crash
+                handle.write(line)
+                handle.flush()
+                os.fsync(handle.fileno())
+        except OSError as exc:
+            raise write_error(self.runs_path, exc) from exc
 
     def check_protocol(self, identity: Mapping[str, Any]) -> None:
         """ValueError if the directory holds runs of another protocol (budgets, root seed)."""
@@ -108,24 +150,64 @@ class ResultsStore:
 
     # -- reading ------------------------------------------------------------------------------
     def read_manifest(self) -> Dict[str, Any]:
-        if not self.manifest_path.is_file():
+        """The manifest ({} if there is none yet); ValueError naming the file if it is not a
+        JSON object with fields of the right types."""
+        path = self.manifest_path
+        if not path.exists():
             return {}
-        return json.loads(self.manifest_path.read_text(encoding="utf-8"))
+        hint = "is this a results directory of sparsecoord bench? use another --out or remove the file"
+        if not path.is_file():  # a directory, a device (reading /dev/zero would never end)
+            raise ValueError(f"{path}: not a regular file; {hint}")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise ValueError(f"{path}: not a manifest (not UTF-8 text); {hint}") from None
+        except OSError as exc:
+            raise read_error(path, exc) from exc
+        try:
+            manifest = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column {exc.colno}); "
+                             f"{hint}") from None
+        if not isinstance(manifest, dict):
+            raise ValueError(f"{path}: not a JSON object but {_json_type(manifest)}; {hint}")
+        for name, kind in MANIFEST_FIELDS.items():
+            if name in manifest and not _is(manifest[name], kind):
+                raise ValueError(f"{path}: {name!r} is {_json_type(manifest[name])}, not {_json_type_name(kind)}; "
+                                 f"{hint}")
+        return manifest
 
     def records(self) -> List[Dict[str, Any]]:
-        """Every record, in the order written (lines that do not parse are counted and skipped)."""
-        self.unreadable = 0
+        """Every valid record, in the order written. A line that is not one (a write cut short
+        by a crash, a hand edit) is skipped with a warning naming the file and line; the
+        ``unreadable`` count and the ``problems`` list tell the caller."""
+        self.unreadable, self.problems = 0, []
         if not self.runs_path.is_file():
             return []
         out = []
-        with open(self.runs_path, encoding="utf-8") as handle:
-            for line in handle:
-                if not line.strip():
-                    continue
-                try:
-                    out.append(json.loads(line))
-                except json.JSONDecodeError:
-                    self.unreadable += 1
+        try:
+            with open(self.runs_path, encoding="utf-8", errors="replace") as handle:
+                for number, line in enumerate(handle, start=1):
+                    if not line.strip():
+                        continue
+                    try:
+                        record = json.loads(line)
+                    except ValueError:
+                        problem: Optional[str] = "not valid JSON (a write cut short?)"
+                    else:
+                        problem = record_problem(record)
+                    if problem is None:
+                        out.append(record)
+                    else:
+                        self.unreadable += 1
+                        self.problems.append(f"{self.runs_path}:{number}: {problem}, skipped")
+        except OSError as exc:
+            raise read_error(self.runs_path, exc) from exc
+        for message in self.problems[:MAX_WARNINGS]:
+            self.warn(message)
+        if len(self.problems) > MAX_WARNINGS:
+            self.warn(f"{self.runs_path}: {len(self.problems) - MAX_WARNINGS} more lines that are not valid "
+                      "records skipped")
         return out
 
     def latest(self) -> Dict[str, Dict[str, Any]]:
@@ -144,9 +226,95 @@ class ResultsStore:
         return {key: r for key, r in self.latest().items() if r.get("status") != "ok"}
 
     def load_curves(self, record: Mapping[str, Any]) -> Dict[str, np.ndarray]:
-        """The per-episode curves of a successful run (``arps``: shape (episodes, agents))."""
-        with np.load(self.root / record["curves"]) as data:
-            return {name: data[name] for name in data.files}
+        """The per-episode curves of a successful run (``arps``: shape (episodes, agents));
+        ValueError naming the file if it is missing or not a curves file."""
+        name = record.get("curves")
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"run {record.get('key')} has no curves file")
+        path = self.root / name
+        if not path.is_file():
+            raise ValueError(f"{path}: no such curves file")
+        try:
+            with open(path, "rb") as handle:
+                magic = handle.read(4)
+            data = np.load(path, allow_pickle=False) if magic[:2] == b"PK" else None
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise ValueError(f"{path}: not a curves file (not an .npz archive)")
+            with data:
+                return {name: data[name] for name in data.files}
+        except OSError as exc:
+            raise read_error(path, exc) from exc
+        except ValueError as exc:
+            if str(exc).startswith(f"{path}: "):
+                raise
+            raise ValueError(f"{path}: damaged curves file ({type(exc).__name__}: {str(exc)[:120]})") from None
+        except Exception as exc:  # a truncated archive: numpy and zipfile raise several kinds
+            raise ValueError(f"{path}: damaged curves file ({type(exc).__name__}: {str(exc)[:120]})") from None
+
+
+def record_problem(record: Any) -> Optional[str]:
+    """Why ``record`` (parsed JSON) is not a valid record of ``runs.jsonl``, or None."""
+    if not isinstance(record, dict):
+        return f"not a JSON object but {_json_type(record)}"
+    required = dict(RECORD_FIELDS, **(OK_FIELDS if record.get("status") == "ok" else {}))
+    for name, kind in required.items():
+        if name not in record:
+            return f"record without {name!r}"
+        if not _is(record[name], kind):
+            return f"record's {name!r} is {_json_type(record[name])}, not {_json_type_name(kind)}"
+    parts = record["key"].split("/")
+    if len(parts) != 4 or not all(parts) or not parts[3].isdigit():
+        return f"record's 'key' {record['key'][:80]!r} is not learner/game/scenario/run"
+    if record["status"] == "ok":
+        if "cpu_seconds" in record and not _is(record["cpu_seconds"], numbers.Real):
+            return f"record's 'cpu_seconds' is {_json_type(record['cpu_seconds'])}, not a number"
+        for name in SUMMARY_LISTS:
+            values = record["summary"].get(name, [])
+            if not isinstance(values, list) or not all(_is(v, numbers.Real) for v in values):
+                return f"record's summary {name!r} is not a list of numbers"
+    return None
+
+
+def prepare_directory(path: Union[str, os.PathLike], what: str = "directory") -> Path:
+    """Creates ``path`` and its missing parents; ValueError naming ``what`` and the path if it,
+    or the first existing one of its parents, is not a directory (a file is in the way)."""
+    path = Path(path)
+    for candidate in (path, *path.parents):
+        if candidate.exists() or candidate.is_symlink():
+            if not candidate.is_dir():
+                where = "is" if candidate == path else f"is under {candidate}, which is"
+                raise ValueError(f"{what} {path} {where} a file, not a directory")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(exc.errno, f"cannot create {what} {path}: {exc.strerror or exc}") from exc
+    return path
+
+
+def write_error(path: Union[str, os.PathLike], exc: OSError) -> OSError:
+    """``exc`` as an OSError whose message names ``path``: ``cannot write PATH: REASON``."""
+    return OSError(exc.errno, f"cannot write {path}: {exc.strerror or exc}")
+
+
+def read_error(path: Union[str, os.PathLike], exc: OSError) -> OSError:
+    return OSError(exc.errno, f"cannot read {path}: {exc.strerror or exc}")
+
+
+def _is(value: Any, kind: Any) -> bool:
+    return isinstance(value, kind) and not (isinstance(value, bool) and kind in (int, numbers.Real))
+
+
+def _json_type(value: Any) -> str:
+    if value is None:
+        return "null"
+    return {bool: "a boolean", str: "a string", list: "an array", dict: "an object"}.get(
+        type(value), "a number" if isinstance(value, numbers.Real) else type(value).__name__)
+
+
+def _json_type_name(kind: Any) -> str:
+    return {str: "a string", int: "an integer", dict: "an object", list: "an array",
+            numbers.Real: "a number"}.get(kind, getattr(kind, "__name__", str(kind)))
 
 
 def run_id(key: str) -> str:
@@ -168,16 +336,23 @@ def _lock(handle: Any, root: Path) -> None:
 
 
 def _write_atomically(path: Path, write: Any) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    """Writes through a temporary file renamed over ``path``; a failed write (a full disk)
+    leaves ``path`` as it was and raises OSError ``cannot write PATH: REASON``."""
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise write_error(path, exc) from exc
     try:
         with os.fdopen(fd, "wb") as handle:
             write(handle)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise write_error(path, exc) from exc
         raise
 
 

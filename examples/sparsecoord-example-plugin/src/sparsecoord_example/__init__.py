@@ -7,63 +7,97 @@ from typing import Any, Dict
 
 import numpy as np
 
-from sparsecoord import Game, Learner, Param, RunResult, hookimpl
+from sparsecoord import Game, Learner, Param, RunResult, VectorGame, hookimpl
 from sparsecoord.results import episode_table, evaluation_summary
+from sparsecoord.vector import MAX_ENVS
 
 
 class PythonIndependentQ(Learner):
-    """Independent Q-learning in pure Python (each agent ignores the others)."""
+    """Independent Q-learning in pure Python (each agent ignores the others).
+
+    ``envs`` episodes run side by side on a ``VectorGame``: one call steps them all, and
+    the Q-tables are updated from the whole batch with numpy. Curves list the episodes in
+    the order they finished.
+    """
 
     name = "py-iql"
     parameters = (
         Param("alpha", 0.1, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration", low=0.0, high=1.0),
+        Param("envs", 16, "int", "episodes played side by side", low=1, high=MAX_ENVS),
     )
     counts = "nothing: independent learners never augment (always 0)"
 
     def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
             params: Dict[str, Any]) -> RunResult:
-        learn_seeds, eval_seeds, policy_seed = np.random.SeedSequence(seed).spawn(3)
+        learn_seed, eval_seed, policy_seed = np.random.SeedSequence(seed).spawn(3)
         rng = np.random.default_rng(policy_seed)
-        q = np.zeros((game.n_agents, game.n_states[0], 4))
-        curves = self._play(game, q, rng, learn_seeds, episodes, params, learning=True)
-        evaluation = self._play(game, q, rng, eval_seeds, eval_episodes, params, learning=False)
+        q = np.zeros((game.n_agents, game.n_states[0], 4))  # q[agent, state, action]
+        curves = self._play(game, q, rng, learn_seed, episodes, params, learning=True)
+        evaluation = self._play(game, q, rng, eval_seed, eval_episodes, params, learning=False)
         summary: Dict[str, Any] = dict(evaluation_summary(evaluation))
         summary["augmented_states"] = [0] * game.n_agents
         return RunResult(self.name, game.name, seed, dict(params), curves, evaluation, summary)
 
-    def _play(self, game, q, rng, seeds, episodes, params, *, learning):
+    def _play(self, game, q, rng, seed, episodes, params, *, learning):
+        """Plays ``episodes`` episodes (learning from them or greedily) and returns their table."""
         n = game.n_agents
-        game_seeds = seeds.generate_state(max(episodes, 1), dtype=np.uint64)
         rows = {k: np.zeros((episodes, n)) for k in ("steps", "reward", "collisions", "reached")}
         lengths = np.zeros(episodes, dtype=np.int64)
+        if episodes == 0:
+            return episode_table({"length": lengths, **rows})
+        envs = VectorGame(game, min(params["envs"], episodes))
+        states = envs.reset(int(seed.generate_state(1, dtype=np.uint64)[0]))
+        goals, agents = envs.goals, np.arange(n)
         epsilon = params["epsilon"] if learning else 0.0
-        for e in range(episodes):
-            states = game.reset(int(game_seeds[e]))
-            done = truncated = False
-            while not (done or truncated):
-                acting = ~np.array(game.absorbed)
-                actions = [self._act(q[i, states[i]], epsilon, rng) for i in range(n)]
-                states_next, rewards, collisions, done, truncated = game.step(actions)
-                for i in np.flatnonzero(acting):
-                    if learning:
-                        future = 0.0 if game.absorbed[i] else params["gamma"] * q[i, states_next[i]].max()
-                        q[i, states[i], actions[i]] += params["alpha"] * (rewards[i] + future - q[i, states[i], actions[i]])
-                    rows["steps"][e, i] += 1
-                    rows["reward"][e, i] += rewards[i]
-                    rows["collisions"][e, i] += collisions[i]
-                states = states_next
-            rows["reached"][e] = game.absorbed
-            lengths[e] = game.steps
+        # What each environment's current episode has gathered so far.
+        steps, reward, collisions = (np.zeros((envs.n_envs, n)) for _ in range(3))
+        length = np.zeros(envs.n_envs, dtype=np.int64)
+        live = np.ones(envs.n_envs, dtype=bool)  # playing an episode that will be recorded
+        started, finished = envs.n_envs, 0
+        while finished < episodes:
+            acting = (states != goals) & live[:, None]  # agents at their goal take no part
+            actions = self._act(q[agents, states], epsilon, rng)
+            result = envs.step(actions)
+            if learning:
+                # No future value once the agent is at its goal. An entry that several
+                # environments hit in one batch gets one of their updates (numpy's buffered
+                # +=), so each step moves it by at most alpha.
+                future = np.where(result.states == goals, 0.0, q[agents, result.states].max(axis=2))
+                target = result.rewards + params["gamma"] * future
+                e, i = np.nonzero(acting)
+                s, a = states[e, i], actions[e, i]
+                q[i, s, a] += params["alpha"] * (target[e, i] - q[i, s, a])
+            steps += acting
+            reward += np.where(acting, result.rewards, 0.0)
+            collisions += acting & result.collisions
+            length += live
+            ended = np.flatnonzero((result.done | result.truncated) & live)
+            if ended.size:
+                done_rows = slice(finished, finished + ended.size)
+                rows["steps"][done_rows] = steps[ended]
+                rows["reward"][done_rows] = reward[ended]
+                rows["collisions"][done_rows] = collisions[ended]
+                rows["reached"][done_rows] = result.states[ended] == goals
+                lengths[done_rows] = length[ended]
+                finished += ended.size
+                steps[ended] = reward[ended] = collisions[ended] = 0
+                length[ended] = 0
+                # Each ended environment has started a new episode: keep as many as are left to play.
+                keep = min(ended.size, episodes - started)
+                started += keep
+                live[ended[keep:]] = False
+            states = envs.states
         return episode_table({"length": lengths, **rows})
 
     @staticmethod
-    def _act(values, epsilon, rng) -> int:
-        if rng.random() < epsilon:
-            return int(rng.integers(4))
-        best = np.flatnonzero(values == values.max())
-        return int(rng.choice(best))
+    def _act(values, epsilon, rng) -> np.ndarray:
+        """Epsilon-greedy actions from ``values`` (envs, agents, 4), ties broken at random."""
+        best = values == values.max(axis=2, keepdims=True)
+        greedy = np.argmax(np.where(best, rng.random(values.shape), -1.0), axis=2)
+        explore = rng.random(greedy.shape) < epsilon
+        return np.where(explore, rng.integers(4, size=greedy.shape), greedy)
 
 
 @hookimpl

@@ -1,0 +1,129 @@
+"""Many copies of one game stepped together: the fast path for learners written in Python.
+
+``VectorGame(game, n_envs)`` holds ``n_envs`` independent environments with the game's
+layout and options. One ``step`` call takes an (n_envs, n_agents) integer array of actions
+and moves every environment in C++, returning numpy arrays; environments whose episode
+ended are reset at once (auto-reset), so a learner just keeps stepping. docs/vector.md has
+the conventions (what is returned, seeds).
+"""
+
+from __future__ import annotations
+
+from os import PathLike
+from typing import Any, NamedTuple, Union
+
+import numpy as np
+
+from sparsecoord import _core
+from sparsecoord.game import ACTIONS, Game, check_int, check_seed, make_game
+
+MAX_ENVS = _core.MAX_ENVS  # 2**16 environments per VectorGame
+
+
+class VectorStep(NamedTuple):
+    states: np.ndarray  # (E, N) int64: state after the step; the terminal one where an episode ended
+    rewards: np.ndarray  # (E, N) float64: reward of the step (0 for agents already at their goal)
+    collisions: np.ndarray  # (E, N) bool: collided with another agent in the step
+    done: np.ndarray  # (E,) bool: every agent reached its goal; the env has been reset
+    truncated: np.ndarray  # (E,) bool: the step limit came first; the env has been reset
+
+
+class VectorGame:
+    """``n_envs`` independent copies of ``game`` (same layout and options), stepped together.
+
+    Environment e's k-th episode (k = 0, 1, ... since ``reset(seed)``) is the episode a plain
+    ``Game`` plays after ``reset(episode_seed)``, with ``episode_seeds[e]`` its seed; it
+    depends on ``seed``, e and k only, not on ``n_envs``. Every environment starts as after
+    ``reset(0)``. ``game`` itself is only copied: its own episode is untouched.
+    """
+
+    def __init__(self, game: Game, n_envs: int):
+        if not isinstance(game, Game):
+            raise TypeError(f"game must be a sparsecoord.Game (see make_game), got {type(game).__name__}")
+        self.game = game
+        self.name = game.name
+        self._core = _core.VectorGame(game._core, check_int("n_envs", n_envs, minimum=1, maximum=MAX_ENVS))
+        self._shape = (self._core.n_envs, self._core.n_agents)
+
+    # -- the episodes ----------------------------------------------------------------------
+    def reset(self, seed: int) -> np.ndarray:
+        """Starts a new episode in every environment; returns the (n_envs, n_agents) states."""
+        self._core.reset(check_seed(seed))
+        return self.states
+
+    def step(self, actions: np.ndarray) -> VectorStep:
+        """One step of every environment. ``actions``: a numpy integer array of shape
+        (n_envs, n_agents), each in 0..3 (actions of agents at their goal are ignored).
+        Returns the step's outcome (states before any auto-reset); environments whose
+        episode ended (``done`` or ``truncated``) are then reset, and ``states`` holds their
+        new start states. Bad actions raise TypeError/ValueError and nothing moves."""
+        states, rewards, collided, done, truncated = self._core.step(check_vector_actions(actions, self._shape))
+        return VectorStep(states, rewards, collided.view(bool), done.view(bool), truncated.view(bool))
+
+    @property
+    def states(self) -> np.ndarray:
+        """(n_envs, n_agents) current states: where the next step starts (after auto-reset)."""
+        return self._core.states
+
+    @property
+    def absorbed(self) -> np.ndarray:
+        """(n_envs, n_agents) bool: the agent is at its goal in the current episode."""
+        return self._core.absorbed.view(bool)
+
+    @property
+    def steps(self) -> np.ndarray:
+        """(n_envs,) steps taken in each environment's current episode."""
+        return self._core.steps
+
+    @property
+    def episodes(self) -> np.ndarray:
+        """(n_envs,) episodes each environment has started since reset, the current one included."""
+        return self._core.episodes
+
+    @property
+    def episode_seeds(self) -> np.ndarray:
+        """(n_envs,) uint64 seed of each environment's current episode: ``Game.reset`` replays it."""
+        return self._core.episode_seeds
+
+    # -- the shape -----------------------------------------------------------------------
+    @property
+    def n_envs(self) -> int:
+        return self._shape[0]
+
+    @property
+    def n_agents(self) -> int:
+        return self._shape[1]
+
+    @property
+    def goals(self) -> np.ndarray:
+        """(n_agents,) goal state of each agent (``states == goals`` where an agent is absorbed)."""
+        return np.asarray(self.game.goals, dtype=np.int64)
+
+    def __repr__(self) -> str:
+        return f"VectorGame({self.name!r}, n_envs={self.n_envs}, agents={self.n_agents})"
+
+
+def make_vector_game(name_or_path: Union[str, PathLike], n_envs: int, **options: Any) -> VectorGame:
+    """``VectorGame(make_game(name_or_path, **options), n_envs)``: the options are make_game's."""
+    return VectorGame(make_game(name_or_path, **options), n_envs)
+
+
+def check_vector_actions(actions: Any, shape: "tuple[int, int]") -> np.ndarray:
+    """``actions`` as a C-contiguous int64 array of ``shape`` with every value in 0..3,
+    checked with numpy (never per element in Python): TypeError for anything but an integer
+    numpy array (floats, booleans, lists), ValueError naming the shape or the first bad
+    (env, agent) and its value."""
+    allowed = f"a numpy integer array of shape (n_envs, n_agents) = {shape}"
+    if not isinstance(actions, np.ndarray):
+        raise TypeError(f"actions must be {allowed}, got {type(actions).__name__}")
+    if actions.dtype.kind not in "iu":
+        raise TypeError(f"actions must be {allowed}, got dtype {actions.dtype}")
+    if actions.shape != shape:
+        raise ValueError(f"actions must be {allowed}, got shape {actions.shape}")
+    # One reduction checks both bounds: viewed as unsigned, negative values are huge.
+    unsigned = actions.view(np.dtype(f"u{actions.itemsize}"))
+    if unsigned.max() >= len(ACTIONS):
+        env, agent = np.argwhere(unsigned >= len(ACTIONS))[0]
+        raise ValueError(f"action of env {env}, agent {agent} must be in 0..{len(ACTIONS) - 1} "
+                         f"({', '.join(ACTIONS)}), got {actions[env, agent]}")
+    return np.ascontiguousarray(actions, dtype=np.int64)
