@@ -6,7 +6,7 @@ For each side n it writes an n x n open map with two agents (and, with --thin-wa
 thin wall on every tenth row so the slower drawing path is used), then times in one run:
 parsing it with `make_game` (the baseline: C++, linear), `render`, the whole `sparsecoord
 show` command, and `DegreeTable.cell_map` plus the text grid `degree` prints, for a degree
-on every cell. Each tool's time is reported next to its ratio to the baseline; a linear tool
+on every cell (with --heatmap also the PNG `degree --out` draws; needs matplotlib). Each tool's time is reported next to its ratio to the baseline; a linear tool
 keeps that ratio flat as n grows (the cells grow 4x per doubling of n).
 """
 
@@ -65,6 +65,13 @@ def degree_drawing(game: sparsecoord.Game) -> Callable[[], object]:
     return draw
 
 
+def heatmap(game: sparsecoord.Game, out: Path) -> Callable[[], object]:
+    from sparsecoord.plot import degree_heatmap
+
+    grid = np.random.default_rng(0).random((game.layout.rows, game.layout.cols))
+    return lambda: degree_heatmap(game, grid, out)
+
+
 def quiet_show(path: Path) -> Callable[[], object]:
     def show() -> object:
         with contextlib.redirect_stdout(io.StringIO()):
@@ -77,18 +84,23 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sides", default="25,50,100,200")
     parser.add_argument("--thin-walls", action="store_true")
+    parser.add_argument("--heatmap", action="store_true", help="time degree_heatmap too (matplotlib)")
     args = parser.parse_args()
-    print(f"| side | cells | make_game (baseline) | render | show | degree drawing | render/base | show/base | degree/base |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    tools = ["render", "show", "degree drawing"] + (["heatmap"] if args.heatmap else [])
+    print("| side | cells | make_game (baseline) | " + " | ".join(tools) + " | "
+          + " | ".join(f"{t}/base" for t in tools) + " |")
+    print("|---" * (3 + 2 * len(tools)) + "|")
     with tempfile.TemporaryDirectory() as tmp:
         for side in (int(s) for s in args.sides.split(",")):
             path = Path(tmp) / f"square{side}.txt"
             path.write_text(square_map(side, args.thin_walls))
             game = sparsecoord.make_game(path)
             base = seconds(lambda: sparsecoord.make_game(path))
-            tools = [seconds(lambda: render(game.layout)), seconds(quiet_show(path)), seconds(degree_drawing(game))]
-            times = " | ".join(f"{t * 1e3:.1f} ms" for t in tools)
-            ratios = " | ".join(f"{t / base:.1f}x" for t in tools)
+            timed = [seconds(lambda: render(game.layout)), seconds(quiet_show(path)), seconds(degree_drawing(game))]
+            if args.heatmap:
+                timed.append(seconds(heatmap(game, Path(tmp) / "heatmap.png"), repeat=1))
+            times = " | ".join(f"{t * 1e3:.1f} ms" for t in timed)
+            ratios = " | ".join(f"{t / base:.1f}x" for t in timed)
             print(f"| {side} | {side * side} | {base * 1e3:.1f} ms | {times} | {ratios} |", flush=True)
 
 

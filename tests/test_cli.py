@@ -70,7 +70,7 @@ def test_degree_out_creates_missing_directories_and_names_what_it_wrote(tmp_path
     assert main(["degree", "TTG", "--out", str(out)]) == 0
     assert f"wrote {out}.png and {out}.csv" in capsys.readouterr().out
     assert (out.parent / "ttg.png").read_bytes()[:4] == b"\x89PNG" and (out.parent / "ttg.csv").is_file()
-    assert main(["degree", "TTG", "--agent", "1", "--out", str(tmp_path)]) == 0  # a directory: files inside
+    assert main(["degree", "TTG", "--agent", "2", "--out", str(tmp_path)]) == 0  # a directory: files inside
     assert f"wrote {tmp_path / 'degree_TTG_agent2.png'} and " in capsys.readouterr().out
 
 
@@ -162,3 +162,30 @@ def test_stdout_closed_early_is_quiet():
     assert proc.returncode == 141, proc.stderr
     assert "Traceback" not in proc.stderr and "Exception ignored" not in proc.stderr
     assert "BrokenPipe" not in proc.stderr and "error" not in proc.stderr
+
+
+def test_degree_counts_agents_from_one_like_plot(capsys):
+    assert main(["degree", "TTG", "--agent", "2", "--set", "sampling_episodes=20"]) == 0
+    assert "agent 2 (TTG" in capsys.readouterr().out
+    assert main(["degree", "TTG", "--agent", "0"]) == 2
+    assert "--agent must be an integer in 1..2, got 0" in capsys.readouterr().err
+
+
+def test_params_lists_a_learners_parameters_with_their_ranges(capsys):
+    assert main(["params", "cq"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("cq: ") and "window" in out and "an integer in [2, 1000000000]" in out
+    assert main(["params", "ddl", "--json"]) == 0
+    rows = {row["name"]: row for row in json.loads(capsys.readouterr().out)["parameters"]}
+    assert rows["tau"]["default"] == 0.2 and rows["tau"]["allowed"] == "a number in [0, 1]"
+    assert main(["params", "nope"]) == 2
+    assert "unknown learner 'nope'" in capsys.readouterr().err
+
+
+def test_list_json_shows_parameters_and_disabled_plugins(capsys, monkeypatch, fresh_plugins):
+    monkeypatch.setenv("SPARSECOORD_DISABLE_PLUGINS", "games")
+    assert main(["list", "--json"]) == 0
+    listing = json.loads(capsys.readouterr().out)
+    ddl = next(row for row in listing["learners"] if row["name"] == "ddl")
+    assert any(p["name"] == "tau" for p in ddl["parameters"])
+    assert listing["disabled"] == ["games"] and listing["games"] == []

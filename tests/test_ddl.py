@@ -175,7 +175,7 @@ def test_cli_run_rejects_a_bad_setting(capsys):
 
 def test_cli_degree_writes_heatmap_and_csv(tmp_path, capsys):
     out = tmp_path / "ttg.png"
-    assert main(["degree", "TTG", "--agent", "0", "--out", str(out)]) == 0
+    assert main(["degree", "TTG", "--agent", "1", "--out", str(out)]) == 0
     assert out.stat().st_size > 1000
     lines = (tmp_path / "ttg.csv").read_text().splitlines()
     assert lines[0].startswith("agent,state,row,col,partner")
@@ -233,3 +233,9 @@ def test_ddl_greedy_agents_do_not_collide_on_cit(seed):
     game = sparsecoord.make_game("CIT", rho=0.8, sigma=-10.0)
     summary = sparsecoord.train("ddl", game, seed=seed, episodes=10_000, eval_episodes=200).summary
     assert min(summary["reached"]) == 1.0 and max(summary["collisions"]) < 0.05, summary["collisions"]
+
+
+def test_results_of_the_same_seed_compare_equal_and_others_do_not():
+    first = sparsecoord.train("ddl", "TTG", seed=3, episodes=200, eval_episodes=5)
+    assert first == sparsecoord.train("ddl", "TTG", seed=3, episodes=200, eval_episodes=5)
+    assert first != sparsecoord.train("ddl", "TTG", seed=4, episodes=200, eval_episodes=5)

@@ -20,6 +20,7 @@ import time
 import traceback
 import zlib
 from concurrent.futures import FIRST_COMPLETED, Future, wait
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from datetime import datetime, timezone
 from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
@@ -384,12 +385,13 @@ class Tally:
 def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", progress: "Progress") -> Tally:
     """Submits ``specs`` to ``pool`` (at most ``pool.slots`` in flight) and appends each
     outcome to ``store`` as it arrives. Ctrl-C, or SIGTERM to this process, aborts the pool
-    and keeps what finished."""
+    and keeps what finished; one arriving while a finished run is being stored waits until
+    the record is written and counted."""
     tally = Tally(planned=len(specs))
     start = time.perf_counter()
     queue = iter(specs)
     in_flight: Dict[Future, RunSpec] = {}
-    sigterm = _SigtermAsCtrlC()
+    interrupts = _Interrupts()
     try:
         while True:
             _fill(queue, in_flight, pool, progress)
@@ -397,43 +399,62 @@ def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", pro
                 break
             done, _ = wait(list(in_flight), timeout=progress.interval, return_when=FIRST_COMPLETED)
             for future in done:
-                _collect(in_flight.pop(future), future, store, progress, tally)
+                with interrupts.deferred():
+                    _collect(in_flight.pop(future), future, store, progress, tally)
             progress.tick()
     except KeyboardInterrupt:
-        sigterm.restore()  # a second SIGTERM while the pool stops ends this process (workers follow)
+        interrupts.restore()  # a second signal while the pool stops ends this process (workers follow)
         tally.interrupted = True
         pool.abort()
     finally:
-        sigterm.restore()
+        interrupts.restore()
         tally.seconds = time.perf_counter() - start
         progress.close()
     return tally
 
 
-class _SigtermAsCtrlC:
-    """From creation until ``restore``, SIGTERM raises KeyboardInterrupt as Ctrl-C does (so a
-    ``kill`` or a service manager stops a sweep like Ctrl-C); only in the main thread, where
-    Python runs signal handlers. ``restore`` puts the previous handler back (once)."""
+class _Interrupts:
+    """From creation until ``restore``: SIGTERM raises KeyboardInterrupt as Ctrl-C does (so a
+    ``kill`` or a service manager stops a sweep like Ctrl-C), and inside ``deferred()`` both
+    wait until the block ends, so a record is never half written or written but not counted.
+    Only in the main thread, where Python runs signal handlers; a SIGINT that was ignored
+    (a background job) stays ignored. ``restore`` puts the previous handlers back (once)."""
 
     def __init__(self) -> None:
         import signal
         import threading
 
-        self._previous: Any = None
-        self._installed = threading.current_thread() is threading.main_thread()
-        if self._installed:
-            self._previous = signal.signal(signal.SIGTERM, self._interrupt)
+        self._previous: Dict[int, Any] = {}
+        self._deferring = False
+        self._pending = False
+        if threading.current_thread() is not threading.main_thread():
+            return
+        self._previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, self._interrupt)
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            self._previous[signal.SIGINT] = signal.signal(signal.SIGINT, self._interrupt)
 
-    @staticmethod
-    def _interrupt(signum: int, frame: Any) -> None:
+    def _interrupt(self, signum: int, frame: Any) -> None:
+        if self._deferring:
+            self._pending = True
+            return
         raise KeyboardInterrupt
+
+    @contextmanager
+    def deferred(self) -> Iterator[None]:
+        self._deferring = True
+        try:
+            yield
+        finally:
+            self._deferring = False
+        if self._pending:
+            raise KeyboardInterrupt
 
     def restore(self) -> None:
         import signal
 
-        if self._installed:
-            self._installed = False
-            signal.signal(signal.SIGTERM, signal.SIG_DFL if self._previous is None else self._previous)
+        for signum, previous in self._previous.items():
+            signal.signal(signum, signal.SIG_DFL if previous is None else previous)
+        self._previous = {}
 
 
 def _fill(queue: Iterator[RunSpec], in_flight: Dict[Future, RunSpec], pool: "Pool", progress: "Progress") -> None:

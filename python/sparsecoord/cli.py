@@ -157,6 +157,11 @@ def build_parser() -> argparse.ArgumentParser:
     listing.add_argument("--json", action="store_true", help="print JSON")
     listing.set_defaults(handler=cmd_list)
 
+    params = commands.add_parser("params", help="a learner's parameters: defaults, allowed values, meaning")
+    params.add_argument("learner", help="a registered learner (sparsecoord list)")
+    params.add_argument("--json", action="store_true", help="print JSON")
+    params.set_defaults(handler=cmd_params)
+
     show = commands.add_parser("show", help="draw a game's map")
     show.add_argument("game", help="a registered game or a layout file")
     show.set_defaults(handler=cmd_show)
@@ -185,7 +190,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     degree = commands.add_parser("degree", help="model difference degrees over the map (paper Figure 3)")
     degree.add_argument("game", help="a registered game or a layout file")
-    degree.add_argument("--agent", type=int, default=0, help="whose degrees (0-based)")
+    degree.add_argument("--agent", type=int, default=1, help="whose degrees (1-based, as everywhere in the CLI)")
     degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl")
     degree.add_argument("--seed", type=int, default=0)
     add_game_options(degree, rho=1.0, sigma=0.0)
@@ -237,15 +242,24 @@ def learners_table() -> List[dict]:
     for entry in sorted(registry().learners.values(), key=lambda e: e.name):
         doc = (getattr(entry.learner, "__doc__", None) or "").strip().splitlines()
         rows.append({"name": entry.name, "description": doc[0] if doc else "",
-                     "plugin": entry.source.plugin, "distribution": entry.source.distribution})
+                     "plugin": entry.source.plugin, "distribution": entry.source.distribution,
+                     "counts": getattr(entry.learner, "counts", ""),
+                     "parameters": [parameter_row(p) for p in entry.learner.parameters]})
     return rows
+
+
+def parameter_row(param) -> dict:
+    return {"name": param.name, "kind": param.kind, "default": param.default, "allowed": param.allowed(),
+            "doc": param.doc}
 
 
 def cmd_list(args: argparse.Namespace) -> int:
     games, learners = games_table(), learners_table()
     failures = [str(f) for f in registry().failures]
+    disabled = registry().disabled
     if args.json:
-        print(json.dumps({"games": games, "learners": learners, "failures": failures}, indent=2))
+        print(json.dumps({"games": games, "learners": learners, "failures": failures, "disabled": disabled},
+                         indent=2))
         return 0
     print("games:")
     for g in games:
@@ -259,6 +273,22 @@ def cmd_list(args: argparse.Namespace) -> int:
         print("  (none registered)")
     for f in failures:
         print(f"failed plugin: {f}")
+    if disabled:
+        print(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(disabled)}")
+    return 0
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    from sparsecoord.learner import get_learner
+
+    learner = get_learner(args.learner)
+    rows = [parameter_row(p) for p in learner.parameters]
+    if args.json:
+        print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
+        return 0
+    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE)")
+    for row in rows:
+        print(f"  {row['name']:<20} {row['default']!s:<16} {row['allowed']}\n  {'':<20} {row['doc']}")
     return 0
 
 
@@ -314,16 +344,17 @@ def cmd_degree(args: argparse.Namespace) -> int:
 
     params = parse_assignments(args.variant, ddl_parameters(no_prior=args.variant == "ddl-ni"), args.assignments)
     game = game_from_args(args)
-    if not 0 <= args.agent < game.n_agents:
-        raise ValueError(f"--agent must be in 0..{game.n_agents - 1}, got {args.agent}")
+    if not 1 <= args.agent <= game.n_agents:
+        raise ValueError(f"--agent must be an integer in 1..{game.n_agents}, got {args.agent}")
+    agent = args.agent - 1
     if args.out:  # before the work: a path that cannot be written fails at once
         from sparsecoord.store import prepare_directory
 
-        image, csv_path = degree_paths(Path(args.out), game.name, args.agent)
+        image, csv_path = degree_paths(Path(args.out), game.name, agent)
         prepare_directory(image.parent, f"--out {args.out}: directory")
     table = degrees(game, seed=args.seed, variant=args.variant, **params)
-    grid = table.cell_map(args.agent)
-    print(f"largest model difference degree per cell, agent {args.agent + 1} ({game.name}, rho {args.rho}, "
+    grid = table.cell_map(agent)
+    print(f"largest model difference degree per cell, agent {args.agent} ({game.name}, rho {args.rho}, "
           f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")
     for row in grid:
         print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
@@ -336,7 +367,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise write_error(csv_path, exc) from exc
         try:
-            degree_heatmap(game, grid, image, title=f"{game.name}: model difference degree, agent {args.agent + 1}")
+            degree_heatmap(game, grid, image, title=f"{game.name}: model difference degree, agent {args.agent}")
         except ImportError as exc:
             raise ImportError(f"{exc} (wrote {csv_path} only)") from exc
         print(f"wrote {image} and {csv_path}")

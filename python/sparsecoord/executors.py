@@ -90,6 +90,19 @@ class LocalProcessExecutor(ProcessPoolExecutor):
         super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                          initializer=_init_worker, initargs=(os.getpid(),))
 
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:  # type: ignore[override]
+        # Workers are started here. They would take a Ctrl-C to the terminal's process group
+        # during their start-up, before their initializer ignores it, and print a traceback:
+        # they start with SIGINT blocked instead (a blocked mask survives exec), and this
+        # process gets a Ctrl-C pressed meanwhile as soon as it unblocks.
+        blocked = hasattr(signal, "pthread_sigmask")
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if blocked else None
+        try:
+            return super().submit(fn, *args, **kwargs)
+        finally:
+            if blocked:
+                signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
     def terminate(self) -> None:
         processes = list((getattr(self, "_processes", None) or {}).values())
         self.shutdown(wait=False, cancel_futures=True)

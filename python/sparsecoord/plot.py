@@ -10,6 +10,9 @@ import numpy as np
 from sparsecoord.game import Game
 
 
+MAX_FIGURE_INCHES = 16.0  # the longer side of a heatmap, whatever the map's size
+
+
 def _pyplot():
     try:
         import matplotlib
@@ -37,7 +40,8 @@ def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], tit
     """The largest model difference degree per cell (walls blank), numbers in the cells."""
     plt = _pyplot()
     rows, cols = grid.shape
-    fig, ax = plt.subplots(figsize=(max(3.0, 0.55 * cols + 1.5), max(2.5, 0.55 * rows + 1.0)))
+    cell = min(0.55, MAX_FIGURE_INCHES / max(rows, cols))  # big maps shrink their cells, not grow the image
+    fig, ax = plt.subplots(figsize=(max(3.0, cell * cols + 1.5), max(2.5, cell * rows + 1.0)))
     masked = np.ma.masked_invalid(grid)
     image = ax.imshow(masked, cmap="viridis", vmin=0.0)
     ax.set_facecolor("#444444")

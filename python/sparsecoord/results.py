@@ -10,7 +10,7 @@ import numpy as np
 CURVE_FIELDS = ("steps", "reward", "collisions", "arps")
 
 
-@dataclass
+@dataclass(eq=False)
 class RunResult:
     """One run of one learner on one game.
 
@@ -30,6 +30,32 @@ class RunResult:
     evaluation: Dict[str, np.ndarray]
     summary: Dict[str, Any]
     degrees: Optional[Dict[str, np.ndarray]] = field(default=None, repr=False)
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when every field is, arrays compared by value, wall-clock timings left out:
+        two runs with the same seed compare equal."""
+        if not isinstance(other, RunResult):
+            return NotImplemented
+        fields = ("learner", "game", "seed", "params", "curves", "evaluation", "degrees")
+        return all(_same(getattr(self, f), getattr(other, f)) for f in fields) and _same(
+            _without_timings(self.summary), _without_timings(other.summary))
+
+
+TIMING_KEYS = ("seconds", "learning_agent_steps_per_second")
+
+
+def _without_timings(summary: Mapping[str, Any]) -> Dict[str, Any]:
+    return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+
+
+def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, Mapping) and isinstance(b, Mapping):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.array_equal(np.asarray(a), np.asarray(b))
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return bool(a == b)
 
 
 def episode_table(records: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
