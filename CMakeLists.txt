@@ -163,9 +163,18 @@ install(TARGETS sparsecoord_core EXPORT sparsecoordTargets
 install(DIRECTORY cpp/include/sparsecoord DESTINATION ${SPARSECOORD_INSTALL_ROOT}include)
 install(EXPORT sparsecoordTargets NAMESPACE sparsecoord::
         DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord)
+# The built-in layout files, for sparsecoord_LAYOUTS_DIR: in a wheel, the sparsecoord_games
+# package beside sparsecoord/ (wheel.packages puts it there); in a plain install, share/.
+if(SKBUILD)
+  set(SPARSECOORD_LAYOUTS_INSTALL_DIR sparsecoord_games/layouts)
+else()
+  set(SPARSECOORD_LAYOUTS_INSTALL_DIR share/sparsecoord/layouts)
+  install(DIRECTORY plugins/sparsecoord_games/layouts/ DESTINATION ${SPARSECOORD_LAYOUTS_INSTALL_DIR})
+endif()
 configure_package_config_file(cmake/sparsecoordConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfig.cmake
-  INSTALL_DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord)
+  INSTALL_DESTINATION ${SPARSECOORD_INSTALL_ROOT}lib/cmake/sparsecoord
+  PATH_VARS SPARSECOORD_LAYOUTS_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sparsecoordConfig.cmake

@@ -1,5 +1,8 @@
 import signal
+import subprocess
+import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -35,6 +38,25 @@ def fresh_plugins(monkeypatch):
     yield
     for name in ("_manager", "_registry"):
         setattr(plugins, name, None)
+
+
+EXAMPLE_PLUGIN = Path(__file__).resolve().parents[1] / "examples" / "sparsecoord-example-plugin"
+
+
+@pytest.fixture(scope="session")
+def installed_example(tmp_path_factory):
+    """The example plugin package, built and installed with pip (into a directory of its own,
+    once per session), as a user would install it."""
+    target = tmp_path_factory.mktemp("site")
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
+                    str(EXAMPLE_PLUGIN)], check=True)
+    return target
+
+
+@pytest.fixture
+def with_example(installed_example, monkeypatch, fresh_plugins):
+    """The installed example plugin on sys.path, with plugins found again for the test."""
+    monkeypatch.syspath_prepend(str(installed_example))
 
 
 def default_sigint():

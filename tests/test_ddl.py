@@ -239,3 +239,9 @@ def test_results_of_the_same_seed_compare_equal_and_others_do_not():
     first = sparsecoord.train("ddl", "TTG", seed=3, episodes=200, eval_episodes=5)
     assert first == sparsecoord.train("ddl", "TTG", seed=3, episodes=200, eval_episodes=5)
     assert first != sparsecoord.train("ddl", "TTG", seed=4, episodes=200, eval_episodes=5)
+
+
+def test_a_result_holding_nan_equals_itself():
+    result = sparsecoord.train("ddl", "TTG", seed=3, episodes=50, eval_episodes=2)
+    result.summary["learner_specific"] = [float("nan"), np.array([np.nan, 1.0])]
+    assert result == result

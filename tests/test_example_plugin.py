@@ -1,29 +1,11 @@
 """The example third-party plugin package, built and installed with pip like a user would,
 adds a game and a pure-Python learner without touching the core."""
 
-import subprocess
-import sys
-from pathlib import Path
-
-import pytest
-
 import sparsecoord
 from sparsecoord import plugins
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "sparsecoord-example-plugin"
-
-
-@pytest.fixture(scope="module")
-def installed_example(tmp_path_factory):
-    target = tmp_path_factory.mktemp("site")
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
-                    str(EXAMPLE)], check=True)
-    return target
-
-
-@pytest.fixture
-def with_example(installed_example, monkeypatch, fresh_plugins):
-    monkeypatch.syspath_prepend(str(installed_example))
+# The fixtures installed_example and with_example are in conftest.py (tests/test_testing.py
+# uses them too).
 
 
 def test_installed_plugin_registers_its_game_and_learner(with_example):

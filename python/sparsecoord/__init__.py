@@ -20,10 +20,16 @@ __version__ = "0.1.0"
 
 
 def cmake_dir() -> str:
-    """Where the core's CMake package lives, for ``find_package(sparsecoord)`` in C++ tools."""
+    """Where the core's CMake package lives, for ``find_package(sparsecoord)`` in C++ tools
+    (``python -m sparsecoord --cmake-dir`` prints it). An editable install spreads the package
+    over the sources and the build's install tree: the first directory holding it wins."""
     from pathlib import Path
 
-    return str(Path(__file__).parent / "lib" / "cmake" / "sparsecoord")
+    relative = Path("lib") / "cmake" / "sparsecoord"
+    for root in __path__:
+        if (Path(root) / relative / "sparsecoordConfig.cmake").is_file():
+            return str(Path(root).resolve() / relative)
+    return str(Path(__file__).parent / relative)
 
 
 __all__ = [

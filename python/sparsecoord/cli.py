@@ -324,8 +324,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     result = train(learner, game_from_args(args), seed=args.seed, episodes=args.episodes,
                    eval_episodes=args.eval_episodes, **params)
     if args.json:
+        from sparsecoord.store import json_default
+
         print(json.dumps({"learner": result.learner, "game": result.game, "seed": result.seed,
-                          "params": result.params, "summary": result.summary}, indent=2))
+                          "params": result.params, "summary": result.summary}, indent=2, default=json_default))
         return 0
     s = result.summary
     print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {args.eval_episodes} episodes")

@@ -7,29 +7,52 @@ import math
 import numbers
 from os import PathLike
 from pathlib import Path
-from typing import Any, Dict, List, NamedTuple, Optional, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Literal, NamedTuple, Optional, Tuple, TypedDict, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from sparsecoord import _core
 from sparsecoord.layout import Layout, load_layout
 from sparsecoord.limits import MAX_COUNT, MAX_SEED
 
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
 ACTIONS = ("up", "down", "left", "right")
+
+#: One action per agent, each 0 (up), 1 (down), 2 (left) or 3 (right): a list, a tuple or a
+#: 1-d numpy integer array (what ``Game.step`` accepts).
+Actions = Union[List[int], Tuple[int, ...], "npt.NDArray[np.integer[Any]]"]
+#: A registered game's name, the path of a layout file, or a parsed Layout.
+GameSource = Union[str, "PathLike[str]", Layout]
+
+
+class GameOptions(TypedDict, total=False):
+    """The keyword options of ``make_game`` besides ``rho`` and ``sigma`` (for type checkers)."""
+
+    goal_reward: Optional[float]
+    reward_model: Literal["action", "arrival"]
+    collisions: Literal["default", "anywhere", "shaded"]
+    reset: Literal["previous", "start"]
+    swap_collisions: bool
+    standing_collisions: bool
+    unilateral: bool
+    max_steps: int
 
 
 class StepResult(NamedTuple):
-    states: np.ndarray  # next local state of each agent
-    rewards: np.ndarray
-    collisions: np.ndarray  # bool per agent: collided with another agent this step
+    states: npt.NDArray[np.int64]  # next local state of each agent
+    rewards: npt.NDArray[np.float64]
+    collisions: npt.NDArray[np.bool_]  # bool per agent: collided with another agent this step
     done: bool  # every agent is at its goal
     truncated: bool  # the step limit was reached first
 
 
 class SoloModel(NamedTuple):
-    transition: np.ndarray  # (S, A, S): P(t | s, a)
-    reward: np.ndarray  # (S, A): expected immediate reward
-    terminal: np.ndarray  # (S,): True at the agent's (absorbing) goal
+    transition: npt.NDArray[np.float64]  # (S, A, S): P(t | s, a)
+    reward: npt.NDArray[np.float64]  # (S, A): expected immediate reward
+    terminal: npt.NDArray[np.bool_]  # (S,): True at the agent's (absorbing) goal
 
 
 class Game:
@@ -40,19 +63,19 @@ class Game:
         self.name = name
 
     # -- the episode -------------------------------------------------------------------
-    def reset(self, seed: int) -> np.ndarray:
+    def reset(self, seed: int) -> npt.NDArray[np.int64]:
         """Starts an episode at the start cells; ``seed`` fixes every random draw in it."""
         self._core.reset(check_seed(seed))
         return self.states
 
-    def step(self, actions: Any) -> StepResult:
+    def step(self, actions: Actions) -> StepResult:
         """Moves all agents at once; ``actions`` holds one action (an integer in 0..3) per
         agent. Anything else (floats, booleans, strings, out-of-range integers) is refused."""
         states, rewards, collided, done, truncated = self._core.step(check_actions(actions, self.n_agents))
         return StepResult(states, rewards, collided.astype(bool), done, truncated)
 
     @property
-    def states(self) -> np.ndarray:
+    def states(self) -> npt.NDArray[np.int64]:
         return np.asarray(self._core.states, dtype=np.int64)
 
     @property
@@ -77,7 +100,7 @@ class Game:
         """Number of local states of each agent."""
         return [self._core.n_states] * self.n_agents
 
-    def cells(self, agent: int = 0) -> np.ndarray:
+    def cells(self, agent: int = 0) -> npt.NDArray[np.int32]:
         """(row, col) of each local state of ``agent``, shape (n_states, 2)."""
         self._check_agent(agent)
         return self.layout.cells
@@ -101,7 +124,7 @@ class Game:
         transition, reward, terminal = self._core.solo_model(agent)
         return SoloModel(transition, reward, terminal.astype(bool))
 
-    def distances(self) -> np.ndarray:
+    def distances(self) -> npt.NDArray[np.float64]:
         """Move distances between all pairs of local states (-1 where unreachable)."""
         return _core.all_pairs_distances(self.layout)
 
@@ -144,8 +167,8 @@ OPTION_DEFAULTS: Dict[str, Any] = {
 }
 
 
-def make_game(name_or_path: Union[str, PathLike], *, rho: float = 1.0, sigma: float = -10.0,
-              **options: Any) -> Game:
+def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.0,
+              **options: Unpack[GameOptions]) -> Game:
     """A game from a registered name (``sparsecoord list``) or a layout file's path.
 
     Options: ``goal_reward`` (finite; default the layout's), ``reward_model`` ('arrival': the
@@ -180,7 +203,7 @@ def make_game(name_or_path: Union[str, PathLike], *, rho: float = 1.0, sigma: fl
     return Game(core, name)
 
 
-def resolve_layout(name_or_path: Union[str, PathLike, Layout]) -> "tuple[str, Layout]":
+def resolve_layout(name_or_path: GameSource) -> "tuple[str, Layout]":
     """(name, Layout) for a registered game name, a layout file path, or a Layout."""
     if isinstance(name_or_path, Layout):
         return name_or_path.name, name_or_path
@@ -235,7 +258,7 @@ def check_choice(name: str, value: Any, allowed: "tuple[str, ...]") -> str:
     return value
 
 
-def check_actions(actions: Any, n_agents: int) -> np.ndarray:
+def check_actions(actions: Any, n_agents: int) -> npt.NDArray[np.int64]:
     """``actions`` as an int64 array of one action in 0..3 per agent, checked before any
     narrowing: ValueError or TypeError naming the agent and the value otherwise."""
     allowed = f"a sequence of {n_agents} integers in 0..{len(ACTIONS) - 1}, one per agent"

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import time
-from typing import Any, ClassVar, Dict, Mapping, Tuple, Type, Union
+from typing import Any, ClassVar, Dict, Literal, Mapping, Tuple, Type, Union
 
 import numpy as np
 
@@ -60,7 +61,10 @@ class CoreLearner(Learner):
         return result
 
 
-LearnerSpec = Union[str, Type[Learner], Learner]
+#: The built-in learners' names (plugins may register more: any name is a ``str``).
+BuiltinLearner = Literal["ddl", "ddl-ni", "cq", "mtga", "iql", "jsq"]
+#: What ``train`` runs: a registered learner's name, a Learner subclass or an instance of one.
+LearnerSpec = Union[BuiltinLearner, str, Type[Learner], Learner]
 
 
 def get_learner(name: str) -> Type[Learner]:
@@ -74,7 +78,7 @@ def get_learner(name: str) -> Type[Learner]:
     return learners[key].learner
 
 
-def train(learner: LearnerSpec, game: Union[str, Game], *, seed: int = 0, episodes: int = 10_000,
+def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, seed: int = 0, episodes: int = 10_000,
           eval_episodes: int = 1_000, **params: Any) -> RunResult:
     """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
     episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad

@@ -5,12 +5,13 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
+from typing import Any, Dict, Iterable, Literal, Mapping, Optional, Tuple
 
 from sparsecoord.limits import MAX_COUNT
 
 
-KINDS = ("int", "float", "bool", "choice")
+ParamKind = Literal["int", "float", "bool", "choice"]
+KINDS: Tuple[ParamKind, ...] = ("int", "float", "bool", "choice")
 
 
 @dataclass(frozen=True)
@@ -20,7 +21,7 @@ class Param:
 
     name: str
     default: Any
-    kind: str
+    kind: ParamKind
     doc: str
     low: Optional[float] = None
     high: Optional[float] = None

@@ -49,12 +49,17 @@ def _without_timings(summary: Mapping[str, Any]) -> Dict[str, Any]:
 
 
 def _same(a: Any, b: Any) -> bool:
+    """Equal by value; NaN equals NaN (a result is equal to itself)."""
     if isinstance(a, Mapping) and isinstance(b, Mapping):
         return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        return np.array_equal(np.asarray(a), np.asarray(b))
+        x, y = np.asarray(a), np.asarray(b)
+        numeric = x.dtype.kind in "fc" and y.dtype.kind in "fc"
+        return bool(np.array_equal(x, y, equal_nan=numeric))
     if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float) and a != a and b != b:
+        return True
     return bool(a == b)
 
 

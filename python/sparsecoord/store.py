@@ -101,7 +101,7 @@ class ResultsStore:
             path = self.root / CURVES / f"{run_id(record['key'])}.npz"
             _write_atomically(path, lambda handle: np.savez_compressed(handle, **curves))
             record["curves"] = f"{CURVES}/{path.name}"
-        line = json.dumps(record, default=_json_default) + "\n"
+        line = json.dumps(record, default=json_default) + "\n"
         try:
             with open(self.runs_path, "a+", encoding="utf-8") as handle:
                 if handle.tell() > 0 and not _ends_with_newline(self.runs_path):
@@ -145,7 +145,7 @@ class ResultsStore:
         self._write_manifest(manifest)
 
     def _write_manifest(self, manifest: Mapping[str, Any]) -> None:
-        text = json.dumps(manifest, indent=2, default=_json_default) + "\n"
+        text = json.dumps(manifest, indent=2, default=json_default) + "\n"
         _write_atomically(self.manifest_path, lambda handle: handle.write(text.encode("utf-8")))
 
     # -- reading ------------------------------------------------------------------------------
@@ -370,7 +370,8 @@ def _union(old: List[Any], new: List[Any]) -> List[Any]:
     return out
 
 
-def _json_default(value: Any) -> Any:
+def json_default(value: Any) -> Any:
+    """What json.dumps cannot write by itself: numpy scalars and arrays, paths."""
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray):

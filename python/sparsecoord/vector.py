@@ -9,23 +9,33 @@ the conventions (what is returned, seeds).
 
 from __future__ import annotations
 
-from os import PathLike
-from typing import Any, NamedTuple, Union
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
 from sparsecoord import _core
-from sparsecoord.game import ACTIONS, Game, check_int, check_seed, make_game
+from sparsecoord.game import ACTIONS, Game, GameOptions, GameSource, check_int, check_seed, make_game
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 MAX_ENVS = _core.MAX_ENVS  # 2**16 environments per VectorGame
 
 
 class VectorStep(NamedTuple):
-    states: np.ndarray  # (E, N) int64: state after the step; the terminal one where an episode ended
-    rewards: np.ndarray  # (E, N) float64: reward of the step (0 for agents already at their goal)
-    collisions: np.ndarray  # (E, N) bool: collided with another agent in the step
-    done: np.ndarray  # (E,) bool: every agent reached its goal; the env has been reset
-    truncated: np.ndarray  # (E,) bool: the step limit came first; the env has been reset
+    states: npt.NDArray[np.int64]  # (E, N): state after the step; the terminal one where an episode ended
+    rewards: npt.NDArray[np.float64]  # (E, N): reward of the step (0 for agents already at their goal)
+    collisions: npt.NDArray[np.bool_]  # (E, N): collided with another agent in the step
+    done: npt.NDArray[np.bool_]  # (E,): every agent reached its goal; the env has been reset
+    truncated: npt.NDArray[np.bool_]  # (E,): the step limit came first; the env has been reset
+
+
+class VectorGameOptions(GameOptions, total=False):
+    """The keyword options of ``make_vector_game``: all of ``make_game``'s (for type checkers)."""
+
+    rho: float
+    sigma: float
 
 
 class VectorGame:
@@ -46,12 +56,12 @@ class VectorGame:
         self._shape = (self._core.n_envs, self._core.n_agents)
 
     # -- the episodes ----------------------------------------------------------------------
-    def reset(self, seed: int) -> np.ndarray:
+    def reset(self, seed: int) -> npt.NDArray[np.int64]:
         """Starts a new episode in every environment; returns the (n_envs, n_agents) states."""
         self._core.reset(check_seed(seed))
         return self.states
 
-    def step(self, actions: np.ndarray) -> VectorStep:
+    def step(self, actions: npt.NDArray[np.integer[Any]]) -> VectorStep:
         """One step of every environment. ``actions``: a numpy integer array of shape
         (n_envs, n_agents), each in 0..3 (actions of agents at their goal are ignored).
         Returns the step's outcome (states before any auto-reset); environments whose
@@ -61,27 +71,27 @@ class VectorGame:
         return VectorStep(states, rewards, collided.view(bool), done.view(bool), truncated.view(bool))
 
     @property
-    def states(self) -> np.ndarray:
+    def states(self) -> npt.NDArray[np.int64]:
         """(n_envs, n_agents) current states: where the next step starts (after auto-reset)."""
         return self._core.states
 
     @property
-    def absorbed(self) -> np.ndarray:
+    def absorbed(self) -> npt.NDArray[np.bool_]:
         """(n_envs, n_agents) bool: the agent is at its goal in the current episode."""
         return self._core.absorbed.view(bool)
 
     @property
-    def steps(self) -> np.ndarray:
+    def steps(self) -> npt.NDArray[np.int64]:
         """(n_envs,) steps taken in each environment's current episode."""
         return self._core.steps
 
     @property
-    def episodes(self) -> np.ndarray:
+    def episodes(self) -> npt.NDArray[np.int64]:
         """(n_envs,) episodes each environment has started since reset, the current one included."""
         return self._core.episodes
 
     @property
-    def episode_seeds(self) -> np.ndarray:
+    def episode_seeds(self) -> npt.NDArray[np.uint64]:
         """(n_envs,) uint64 seed of each environment's current episode: ``Game.reset`` replays it."""
         return self._core.episode_seeds
 
@@ -95,7 +105,7 @@ class VectorGame:
         return self._shape[1]
 
     @property
-    def goals(self) -> np.ndarray:
+    def goals(self) -> npt.NDArray[np.int64]:
         """(n_agents,) goal state of each agent (``states == goals`` where an agent is absorbed)."""
         return np.asarray(self.game.goals, dtype=np.int64)
 
@@ -103,12 +113,12 @@ class VectorGame:
         return f"VectorGame({self.name!r}, n_envs={self.n_envs}, agents={self.n_agents})"
 
 
-def make_vector_game(name_or_path: Union[str, PathLike], n_envs: int, **options: Any) -> VectorGame:
+def make_vector_game(name_or_path: GameSource, n_envs: int, **options: Unpack[VectorGameOptions]) -> VectorGame:
     """``VectorGame(make_game(name_or_path, **options), n_envs)``: the options are make_game's."""
     return VectorGame(make_game(name_or_path, **options), n_envs)
 
 
-def check_vector_actions(actions: Any, shape: "tuple[int, int]") -> np.ndarray:
+def check_vector_actions(actions: Any, shape: "tuple[int, int]") -> npt.NDArray[np.int64]:
     """``actions`` as a C-contiguous int64 array of ``shape`` with every value in 0..3,
     checked with numpy (never per element in Python): TypeError for anything but an integer
     numpy array (floats, booleans, lists), ValueError naming the shape or the first bad

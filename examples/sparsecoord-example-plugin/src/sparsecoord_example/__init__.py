@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Dict
+from typing import Any, Callable, Dict
 
 import numpy as np
+import numpy.typing as npt
 
 from sparsecoord import Game, Learner, Param, RunResult, VectorGame, hookimpl
 from sparsecoord.results import episode_table, evaluation_summary
@@ -40,7 +41,9 @@ class PythonIndependentQ(Learner):
         summary["augmented_states"] = [0] * game.n_agents
         return RunResult(self.name, game.name, seed, dict(params), curves, evaluation, summary)
 
-    def _play(self, game, q, rng, seed, episodes, params, *, learning):
+    def _play(self, game: Game, q: npt.NDArray[np.float64], rng: np.random.Generator,
+              seed: np.random.SeedSequence, episodes: int, params: Dict[str, Any], *,
+              learning: bool) -> Dict[str, npt.NDArray[Any]]:
         """Plays ``episodes`` episodes (learning from them or greedily) and returns their table."""
         n = game.n_agents
         rows = {k: np.zeros((episodes, n)) for k in ("steps", "reward", "collisions", "reached")}
@@ -92,19 +95,20 @@ class PythonIndependentQ(Learner):
         return episode_table({"length": lengths, **rows})
 
     @staticmethod
-    def _act(values, epsilon, rng) -> np.ndarray:
+    def _act(values: npt.NDArray[np.float64], epsilon: float, rng: np.random.Generator) -> npt.NDArray[np.int64]:
         """Epsilon-greedy actions from ``values`` (envs, agents, 4), ties broken at random."""
         best = values == values.max(axis=2, keepdims=True)
-        greedy = np.argmax(np.where(best, rng.random(values.shape), -1.0), axis=2)
+        greedy: npt.NDArray[np.int64] = np.argmax(np.where(best, rng.random(values.shape), -1.0), axis=2)
         explore = rng.random(greedy.shape) < epsilon
-        return np.where(explore, rng.integers(4, size=greedy.shape), greedy)
+        actions: npt.NDArray[np.int64] = np.where(explore, rng.integers(4, size=greedy.shape), greedy)
+        return actions
 
 
 @hookimpl
-def register_games(register):
+def register_games(register: Callable[..., Any]) -> None:
     register(Path(__file__).parent / "CORRIDORS.txt")
 
 
 @hookimpl
-def register_learners(register):
+def register_learners(register: Callable[..., Any]) -> None:
     register(PythonIndependentQ)
