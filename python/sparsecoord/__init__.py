@@ -29,7 +29,7 @@ def cmake_dir() -> str:
     for root in __path__:
         if (Path(root) / relative / "sparsecoordConfig.cmake").is_file():
             return str(Path(root).resolve() / relative)
-    return str(Path(__file__).parent / relative)
+    return str(Path(__path__[0]) / relative)
 
 
 __all__ = [

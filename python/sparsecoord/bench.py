@@ -12,6 +12,7 @@ same random streams and the results do not depend on the executor that ran them.
 from __future__ import annotations
 
 import argparse
+import math
 import platform
 import re
 import socket
@@ -143,6 +144,7 @@ class RunSpec:
     eval_episodes: int
     max_steps: int
     overrides: Tuple[Tuple[str, Any], ...] = ()
+    time_limit: Optional[float] = None  # seconds per run; not part of the run's identity
 
     @property
     def key(self) -> str:
@@ -189,6 +191,7 @@ class Sweep:
     scenarios: List[Scenario]
     protocol: Protocol
     overrides: Dict[str, Dict[str, Any]] = field(default_factory=dict)  # per learner, from --set
+    time_limit: Optional[float] = None  # seconds per run (--time-limit)
 
     def runs(self) -> List[RunSpec]:
         """Every run, largest games first; learners of one (game, scenario, run) share a seed."""
@@ -201,7 +204,7 @@ class Sweep:
                         overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
                         specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
                                              self.protocol.episodes, self.protocol.eval_episodes,
-                                             self.protocol.max_steps, overrides))
+                                             self.protocol.max_steps, overrides, self.time_limit))
         return specs
 
 
@@ -327,7 +330,7 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
         game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma,
                          unilateral=spec.scenario.unilateral, max_steps=spec.max_steps)
         result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
-                       eval_episodes=spec.eval_episodes, **dict(spec.overrides))
+                       eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, **dict(spec.overrides))
     except Exception as exc:  # recorded; the sweep goes on
         record = failure_record(spec, exc, started, time.perf_counter() - clock)
         return {"record": record, "curves": None}
@@ -525,6 +528,8 @@ def add_bench_command(commands: Any) -> None:
     bench.add_argument("--eval-episodes", type=int, default=None,
                        help="greedy evaluation episodes per run (default 1,000)")
     bench.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
+    bench.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                       help="stop a run after this long and record it as failed (TimeLimitExceeded)")
     bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                        help="a learner parameter, applied to the selected learners that declare it (repeatable)")
     bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
@@ -561,7 +566,17 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
     scenarios = select_scenarios(args.scenario or list(preset.get("scenario", ("stochastic",))),
                                  args.rho, args.sigma, args.unilateral)
     derive_seed(protocol.seed, "", "", 0)  # checks the root seed's range
-    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments)), missing
+    if args.time_limit is not None and args.dask:
+        raise ValueError("--time-limit needs local workers (a timer in each run's process), not --dask")
+    time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
+    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments),
+                 time_limit), missing
+
+
+def _positive_seconds(value: float) -> float:
+    if not (math.isfinite(value) and 0 < value <= MAX_COUNT):
+        raise ValueError(f"--time-limit must be a number of seconds in (0, {MAX_COUNT}], got {value}")
+    return value
 
 
 def _pick(explicit: Optional[int], preset: Optional[int], default: int, option: str, minimum: int) -> int:

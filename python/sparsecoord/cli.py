@@ -17,6 +17,7 @@ import traceback
 from pathlib import Path
 from typing import List, NoReturn, Optional, Tuple
 
+from sparsecoord.budget import TimeLimitExceeded
 from sparsecoord.game import make_game
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
@@ -93,7 +94,7 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
                                "the game) may fit; --debug shows where")
     if isinstance(exc, OSError):
         return EXIT_ERROR, one_line(_os_message(exc))
-    if isinstance(exc, (ValueError, TypeError, ImportError)):
+    if isinstance(exc, (ValueError, TypeError, ImportError, TimeLimitExceeded)):
         return EXIT_ERROR, text or type(exc).__name__
     name = type(exc).__name__
     return EXIT_INTERNAL, f"internal error: {name}{': ' + text if text else ''} (run with --debug for the traceback)"
@@ -180,6 +181,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("game", help="a registered game or a layout file")
     run.add_argument("--seed", type=int, default=0)
     run.add_argument("--episodes", type=int, default=10_000, help=f"learning episodes (0..{MAX_COUNT:,})")
+    run.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                     help="stop the run after this long (an error: TimeLimitExceeded)")
     run.add_argument("--eval-episodes", type=int, default=1_000,
                      help=f"greedy evaluation episodes (0..{MAX_COUNT:,})")
     add_game_options(run)
@@ -322,7 +325,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     learner = get_learner(args.learner)
     params = parse_assignments(learner.name, learner.parameters, args.assignments)
     result = train(learner, game_from_args(args), seed=args.seed, episodes=args.episodes,
-                   eval_episodes=args.eval_episodes, **params)
+                   eval_episodes=args.eval_episodes, time_limit=args.time_limit, **params)
     if args.json:
         from sparsecoord.store import json_default
 

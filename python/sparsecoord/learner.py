@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Any, ClassVar, Dict, Literal, Mapping, Tuple, Type, Union
+from typing import Any, ClassVar, Dict, Literal, Mapping, Optional, Tuple, Type, Union
 
 import numpy as np
 
+from sparsecoord.budget import check_time_limit
+from sparsecoord.budget import time_limit as budget_of
 from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT
@@ -79,11 +81,12 @@ def get_learner(name: str) -> Type[Learner]:
 
 
 def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, seed: int = 0, episodes: int = 10_000,
-          eval_episodes: int = 1_000, **params: Any) -> RunResult:
+          eval_episodes: int = 1_000, time_limit: Optional[float] = None, **params: Any) -> RunResult:
     """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
     episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad
     values raise ValueError listing the learner's parameters; ``episodes`` and ``eval_episodes``
-    are integers in [0, limits.MAX_COUNT]."""
+    are integers in [0, limits.MAX_COUNT]. With ``time_limit`` (seconds) a run that takes
+    longer raises ``budget.TimeLimitExceeded``."""
     instance = learner_instance(learner)
     if not isinstance(game, Game):
         game = make_game(game)
@@ -92,7 +95,8 @@ def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, s
     seed = check_seed(seed)
     episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT)
     eval_episodes = check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT)
-    with Stopwatch() as clock:
+    limit = check_time_limit(time_limit)
+    with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"):
         result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved)
     return conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
                    eval_episodes=eval_episodes, wall_seconds=clock.seconds)
