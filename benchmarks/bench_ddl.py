@@ -13,11 +13,11 @@ goal and augmented states next to the paper's Table 1.
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
 import sparsecoord
+from rollout_rate import rollout_rates
 
 PAPER_SECONDS = {  # Table 2
     "ddl": {"TTG": 45.26, "ISR": 58.13, "CMU": 235.79, "NJU": 84.01, "NTU": 101.16},
@@ -29,16 +29,6 @@ PAPER_TABLE1 = {  # (# state, # step) from Table 1
     "ddl-ni": {"TTG": (46.45, 12.866), "TR": (109.4, 13.393), "HG": (77.3, 11.981), "ISR": (62.7, 6.462),
                "CIT": (90, 19.513), "CMU": (296, 43.732)},
 }
-
-
-def engine_agent_steps_per_second(game: sparsecoord.Game, seconds: float = 0.5) -> float:
-    episodes, agent_steps, elapsed = 8, 0, 0.0
-    while elapsed < seconds:
-        start = time.perf_counter()
-        agent_steps += game.random_rollouts(episodes, seed=episodes)["agent_steps"]
-        elapsed += time.perf_counter() - start
-        episodes *= 2
-    return agent_steps / elapsed
 
 
 def fmt(value, spec=".2f", missing="-"):
@@ -59,7 +49,7 @@ def main() -> None:
     print(header)
     for name in args.games.split(","):
         game = sparsecoord.make_game(name, rho=0.8, sigma=-10.0)
-        engine_rate = engine_agent_steps_per_second(game)
+        engine_rate = rollout_rates(game, 0.5)[1]
         for learner in args.learners.split(","):
             totals, phases, rates, steps, augmented = [], [], [], [], []
             for run in range(args.runs):

@@ -14,18 +14,7 @@ import time
 import numpy as np
 
 import sparsecoord
-
-
-def cpp_rate(game, seconds: float) -> "tuple[float, float]":
-    episodes, steps, agent_steps, elapsed = 1, 0, 0, 0.0
-    while elapsed < seconds:
-        start = time.perf_counter()
-        stats = game.random_rollouts(episodes, seed=episodes)
-        elapsed += time.perf_counter() - start
-        steps += stats["steps"]
-        agent_steps += stats["agent_steps"]
-        episodes *= 2
-    return steps / elapsed, agent_steps / elapsed
+from rollout_rate import rollout_rates
 
 
 def python_rate(game, seconds: float) -> float:
@@ -48,7 +37,7 @@ def main() -> None:
     print(f"{'game':<6} {'C++ steps/s':>14} {'C++ agent-steps/s':>18} {'Python steps/s':>15} {'ratio':>7}")
     for name in args.games.split(","):
         game = sparsecoord.make_game(name, rho=0.8, sigma=-10.0, max_steps=50_000)
-        steps, agent_steps = cpp_rate(game, args.seconds)
+        steps, agent_steps = rollout_rates(game, args.seconds)
         py = python_rate(game, args.seconds)
         print(f"{name:<6} {steps:>14,.0f} {agent_steps:>18,.0f} {py:>15,.0f} {steps / py:>6.0f}x")
 

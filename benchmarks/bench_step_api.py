@@ -17,6 +17,7 @@ from typing import Callable, List, Tuple
 import numpy as np
 
 import sparsecoord
+from rollout_rate import rollout_rates
 
 BLOCK = 64  # pre-drawn action sets cycled through
 
@@ -58,16 +59,6 @@ def vector_rate(game: sparsecoord.Game, n_envs: int, seconds: float) -> float:
     return rate(step, seconds)
 
 
-def core_rate(game: sparsecoord.Game, seconds: float) -> float:
-    episodes, steps, elapsed = 1, 0, 0.0
-    while elapsed < seconds:
-        start = time.perf_counter()
-        steps += game.random_rollouts(episodes, seed=episodes)["steps"]
-        elapsed += time.perf_counter() - start
-        episodes *= 2
-    return steps / elapsed
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--game", default="TTG")
@@ -80,7 +71,7 @@ def main() -> None:
     rows: List[Tuple[str, str, float]] = [("`Game.step` (Python loop)", "1", base)]
     for n_envs in (int(n) for n in args.envs.split(",")):
         rows.append(("`VectorGame.step`", f"{n_envs:,}", vector_rate(game, n_envs, args.seconds)))
-    rows.append(("`Game.random_rollouts` (C++ loop)", "1", core_rate(game, args.seconds)))
+    rows.append(("`Game.random_rollouts` (C++ loop)", "1", rollout_rates(game, args.seconds)[0]))
     print(f"{args.game}, rho {args.rho}: environment steps per second\n")
     print("| API | envs | steps/s | x `Game.step` |")
     print("|---|---:|---:|---:|")
