@@ -76,6 +76,7 @@ endif()
 # --- the core: a plain C++ library, usable without Python -----------------------------
 set(SPARSECOORD_CORE_SOURCES
   cpp/src/interrupt.cpp
+  cpp/src/progress.cpp
   cpp/src/layout.cpp
   cpp/src/game.cpp
   cpp/src/vector_game.cpp
@@ -123,6 +124,7 @@ if(SKBUILD)
     cpp/bindings/bind_learner.cpp
     cpp/bindings/bind_transport.cpp
     cpp/bindings/bind_competitors.cpp
+    cpp/bindings/bind_progress.cpp
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)

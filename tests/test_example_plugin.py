@@ -40,3 +40,12 @@ def test_the_readme_commands_run_with_text_output(with_example, capsys):
     assert "py-iql on CORRIDORS (seed 0): greedy policy over 20 episodes" in out
     assert out.count("  agent ") == 2 and "reached goal" in out
     assert "time: total " in out  # the framework times every learner's run
+
+
+def test_the_pure_python_learner_shows_its_progress_in_run(with_example, capfd):
+    from sparsecoord.cli import main
+
+    assert main(["run", "py-iql", "CORRIDORS", "--episodes", "3000", "--eval-episodes", "20",
+                 "--progress", "0.02"]) == 0
+    lines = [line for line in capfd.readouterr().err.splitlines() if line.startswith("py-iql on CORRIDORS: ")]
+    assert any(", episode " in line and " of 3,000 " in line for line in lines), lines

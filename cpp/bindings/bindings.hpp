@@ -9,3 +9,4 @@ void bind_vector_game(nanobind::module_& m);
 void bind_learner(nanobind::module_& m);
 void bind_transport(nanobind::module_& m);
 void bind_competitors(nanobind::module_& m);
+void bind_progress(nanobind::module_& m);

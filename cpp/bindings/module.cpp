@@ -19,4 +19,5 @@ NB_MODULE(_core, m) {
   bind_learner(m);
   bind_transport(m);
   bind_competitors(m);
+  bind_progress(m);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "sparsecoord/errors.hpp"
+#include "sparsecoord/progress.hpp"
 #include "sparsecoord/stopwatch.hpp"
 
 #include <string>
@@ -171,9 +172,11 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
 
   Stopwatch clock;
   result.learning.start(n, config.episodes);
+  report_progress(Phase::Learning, 0, config.episodes);
   for (std::int64_t e = 0; e < config.episodes; ++e) {
     poll_interrupt(interrupted);
     runner.run(true, derive_seed(seed, 2 * e), derive_seed(seed, 2 * e + 1), result.learning, result.agent_steps);
+    report_progress(Phase::Learning, e + 1, config.episodes);
   }
   result.learning_seconds = clock.seconds();
 
@@ -181,9 +184,11 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   const std::uint64_t eval_root = derive_seed(seed, 1ULL << 62);
   std::int64_t ignored = 0;
   result.evaluation.start(n, config.eval_episodes);
+  report_progress(Phase::Evaluation, 0, config.eval_episodes);
   for (std::int64_t e = 0; e < config.eval_episodes; ++e) {
     poll_interrupt(interrupted);
     runner.run(false, derive_seed(eval_root, 2 * e), derive_seed(eval_root, 2 * e + 1), result.evaluation, ignored);
+    report_progress(Phase::Evaluation, e + 1, config.eval_episodes);
   }
   result.evaluation_seconds = clock.seconds();
   return result;

@@ -1,6 +1,7 @@
 #include "sparsecoord/sampling.hpp"
 
 #include "sparsecoord/errors.hpp"
+#include "sparsecoord/progress.hpp"
 #include "sparsecoord/qtable.hpp"
 
 #include <algorithm>
@@ -83,6 +84,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
   std::vector<int> actions(n), before(n);
   std::vector<std::uint8_t> absorbed_before(n);
   double epsilon = config.epsilon;
+  report_progress(Phase::Sampling, 0, config.episodes);
   for (std::int64_t e = 0; e < config.episodes; ++e) {
     poll_interrupt(interrupted);
     game.reset(derive_seed(seed, 2 * e));
@@ -106,6 +108,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
     ++set.episodes;
     epsilon = std::max(config.epsilon_min, epsilon * config.epsilon_decay);
     if (config.epsilon_decay == 1.0) epsilon = config.epsilon;  // fixed exploration (DDL)
+    report_progress(Phase::Sampling, e + 1, config.episodes);
   }
   return set;
 }

@@ -30,6 +30,7 @@ import numpy as np
 
 from sparsecoord.game import MAX_SEED
 from sparsecoord.limits import MAX_COUNT
+from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
 
 if TYPE_CHECKING:
     from sparsecoord.executors import Pool
@@ -145,6 +146,7 @@ class RunSpec:
     max_steps: int
     overrides: Tuple[Tuple[str, Any], ...] = ()
     time_limit: Optional[float] = None  # seconds per run; not part of the run's identity
+    progress: float = 0.0  # seconds between the run's progress lines on stderr (0: none); nor this
 
     @property
     def key(self) -> str:
@@ -192,6 +194,7 @@ class Sweep:
     protocol: Protocol
     overrides: Dict[str, Dict[str, Any]] = field(default_factory=dict)  # per learner, from --set
     time_limit: Optional[float] = None  # seconds per run (--time-limit)
+    progress: float = 0.0  # seconds between a run's progress lines (--progress; 0: none)
 
     def runs(self) -> List[RunSpec]:
         """Every run, largest games first; learners of one (game, scenario, run) share a seed."""
@@ -204,7 +207,8 @@ class Sweep:
                         overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
                         specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
                                              self.protocol.episodes, self.protocol.eval_episodes,
-                                             self.protocol.max_steps, overrides, self.time_limit))
+                                             self.protocol.max_steps, overrides, self.time_limit,
+                                             self.progress))
         return specs
 
 
@@ -329,8 +333,9 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
 
         game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma,
                          unilateral=spec.scenario.unilateral, max_steps=spec.max_steps)
-        result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
-                       eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, **dict(spec.overrides))
+        with watching(line_writer(spec.label), spec.progress):
+            result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
+                           eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, **dict(spec.overrides))
     except Exception as exc:  # recorded; the sweep goes on
         record = failure_record(spec, exc, started, time.perf_counter() - clock)
         return {"record": record, "curves": None}
@@ -530,6 +535,9 @@ def add_bench_command(commands: Any) -> None:
     bench.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
     bench.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                        help="stop a run after this long and record it as failed (TimeLimitExceeded)")
+    bench.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
+                       help=f"seconds between a slow run's progress lines on stderr (episode counters; "
+                            f"default {DEFAULT_INTERVAL:g}; 0: none)")
     bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                        help="a learner parameter, applied to the selected learners that declare it (repeatable)")
     bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
@@ -570,7 +578,7 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
         raise ValueError("--time-limit needs local workers (a timer in each run's process), not --dask")
     time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
     return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments),
-                 time_limit), missing
+                 time_limit, check_interval(args.progress)), missing
 
 
 def _positive_seconds(value: float) -> float:

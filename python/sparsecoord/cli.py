@@ -22,6 +22,7 @@ from sparsecoord.game import make_game
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.plugins import registry
+from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
 
 EXIT_ERROR = 2  # the message says what to change
 EXIT_INTERNAL = 1  # a bug, or the machine ran out of memory: --debug shows where
@@ -183,6 +184,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--episodes", type=int, default=10_000, help=f"learning episodes (0..{MAX_COUNT:,})")
     run.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                      help="stop the run after this long (an error: TimeLimitExceeded)")
+    run.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
+                     help=f"seconds between progress lines on stderr while the run lasts "
+                          f"(default {DEFAULT_INTERVAL:g}; 0: none)")
     run.add_argument("--eval-episodes", type=int, default=1_000,
                      help=f"greedy evaluation episodes (0..{MAX_COUNT:,})")
     add_game_options(run)
@@ -324,8 +328,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     check_count("--eval-episodes", args.eval_episodes)
     learner = get_learner(args.learner)
     params = parse_assignments(learner.name, learner.parameters, args.assignments)
-    result = train(learner, game_from_args(args), seed=args.seed, episodes=args.episodes,
-                   eval_episodes=args.eval_episodes, time_limit=args.time_limit, **params)
+    game = game_from_args(args)
+    with watching(line_writer(f"{learner.name} on {game.name}"), check_interval(args.progress)):
+        result = train(learner, game, seed=args.seed, episodes=args.episodes,
+                       eval_episodes=args.eval_episodes, time_limit=args.time_limit, **params)
     if args.json:
         from sparsecoord.store import json_default
 

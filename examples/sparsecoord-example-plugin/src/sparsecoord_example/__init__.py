@@ -11,6 +11,7 @@ import numpy.typing as npt
 from sparsecoord import Game, Learner, Param, RunResult, VectorGame, hookimpl
 from sparsecoord.results import episode_table, evaluation_summary
 from sparsecoord.vector import MAX_ENVS
+from sparsecoord.watch import report
 
 
 class PythonIndependentQ(Learner):
@@ -85,6 +86,7 @@ class PythonIndependentQ(Learner):
                 rows["reached"][done_rows] = result.states[ended] == goals
                 lengths[done_rows] = length[ended]
                 finished += ended.size
+                report("learning" if learning else "evaluation", finished, episodes)  # progress lines
                 steps[ended] = reward[ended] = collisions[ended] = 0
                 length[ended] = 0
                 # Each ended environment has started a new episode: keep as many as are left to play.
