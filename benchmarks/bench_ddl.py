@@ -17,19 +17,8 @@ import argparse
 import numpy as np
 
 import sparsecoord
+from sparsecoord.experiments.protocol import TABLE1, TABLE2_SECONDS
 from rollout_rate import rollout_rates
-
-PAPER_SECONDS = {  # Table 2
-    "ddl": {"TTG": 45.26, "ISR": 58.13, "CMU": 235.79, "NJU": 84.01, "NTU": 101.16},
-    "ddl-ni": {"TTG": 68.71, "ISR": 54.93, "CMU": 2206.20, "NJU": 94.42, "NTU": 200.27},
-}
-PAPER_TABLE1 = {  # (# state, # step) from Table 1
-    "ddl": {"TTG": (27.5, 13.117), "TR": (49.4, 12.700), "HG": (35.3, 12.051), "ISR": (52, 6.518),
-            "CIT": (93, 16.083), "CMU": (181.35, 39.197)},
-    "ddl-ni": {"TTG": (46.45, 12.866), "TR": (109.4, 13.393), "HG": (77.3, 11.981), "ISR": (62.7, 6.462),
-               "CIT": (90, 19.513), "CMU": (296, 43.732)},
-}
-
 
 def fmt(value, spec=".2f", missing="-"):
     return missing if value is None else format(value, spec)
@@ -64,9 +53,10 @@ def main() -> None:
                 augmented.append(np.sum(s["augmented_states"]))
             sample_s, learn_s, eval_s = np.mean(phases, axis=0)
             rate = float(np.mean(rates))
-            paper_aug, paper_steps = PAPER_TABLE1.get(learner, {}).get(name, (None, None))
+            paper = TABLE1.get(name, {}).get(learner)
+            paper_aug, paper_steps = (paper["augmented_states"].mean, paper["steps"].mean) if paper else (None, None)
             print(f"{name:<5} {learner:<7} {np.mean(totals):>8.3f} {sample_s:>7.3f} {learn_s:>7.3f} {eval_s:>7.3f} "
-                  f"{fmt(PAPER_SECONDS.get(learner, {}).get(name)):>8} {rate:>20,.0f} {rate / engine_rate:>8.2f}x "
+                  f"{fmt(TABLE2_SECONDS.get(name, {}).get(learner)):>8} {rate:>20,.0f} {rate / engine_rate:>8.2f}x "
                   f"{np.mean(steps):>8.2f} {fmt(paper_steps, '.3f'):>7} {np.mean(augmented):>7.1f} "
                   f"{fmt(paper_aug, '.1f'):>7}")
 

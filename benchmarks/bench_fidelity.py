@@ -27,12 +27,10 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent))
-from bench_table1 import PAPER_TABLE1  # noqa: E402
+from sparsecoord.experiments.protocol import TABLE1, TOLERANCE
 
 LEARNERS = ("cq", "mtga", "ddl", "ddl-ni")
 GAMES = ("ISR", "CIT", "CMU")
-TOLERANCE = 0.15  # the bar: within 15% of the paper's steps and reward
 
 
 @dataclass(frozen=True)
@@ -110,11 +108,11 @@ def deviation(ours: float, paper: float) -> float:
 
 
 def paper_values(game: str, learner: str) -> Optional[Dict[str, float]]:
-    row = PAPER_TABLE1.get(game, {}).get(learner)
+    row = TABLE1.get(game, {}).get(learner)
     if row is None:
         return None
-    (states, _), (coll, _), (steps, _), (reward, _) = row
-    return {"states": states, "collisions": coll, "steps": steps, "reward": reward}
+    return {"states": row["augmented_states"].mean, "collisions": row["collisions"].mean,
+            "steps": row["steps"].mean, "reward": row["reward"].mean}
 
 
 def within(cell: Mapping[str, float], paper: Mapping[str, float]) -> bool:

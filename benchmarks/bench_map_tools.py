@@ -66,7 +66,7 @@ def degree_drawing(game: sparsecoord.Game) -> Callable[[], object]:
 
 
 def heatmap(game: sparsecoord.Game, out: Path) -> Callable[[], object]:
-    from sparsecoord.plot import degree_heatmap
+    from sparsecoord.experiments.plot import degree_heatmap
 
     grid = np.random.default_rng(0).random((game.layout.rows, game.layout.cols))
     return lambda: degree_heatmap(game, grid, out)

@@ -11,9 +11,10 @@ import time
 import numpy as np
 import pytest
 
-from sparsecoord import bench, plugins
+from sparsecoord import plugins
+from sparsecoord.experiments import bench
 from sparsecoord.cli import main
-from sparsecoord.store import ResultsStore
+from sparsecoord.experiments.store import ResultsStore
 
 from conftest import default_sigint
 

@@ -8,11 +8,11 @@ import re
 import numpy as np
 import pytest
 
-from sparsecoord import report
+from sparsecoord.experiments import report
 from sparsecoord.cli import main
-from sparsecoord.plot import moving_average, smoothed_band
-from sparsecoord.progress import Progress, format_duration
-from sparsecoord.store import ResultsStore, run_id
+from sparsecoord.experiments.plot import moving_average, smoothed_band
+from sparsecoord.experiments.progress import Progress, format_duration
+from sparsecoord.experiments.store import ResultsStore, run_id
 
 
 def record(learner, game, run, *, states, coll, steps, reward, seconds=1.0, scenario="stochastic"):

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from sparsecoord import bench
+from sparsecoord.experiments import bench
 from sparsecoord.cli import main
 
 from conftest import default_sigint
@@ -168,7 +168,7 @@ child.wait()
 
 WATCHED = textwrap.dedent("""
     import sys, threading, time
-    from sparsecoord.executors import _watch_parent
+    from sparsecoord.experiments.executors import _watch_parent
     threading.Thread(target=_watch_parent, args=(int(sys.argv[1]),), daemon=True).start()
     print("watching", flush=True)
     time.sleep(60)

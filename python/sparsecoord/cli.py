@@ -208,8 +208,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "Missing directories are created")
     degree.set_defaults(handler=cmd_degree)
 
-    from sparsecoord.bench import add_bench_command
-    from sparsecoord.report import add_plot_command, add_report_command
+    from sparsecoord.experiments.bench import add_bench_command
+    from sparsecoord.experiments.report import add_plot_command, add_report_command
 
     add_bench_command(commands)  # sweeps, their results directory, tables and figures
     add_report_command(commands)
@@ -333,7 +333,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         result = train(learner, game, seed=args.seed, episodes=args.episodes,
                        eval_episodes=args.eval_episodes, time_limit=args.time_limit, **params)
     if args.json:
-        from sparsecoord.store import json_default
+        from sparsecoord.experiments.store import json_default
 
         print(json.dumps({"learner": result.learner, "game": result.game, "seed": result.seed,
                           "params": result.params, "summary": result.summary}, indent=2, default=json_default))
@@ -359,7 +359,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
         raise ValueError(f"--agent must be an integer in 1..{game.n_agents}, got {args.agent}")
     agent = args.agent - 1
     if args.out:  # before the work: a path that cannot be written fails at once
-        from sparsecoord.store import prepare_directory
+        from sparsecoord.experiments.store import prepare_directory
 
         image, csv_path = degree_paths(Path(args.out), game.name, agent)
         prepare_directory(image.parent, f"--out {args.out}: directory")
@@ -370,8 +370,8 @@ def cmd_degree(args: argparse.Namespace) -> int:
     for row in grid:
         print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
     if args.out:
-        from sparsecoord.plot import degree_heatmap
-        from sparsecoord.store import write_error
+        from sparsecoord.experiments.plot import degree_heatmap
+        from sparsecoord.experiments.store import write_error
 
         try:
             table.to_csv(csv_path)

@@ -904,7 +904,7 @@ def _learner_cli_run(state: Dict[str, Any], budget: _Budget, problem: str) -> st
 
 
 def _learner_cli_bench(state: Dict[str, Any], budget: _Budget, problem: str) -> str:
-    from sparsecoord.store import ResultsStore
+    from sparsecoord.experiments.store import ResultsStore
 
     if problem:
         _fail(problem)

@@ -19,9 +19,9 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from sparsecoord.bench import PAPER_GAMES, SCENARIOS
+from sparsecoord.experiments.protocol import PAPER_GAMES, SCENARIOS, TABLE_ORDER
 from sparsecoord.game import ACTIONS
-from sparsecoord.store import ResultsStore, prepare_directory, write_error
+from sparsecoord.experiments.store import ResultsStore, prepare_directory, write_error
 
 #: Table 1's measures: (column, CSV name, decimals)
 MEASURES: Tuple[Tuple[str, str, int], ...] = (
@@ -33,9 +33,6 @@ MEASURES: Tuple[Tuple[str, str, int], ...] = (
     ("ARPS", "arps", 3),
     ("reached", "reached", 3),
 )
-
-#: the order of the paper's Table 1 rows
-PAPER_LEARNERS_TABLE = ("cq", "mtga", "ddl", "ddl-ni")
 
 PathLike = Union[str, Path]
 
@@ -69,7 +66,7 @@ def group_runs(records: Iterable[Mapping[str, Any]]) -> Dict[Tuple[str, str, str
         if record.get("status") == "ok":
             groups[(record["scenario"], record["game"], record["learner"])].append(record)
     ordered = sorted(groups, key=lambda k: (_rank(k[0], SCENARIOS), _rank(k[1], PAPER_GAMES),
-                                            _rank(k[2], PAPER_LEARNERS_TABLE)))
+                                            _rank(k[2], TABLE_ORDER)))
     return {key: sorted(groups[key], key=lambda r: r["run"]) for key in ordered}
 
 
@@ -134,7 +131,7 @@ def markdown_table2(rows: Sequence[Mapping[str, Any]]) -> str:
     sections = []
     for scenario, group in _by_scenario(rows):
         games = _unique(row["game"] for row in group)
-        learners = sorted(_unique(row["learner"] for row in group), key=lambda n: _rank(n, PAPER_LEARNERS_TABLE))
+        learners = sorted(_unique(row["learner"] for row in group), key=lambda n: _rank(n, TABLE_ORDER))
         cell = {(row["learner"], row["game"]): row for row in group}
         lines = [f"### Table 2: runtime per run (seconds), scenario {scenario}", "",
                  _md_row(["Algorithm"] + games), _md_row(["---"] * (len(games) + 1))]
@@ -277,7 +274,7 @@ def _arps(store: ResultsStore, record: Mapping[str, Any]) -> Optional[np.ndarray
 
 def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = None) -> List[Path]:
     """One PNG of ARPS learning curves per (scenario, game) in ``directory``/plots."""
-    from sparsecoord.plot import arps_learning_curves
+    from sparsecoord.experiments.plot import arps_learning_curves
 
     if window < 1:
         raise ValueError(f"--window must be an integer >= 1, got {window}")

@@ -29,42 +29,16 @@ from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, 
 import numpy as np
 
 from sparsecoord.game import MAX_SEED
+from sparsecoord.experiments.protocol import PAPER_GAMES, PAPER_LEARNERS, SCENARIOS, Protocol, Scenario
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
 
 if TYPE_CHECKING:
-    from sparsecoord.executors import Pool
-    from sparsecoord.progress import Progress
-    from sparsecoord.store import ResultsStore
-
-#: the paper's learners and games (§4), in the order of its Table 1
-PAPER_LEARNERS: Tuple[str, ...] = ("ddl", "ddl-ni", "cq", "mtga")
-PAPER_GAMES: Tuple[str, ...] = ("TTG", "TR", "HG", "ISR", "CIT", "CMU", "NJU", "NTU")
-
+    from sparsecoord.experiments.executors import Pool
+    from sparsecoord.experiments.progress import Progress
+    from sparsecoord.experiments.store import ResultsStore
 
 # -- scenarios --------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Scenario:
-    """The environment setting of a sweep: move success probability, collision reward and
-    whether only agent 1 is affected by collisions (paper §4.2)."""
-
-    name: str
-    rho: float
-    sigma: float
-    unilateral: bool = False
-
-    def describe(self) -> str:
-        extra = ", unilateral" if self.unilateral else ""
-        return f"{self.name} (rho {self.rho:g}, sigma {self.sigma:g}{extra})"
-
-
-SCENARIOS: Dict[str, Scenario] = {
-    "no-penalty": Scenario("no-penalty", rho=1.0, sigma=0.0),  # §4.2.1, first scenario
-    "unilateral": Scenario("unilateral", rho=1.0, sigma=-10.0, unilateral=True),  # §4.2.1, second
-    "stochastic": Scenario("stochastic", rho=0.8, sigma=-10.0),  # §4.2.2 and §4.2.3
-}
-
-
 def select_scenarios(names: Sequence[str], rho: Optional[float] = None, sigma: Optional[float] = None,
                      unilateral: bool = False) -> List[Scenario]:
     """Named scenarios (``all`` = every one), with explicit values overriding theirs; a
@@ -110,22 +84,6 @@ def derive_seed(root: int, game: str, scenario: str, run: int) -> int:
 
 
 # -- the sweep as plain data ------------------------------------------------------------------
-@dataclass(frozen=True)
-class Protocol:
-    """Budgets shared by every run of a sweep; the paper's by default (§4.1)."""
-
-    episodes: int = 10_000
-    eval_episodes: int = 1_000
-    runs: int = 10
-    seed: int = 0
-    max_steps: int = 50_000
-
-    def identity(self) -> Dict[str, int]:
-        """What every run in one results directory must share (``runs`` may grow)."""
-        return {"episodes": self.episodes, "eval_episodes": self.eval_episodes, "seed": self.seed,
-                "max_steps": self.max_steps}
-
-
 #: ``--quick``: a small sweep that finishes in well under a minute on 2 cores
 QUICK = {"games": ("TTG", "ISR"), "scenario": ("stochastic",), "runs": 2, "episodes": 1_000,
          "eval_episodes": 200, "out": "results/quick"}
@@ -597,7 +555,7 @@ def _pick(explicit: Optional[int], preset: Optional[int], default: int, option: 
 def cmd_bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from sparsecoord.store import ResultsStore, prepare_directory
+    from sparsecoord.experiments.store import ResultsStore, prepare_directory
 
     sweep, missing = sweep_from_args(args)
     out = Path(args.out or (QUICK["out"] if args.quick else "results/bench"))
@@ -618,15 +576,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if tally.interrupted:
         return 130
     if not args.no_report:
-        from sparsecoord.report import print_and_write_reports
+        from sparsecoord.experiments.report import print_and_write_reports
 
         print_and_write_reports(out)
     return 0
 
 
 def _execute(sweep: Sweep, todo: List[RunSpec], store: "ResultsStore", args: argparse.Namespace) -> Tally:
-    from sparsecoord.executors import open_pool
-    from sparsecoord.progress import Progress
+    from sparsecoord.experiments.executors import open_pool
+    from sparsecoord.experiments.progress import Progress
 
     manifest = build_manifest(sweep)
     if not todo:

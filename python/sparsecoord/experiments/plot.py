@@ -26,7 +26,7 @@ def _pyplot():
 
 def _save(plt, fig, path: Union[str, PathLike]) -> None:
     """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``."""
-    from sparsecoord.store import write_error
+    from sparsecoord.experiments.store import write_error
 
     try:
         fig.savefig(path, dpi=120)

@@ -1,0 +1,123 @@
+"""Statistics that can carry a claim: bootstrap confidence intervals, two-sided tests of
+"A does better than B", and the interquartile mean of normalised scores over games with a
+stratified bootstrap interval (the aggregate rliable recommends for few runs per task).
+
+Every resampling draws from ``numpy.random.default_rng(seed)``: the same seed gives the same
+intervals. The tests come from scipy (extra ``paper``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence, Tuple
+
+import numpy as np
+
+LEVEL = 0.95  # of every confidence interval
+RESAMPLES = 10_000  # bootstrap resamples
+
+
+def _values(values: Sequence[float], name: str = "values") -> np.ndarray:
+    array = np.asarray(values, dtype=float)
+    if array.ndim != 1 or array.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D sequence of numbers, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite numbers")
+    return array
+
+
+def _check_level(level: float) -> None:
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level must be in (0, 1), got {level}")
+
+
+def bootstrap_ci(values: Sequence[float], *, level: float = LEVEL, resamples: int = RESAMPLES,
+                 seed: int = 0) -> Tuple[float, float]:
+    """Percentile bootstrap interval of the mean of ``values`` (a single value: itself)."""
+    array = _values(values)
+    _check_level(level)
+    rng = np.random.default_rng(seed)
+    means = array[rng.integers(0, array.size, size=(resamples, array.size))].mean(axis=1)
+    tail = (1.0 - level) / 2.0
+    low, high = np.quantile(means, [tail, 1.0 - tail])
+    return float(low), float(high)
+
+
+def interquartile_mean(values: Sequence[float]) -> float:
+    """The mean of the middle 50% of ``values`` (25% trimmed from each end, fractional
+    observations weighted as rliable does)."""
+    array = np.sort(_values(values))
+    n = array.size
+    # Weights of a 25%-trimmed mean with fractional end weights: the mass in [n/4, 3n/4].
+    edges = np.arange(n + 1, dtype=float)
+    low, high = n / 4.0, 3.0 * n / 4.0
+    weights = np.clip(np.minimum(edges[1:], high) - np.maximum(edges[:-1], low), 0.0, None)
+    return float(np.dot(weights, array) / weights.sum())
+
+
+def stratified_iqm(scores: Mapping[Any, Sequence[float]], *, level: float = LEVEL, resamples: int = RESAMPLES,
+                   seed: int = 0) -> Tuple[float, float, float]:
+    """IQM of every score pooled over tasks, with a stratified bootstrap interval: each
+    resample redraws the runs of every task (game) separately, so each task keeps its weight."""
+    tasks = [_values(v, f"scores of {task}") for task, v in scores.items()]
+    if not tasks:
+        raise ValueError("scores must hold at least one task")
+    _check_level(level)
+    point = interquartile_mean(np.concatenate(tasks))
+    rng = np.random.default_rng(seed)
+    draws = np.empty(resamples)
+    for r in range(resamples):
+        draws[r] = interquartile_mean(np.concatenate([t[rng.integers(0, t.size, t.size)] for t in tasks]))
+    tail = (1.0 - level) / 2.0
+    low, high = np.quantile(draws, [tail, 1.0 - tail])
+    return point, float(low), float(high)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Two samples, A and B, compared by two-sided tests."""
+
+    mean_a: float
+    mean_b: float
+    welch_p: float  # Welch's unequal-variance t-test
+    mann_whitney_p: float  # Mann-Whitney U (the verdicts use this one: no normality assumed)
+
+    @property
+    def difference(self) -> float:
+        return self.mean_a - self.mean_b
+
+    def a_better(self, alpha: float, higher_is_better: bool = True) -> bool:
+        """A is significantly better than B at level ``alpha``."""
+        ahead = self.difference > 0 if higher_is_better else self.difference < 0
+        return ahead and self.mann_whitney_p < alpha
+
+    def b_better(self, alpha: float, higher_is_better: bool = True) -> bool:
+        ahead = self.difference < 0 if higher_is_better else self.difference > 0
+        return ahead and self.mann_whitney_p < alpha
+
+
+def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
+    """Welch's t-test and the Mann-Whitney U test of A against B, both two-sided. Samples
+    without spread: p = 1 when they are equal, 0 when they differ (scipy gives NaN)."""
+    scipy_stats = _scipy_stats()
+    x, y = _values(a, "a"), _values(b, "b")
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        p = 1.0 if x[0] == y[0] else 0.0
+        return Comparison(float(x.mean()), float(y.mean()), p, p)
+    welch = scipy_stats.ttest_ind(x, y, equal_var=False).pvalue
+    mann_whitney = scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue
+    return Comparison(float(x.mean()), float(y.mean()), _p(welch), _p(mann_whitney))
+
+
+def _p(value: Any) -> float:
+    value = float(value)
+    return 1.0 if np.isnan(value) else value
+
+
+def _scipy_stats() -> Any:
+    try:
+        from scipy import stats
+    except ImportError as exc:
+        raise ImportError("the paper's statistics need scipy: pip install 'sparsecoord[paper]'") from exc
+    return stats
+

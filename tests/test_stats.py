@@ -1,0 +1,82 @@
+"""The paper report's statistics (sparsecoord.experiments.stats): intervals, tests, IQM."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import stats as scipy_stats
+
+from sparsecoord.experiments.stats import bootstrap_ci, compare, interquartile_mean, stratified_iqm
+
+finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@given(st.lists(finite, min_size=1, max_size=12).map(lambda xs: xs * 4))
+def test_iqm_is_the_25_percent_trimmed_mean_when_quarters_are_whole(values):
+    assert interquartile_mean(values) == pytest.approx(scipy_stats.trim_mean(values, 0.25), rel=1e-9, abs=1e-6)
+
+
+@given(st.lists(finite, min_size=1, max_size=30))
+def test_iqm_lies_within_its_middle_half(values):
+    ordered, n = sorted(values), len(values)
+    iqm = interquartile_mean(values)
+    assert ordered[int(n / 4)] - 1e-6 <= iqm <= ordered[math.ceil(3 * n / 4) - 1] + 1e-6
+
+
+def test_iqm_ignores_the_outer_quarters():
+    assert interquartile_mean([-1000, 1, 2, 3, 4, 5, 6, 1000]) == pytest.approx(3.5)
+    assert interquartile_mean([7.0]) == 7.0
+
+
+@settings(max_examples=50)
+@given(st.lists(finite, min_size=2, max_size=20), st.integers(0, 2**32 - 1))
+def test_bootstrap_interval_holds_the_mean_and_is_seeded(values, seed):
+    low, high = bootstrap_ci(values, seed=seed, resamples=2_000)
+    assert low - 1e-6 <= np.mean(values) <= high + 1e-6
+    assert (low, high) == bootstrap_ci(values, seed=seed, resamples=2_000)
+
+
+def test_bootstrap_interval_narrows_with_more_runs():
+    rng = np.random.default_rng(1)
+    few, many = rng.normal(size=10), rng.normal(size=1000)
+    assert np.diff(bootstrap_ci(many)) < np.diff(bootstrap_ci(few)) / 3
+
+
+def test_stratified_iqm_keeps_each_task_and_is_seeded():
+    scores = {"TTG": [1.0, 1.1, 0.9], "CMU": [0.5, 0.6, 0.4], "ISR": [0.8, 0.8, 0.8]}
+    point, low, high = stratified_iqm(scores, resamples=500, seed=3)
+    assert low <= point <= high
+    assert point == pytest.approx(interquartile_mean(sum(scores.values(), [])))
+    assert (point, low, high) == stratified_iqm(scores, resamples=500, seed=3)
+
+
+def test_compare_matches_scipy_and_decides_direction():
+    a, b = [5.9, 6.0, 6.1, 5.8, 6.2], [4.0, 4.1, 3.9, 4.2, 3.8]
+    result = compare(a, b)
+    assert result.welch_p == pytest.approx(scipy_stats.ttest_ind(a, b, equal_var=False).pvalue)
+    assert result.mann_whitney_p == pytest.approx(scipy_stats.mannwhitneyu(a, b, alternative="two-sided").pvalue)
+    assert result.a_better(0.05) and not result.b_better(0.05)
+    assert result.b_better(0.05, higher_is_better=False)  # steps: fewer is better
+
+
+def test_compare_without_spread():
+    assert compare([1.0, 1.0], [1.0, 1.0]).mann_whitney_p == 1.0
+    assert compare([1.0, 1.0], [0.0, 0.0]).a_better(0.05)
+
+
+def test_overlapping_samples_are_not_significant():
+    result = compare([1.0, 2.0, 3.0, 4.0], [1.5, 2.5, 3.5, 2.0])
+    assert not result.a_better(0.05) and not result.b_better(0.05)
+
+
+@pytest.mark.parametrize("bad", [[], [[1.0, 2.0]], [1.0, float("nan")], [float("inf")]])
+def test_bad_samples_are_refused(bad):
+    with pytest.raises(ValueError, match="values"):
+        bootstrap_ci(bad)
+
+
+def test_bad_levels_are_refused():
+    with pytest.raises(ValueError, match=r"level must be in \(0, 1\), got 1.5"):
+        bootstrap_ci([1.0, 2.0], level=1.5)
