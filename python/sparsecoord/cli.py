@@ -209,11 +209,13 @@ def build_parser() -> argparse.ArgumentParser:
     degree.set_defaults(handler=cmd_degree)
 
     from sparsecoord.experiments.bench import add_bench_command
+    from sparsecoord.experiments.paper import add_paper_command
     from sparsecoord.experiments.report import add_plot_command, add_report_command
 
     add_bench_command(commands)  # sweeps, their results directory, tables and figures
     add_report_command(commands)
     add_plot_command(commands)
+    add_paper_command(commands)  # the paper's §4: every experiment, one report with verdicts
     for command in commands.choices.values():  # --debug after the command too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                              help="on an error, print the traceback as well")

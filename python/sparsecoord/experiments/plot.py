@@ -11,6 +11,7 @@ from sparsecoord.game import Game
 
 
 MAX_FIGURE_INCHES = 16.0  # the longer side of a heatmap, whatever the map's size
+MAX_CURVE_POINTS = 1_000  # points per learning curve (a 6.4-inch figure is 768 pixels wide)
 
 
 def _pyplot():
@@ -29,11 +30,28 @@ def _save(plt, fig, path: Union[str, PathLike]) -> None:
     from sparsecoord.experiments.store import write_error
 
     try:
-        fig.savefig(path, dpi=120)
+        if str(path).lower().endswith(".png"):
+            _save_png(fig, path)
+        else:
+            fig.savefig(path, dpi=120)
     except OSError as exc:
         raise write_error(path, exc) from exc
     finally:
         plt.close(fig)
+
+
+def _save_png(fig, path: Union[str, PathLike]) -> None:
+    """A PNG with a 256-colour palette: a quarter of the size of matplotlib's RGBA file and
+    no visible difference for line plots and heatmaps (Pillow comes with matplotlib)."""
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=120)
+    buffer.seek(0)
+    with Image.open(buffer) as image:
+        image.convert("RGB").quantize(256).save(path, format="PNG", optimize=True)
 
 
 def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], title: str = "") -> None:
@@ -105,6 +123,9 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for learner, runs in series.items():
         episodes, mean, std = smoothed_band(runs, window, agent)
+        # The smoothed curve has far more points than the figure has pixels: plot every k-th.
+        every = max(1, -(-len(episodes) // MAX_CURVE_POINTS))
+        episodes, mean, std = episodes[::every], mean[::every], std[::every]
         (line,) = ax.plot(episodes, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
         ax.fill_between(episodes, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
     ax.set_xlabel("episode")

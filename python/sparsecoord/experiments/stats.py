@@ -8,6 +8,7 @@ intervals. The tests come from scipy (extra ``paper``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence, Tuple
 
@@ -104,8 +105,10 @@ def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
     if np.ptp(x) == 0 and np.ptp(y) == 0:
         p = 1.0 if x[0] == y[0] else 0.0
         return Comparison(float(x.mean()), float(y.mean()), p, p)
-    welch = scipy_stats.ttest_ind(x, y, equal_var=False).pvalue
-    mann_whitney = scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue
+    with warnings.catch_warnings():  # nearly equal samples: scipy warns of precision loss, the p-value stands
+        warnings.simplefilter("ignore", RuntimeWarning)
+        welch = scipy_stats.ttest_ind(x, y, equal_var=False).pvalue
+        mann_whitney = scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue
     return Comparison(float(x.mean()), float(y.mean()), _p(welch), _p(mann_whitney))
 
 
