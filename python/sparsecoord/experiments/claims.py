@@ -176,12 +176,13 @@ Claim = Union[ValueClaim, ConvergenceClaim, OrderClaim]
 
 
 def describe(values: np.ndarray) -> str:
-    """``mean [low, high]`` with the 95% bootstrap interval (one run: its value)."""
+    """``mean ± std [low, high]``: sample std over runs and the 95% bootstrap interval of the
+    mean (one run: its value)."""
     mean = float(np.mean(values))
     if values.size < 2:
         return f"{number(mean)} (1 run)"
     low, high = bootstrap_ci(values)
-    return f"{number(mean)} [{number(low)}, {number(high)}]"
+    return f"{number(mean)} ± {number(float(np.std(values, ddof=1)))} [{number(low)}, {number(high)}]"
 
 
 def number(value: float) -> str:

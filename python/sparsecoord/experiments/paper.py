@@ -250,7 +250,7 @@ def build_report(evidence: RunEvidence, judged: Sequence[Tuple[str, List[Tuple[C
     doc.table(["part", "claims", "holds", "differs", "not comparable"],
               [[part, str(len(pairs))] + [str(sum(o.verdict == v for _, o in pairs)) for v in VERDICTS]
                for part, pairs in judged])
-    _method(doc)
+    _method(doc, [g for g in PAPER_GAMES if evidence.stand_in(g)])
     parts = dict(judged)
     _section(doc, "Figure 3: model difference degrees (rho 1, sigma 0)", parts["Figure 3"], figures, ("Figure 3",),
              f"The paper: in TTG the largest degree of agent 1 is {FIGURE3_TTG_PEAK}, at the tunnel's entrance. "
@@ -270,17 +270,18 @@ def build_report(evidence: RunEvidence, judged: Sequence[Tuple[str, List[Tuple[C
     return doc
 
 
-def _method(doc: Document) -> None:
+def _method(doc: Document, stand_ins: Sequence[str]) -> None:
     doc.heading(1, "How to read this report")
     doc.paragraph(
         f"Each claim of §4 gets a verdict. A **value** (a Table 1 cell, a final ARPS the text quotes) holds when "
         f"our mean over runs is within {TOLERANCE:.0%} of the paper's (within 0.05 of a 0, such as collisions); "
-        f"on a stand-in map (TTG, TR, HG, NJU, NTU: docs/layouts.md) it is not comparable. A **convergence** "
+        f"on a stand-in map ({', '.join(stand_ins) or 'none'}: docs/layouts.md) it is not comparable. A **convergence** "
         f"claim holds when every run agrees (converged: every agent reaches its goal in at least {CONVERGED:.0%} "
         f"of the greedy episodes). An **order** (\"A does better than B\") holds when a two-sided Mann-Whitney U "
         f"test finds A better at p < {ALPHA}; Welch's t-test is given beside it. Order and convergence claims "
-        f"are judged on stand-in maps too, and marked. Our values are `mean [low, high]`, the {LEVEL:.0%} "
-        f"percentile bootstrap interval of the mean over runs ({RESAMPLES:,} resamples, seeded). Final ARPS is "
+        f"are judged on stand-in maps too, and marked. Our values are `mean ± std [low, high]`: the mean and "
+        f"sample standard deviation over runs and the {LEVEL:.0%} percentile bootstrap interval of the mean "
+        f"({RESAMPLES:,} resamples, seeded). Final ARPS is "
         f"the greedy evaluation's mean reward over its mean steps, per agent, then averaged over agents "
         f"(Figures 4 and 6) or of agent 1 (Figure 5); \"early\" ARPS is the mean over the first {EARLY:.0%} of "
         f"the learning episodes. States are augmented states per agent (the paper's counts fit a per-agent mean).")
@@ -319,8 +320,8 @@ def _table1(doc: Document, pairs: Sequence[Tuple[Claim, Outcome]]) -> None:
                 row.append("-" if o is None else f"{o.ours} / {o.paper} {MARK[o.verdict]}")
             rows.append(row)
     doc.table(["Env", "Alg"] + [label for _, label in measures], rows)
-    doc.paragraph("✓ holds, ✗ differs, n/c not comparable (a stand-in map). Each cell: our mean [95% bootstrap "
-                  "interval] over runs / the paper's mean.")
+    doc.paragraph("✓ holds, ✗ differs, n/c not comparable (a stand-in map). Each cell: our mean ± std [95% "
+                  "bootstrap interval of the mean] over runs / the paper's mean.")
 
 
 def _aggregate(doc: Document, evidence: RunEvidence, references: Mapping[str, float]) -> None:
