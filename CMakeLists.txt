@@ -90,6 +90,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/metric.cpp
   cpp/src/continued_identification.cpp
   cpp/src/coordination.cpp
+  cpp/src/policy.cpp
   cpp/src/learner.cpp
   cpp/src/ddl.cpp
   cpp/src/student_t.cpp
@@ -125,6 +126,7 @@ if(SKBUILD)
     cpp/bindings/bind_transport.cpp
     cpp/bindings/bind_competitors.cpp
     cpp/bindings/bind_progress.cpp
+    cpp/bindings/bind_policy.cpp
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)

@@ -41,6 +41,7 @@ nb::dict run_cq_binding(Game& game, const CqConfig& config, std::uint64_t seed) 
       bindings::without_gil([&](const InterruptCheck& check) { return run_cq(game, config, seed, check); });
   nb::dict out = bindings::learning_dict(result.learning);
   out["coordinated_states"] = bindings::identified_counts(result.coordination, game.n_agents());
+  out["coordinated"] = bindings::coordinated_rows(result.coordination);
   out["detections"] = detections_dict(result.detections);
   out["rejections"] = result.rejections;
   return out;

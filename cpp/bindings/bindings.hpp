@@ -10,3 +10,4 @@ void bind_learner(nanobind::module_& m);
 void bind_transport(nanobind::module_& m);
 void bind_competitors(nanobind::module_& m);
 void bind_progress(nanobind::module_& m);
+void bind_policy(nanobind::module_& m);

@@ -78,7 +78,6 @@ std::vector<std::int64_t> identified_counts(const Coordination& c, int n) {
   return out;
 }
 
-// Every coordinated (s_i, j, s_j) as rows [agent, state, partner, partner_state].
 NumpyArray<std::int64_t> coordinated_rows(const PairwiseCoordination& c) {
   std::vector<std::int64_t> rows;
   for (int i = 0; i < c.n_agents(); ++i)
@@ -113,6 +112,7 @@ nb::dict learning_dict(const LearningResult& r) {
   out["learning_seconds"] = r.learning_seconds;
   out["evaluation_seconds"] = r.evaluation_seconds;
   out["agent_steps"] = r.agent_steps;
+  out["evaluation_root"] = r.evaluation_root;
   add_augmented_tables(out, r.tables);
   return out;
 }

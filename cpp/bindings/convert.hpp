@@ -30,6 +30,8 @@ nanobind::dict records_dict(const EpisodeRecords& records);
 // Columns of a degree table: agent, state, partner, partner_state, degree, samples, actions.
 nanobind::dict degrees_dict(const std::vector<DegreeEntry>& degrees);
 std::vector<std::int64_t> identified_counts(const Coordination& coordination, int n_agents);
+// Every coordinated (s_i, j, s_j) as rows [agent, state, partner, partner_state].
+NumpyArray<std::int64_t> coordinated_rows(const PairwiseCoordination& coordination);
 // degrees, coordinated_states, sampling_steps, sampling_seconds, identification_seconds.
 nanobind::dict identified_dict(const IdentifiedModel& model, int n_agents);
 // learning, evaluation, augmented_entries, local_q, learning_seconds, evaluation_seconds, agent_steps.

@@ -20,4 +20,5 @@ NB_MODULE(_core, m) {
   bind_transport(m);
   bind_competitors(m);
   bind_progress(m);
+  bind_policy(m);
 }

@@ -26,7 +26,7 @@ class EpisodeRunner {
 
   // One episode; learning = epsilon-greedy with updates, else greedy without.
   void run(bool learning, std::uint64_t game_seed, std::uint64_t policy_seed, EpisodeRecords& records,
-           std::int64_t& agent_steps) {
+           std::int64_t& agent_steps, Trajectory* trace = nullptr) {
     game_.reset(game_seed);
     Rng policy(policy_seed);
     const std::size_t row = static_cast<std::size_t>(records.episodes) * n_;
@@ -36,6 +36,7 @@ class EpisodeRunner {
     records.collisions.resize(row + n_, 0);
     records.reached.resize(row + n_, 0);
     observe(view_, learning);
+    if (trace) start_trace(*trace);
     while (!game_.over()) {
       states_before_ = game_.states();
       absorbed_before_ = game_.absorbed();
@@ -53,6 +54,7 @@ class EpisodeRunner {
         records.collisions[row + i] += game_.collided()[i];
         ++agent_steps;
       }
+      if (trace) extend_trace(*trace);
       std::swap(view_, next_view_);
     }
     for (int i = 0; i < n_; ++i) records.reached[row + i] = game_.absorbed()[i];
@@ -61,6 +63,27 @@ class EpisodeRunner {
   }
 
  private:
+  void start_trace(Trajectory& trace) const {
+    trace = Trajectory{};
+    trace.n_agents = n_;
+    record_moment(trace, view_);
+  }
+
+  // After a step: what was done, then where everyone now stands (next_view_).
+  void extend_trace(Trajectory& trace) const {
+    trace.actions.insert(trace.actions.end(), actions_.begin(), actions_.end());
+    trace.collided.insert(trace.collided.end(), game_.collided().begin(), game_.collided().end());
+    trace.rewards.insert(trace.rewards.end(), game_.rewards().begin(), game_.rewards().end());
+    ++trace.steps;
+    record_moment(trace, next_view_);
+  }
+
+  void record_moment(Trajectory& trace, const std::vector<AgentView>& view) const {
+    trace.states.insert(trace.states.end(), game_.states().begin(), game_.states().end());
+    trace.absorbed.insert(trace.absorbed.end(), game_.absorbed().begin(), game_.absorbed().end());
+    for (const AgentView& v : view) trace.coordinated.push_back(v.coordinated ? 1 : 0);
+  }
+
   // Algorithm 2, lines 13-19: mark who is in coordination and create missing entries.
   void observe(std::vector<AgentView>& view, bool create) {
     const auto& states = game_.states();
@@ -181,17 +204,36 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   result.learning_seconds = clock.seconds();
 
   clock = Stopwatch();
-  const std::uint64_t eval_root = derive_seed(seed, 1ULL << 62);
-  std::int64_t ignored = 0;
-  result.evaluation.start(n, config.eval_episodes);
-  report_progress(Phase::Evaluation, 0, config.eval_episodes);
-  for (std::int64_t e = 0; e < config.eval_episodes; ++e) {
-    poll_interrupt(interrupted);
-    runner.run(false, derive_seed(eval_root, 2 * e), derive_seed(eval_root, 2 * e + 1), result.evaluation, ignored);
-    report_progress(Phase::Evaluation, e + 1, config.eval_episodes);
-  }
+  result.evaluation_root = derive_seed(seed, 1ULL << 62);
+  result.evaluation = play_greedy(game, result.tables, coordination, config, result.evaluation_root,
+                                  config.eval_episodes, nullptr, interrupted);
   result.evaluation_seconds = clock.seconds();
   return result;
+}
+
+EpisodeRecords play_greedy(Game& game, AgentTables& tables, const Coordination& coordination,
+                           const LearningConfig& config, std::uint64_t root, std::int64_t episodes,
+                           std::vector<Trajectory>* trajectories, const InterruptCheck& interrupted) {
+  if (episodes < 0) throw InputError("episodes must be >= 0, got " + std::to_string(episodes));
+  const int n = game.n_agents();
+  if (static_cast<int>(tables.local.size()) != n || static_cast<int>(tables.augmented.size()) != n)
+    throw InputError("need one local and one augmented Q-table per agent");
+  for (const MatrixRM& q : tables.local)
+    if (q.rows() != game.n_states() || q.cols() != kNumActions)
+      throw InputError("each local Q-table must be n_states x 4");
+  EpisodeRunner runner(game, tables, coordination, nullptr, config);
+  EpisodeRecords records;
+  std::int64_t ignored = 0;
+  records.start(n, episodes);
+  if (trajectories) trajectories->assign(static_cast<std::size_t>(episodes), Trajectory{});
+  report_progress(Phase::Evaluation, 0, episodes);
+  for (std::int64_t e = 0; e < episodes; ++e) {
+    poll_interrupt(interrupted);
+    Trajectory* trace = trajectories ? &(*trajectories)[static_cast<std::size_t>(e)] : nullptr;
+    runner.run(false, derive_seed(root, 2 * e), derive_seed(root, 2 * e + 1), records, ignored, trace);
+    report_progress(Phase::Evaluation, e + 1, episodes);
+  }
+  return records;
 }
 
 }  // namespace sparsecoord

@@ -67,6 +67,19 @@ struct AgentTables {
   std::vector<AugmentedTable> augmented;  // Q_i^j
 };
 
+// One greedy episode step by step: rows of n_agents values, one row per moment (before each
+// step and after the last: steps + 1 rows) or per step (steps rows).
+struct Trajectory {
+  int n_agents = 0;
+  std::int64_t steps = 0;
+  std::vector<int> states;                // per moment: each agent's state
+  std::vector<std::uint8_t> absorbed;     // per moment: at its goal, out of the game
+  std::vector<std::uint8_t> coordinated;  // per moment: acting on an augmented state
+  std::vector<int> actions;               // per step: the action taken (0 for absorbed agents)
+  std::vector<std::uint8_t> collided;     // per step
+  std::vector<double> rewards;            // per step
+};
+
 struct LearningResult {
   EpisodeRecords learning;
   EpisodeRecords evaluation;
@@ -74,6 +87,7 @@ struct LearningResult {
   double learning_seconds = 0.0;
   double evaluation_seconds = 0.0;
   std::int64_t agent_steps = 0;  // learning phase, summed over acting agents
+  std::uint64_t evaluation_root = 0;  // the seed play_greedy got for the evaluation
 };
 
 // Runs learning then greedy evaluation. Episode e of learning uses the game seed
@@ -82,5 +96,13 @@ struct LearningResult {
 LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
                      StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
                      const InterruptCheck& interrupted = {});
+
+// Plays `episodes` greedy episodes of the learned `tables` (augmented entries missing from
+// them start as config.init says); episode e uses the game seed derive_seed(root, 2e) and the
+// tie-breaking stream 2e + 1, as learn's evaluation does from its root. With `trajectories`,
+// every step of every episode is recorded there.
+EpisodeRecords play_greedy(Game& game, AgentTables& tables, const Coordination& coordination,
+                           const LearningConfig& config, std::uint64_t root, std::int64_t episodes,
+                           std::vector<Trajectory>* trajectories = nullptr, const InterruptCheck& interrupted = {});
 
 }  // namespace sparsecoord
