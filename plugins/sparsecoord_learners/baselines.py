@@ -50,6 +50,7 @@ class JSQ(_Baseline):
     """Joint-state Q-learning: each agent acts on the joint state of all agents still acting."""
 
     name = "jsq"
+    coordination = "full_joint"
     parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
                   ddl_parameter("epsilon"),
                   ddl_parameter("augmented_init", default="local",

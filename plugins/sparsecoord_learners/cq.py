@@ -34,6 +34,7 @@ class CQ(CoreLearner):
     """CQ-learning: augments (s_k, (l, s_l)) when both t-tests reject (ALGORITHMS.md)."""
 
     name = "cq"
+    coordination = "pairwise"
     parameters = (
         ddl_parameter("knowledge"),
         ddl_parameter("solo_episodes"),

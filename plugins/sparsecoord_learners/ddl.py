@@ -14,6 +14,7 @@ class DDL(CoreLearner):
     """Difference degree learning with prior individual optimal Q (paper §3.1-3.2)."""
 
     name = "ddl"
+    coordination = "pairwise"
     parameters = ddl_parameters(no_prior=False)
     counts = "coordinated states (s_i, j, s_j) identified by Algorithm 1, per agent"
     no_prior = False

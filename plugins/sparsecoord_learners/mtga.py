@@ -64,6 +64,7 @@ class MTGA(CoreLearner):
     """MTGA with the DDL paper's action selection on the joint coordinated state."""
 
     name = "mtga"
+    coordination = "joint"
     parameters = PARAMETERS
     counts = ("joint states created during learning (where two or more related agents met), per agent; "
               "summary['related_states'] has the related local states")

@@ -45,7 +45,7 @@ def conform(result: Any, *, learner: str, game: Any, seed: int, params: Mapping[
         raise ContractError(f"learner {learner!r}: summary must be a dict, got {type(result.summary).__name__}")
     summary.update(common_summary(summary, evaluation, learner, agents, wall_seconds))
     return RunResult(learner=learner, game=game.name, seed=seed, params=dict(params), curves=curves,
-                     evaluation=evaluation, summary=summary, degrees=result.degrees)
+                     evaluation=evaluation, summary=summary, degrees=result.degrees, policy=result.policy)
 
 
 def checked_table(table: Any, where: str, learner: str, episodes: int, agents: int) -> Dict[str, np.ndarray]:

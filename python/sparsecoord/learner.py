@@ -14,6 +14,7 @@ from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import Param, resolve
+from sparsecoord.policy import CoordinationKind, policy_from_core
 from sparsecoord.results import RunResult, episode_table, evaluation_summary
 
 
@@ -41,6 +42,9 @@ class CoreLearner(Learner):
     """A learner whose run is one call into the C++ core. Subclasses name the call, build its
     configuration and say which of its counts is ``augmented_states``."""
 
+    #: how the learner's agents pick the table they act on (sparsecoord.policy)
+    coordination: CoordinationKind = "none"
+
     def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> Any:
         raise NotImplementedError
 
@@ -60,6 +64,8 @@ class CoreLearner(Learner):
             raw = self.core_run(game._core, config, seed)
         result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
         self.extend_summary(result.summary, raw, game)
+        result.policy = policy_from_core(self.name, game, raw, self.coordination,
+                                         params.get("augmented_init", "zero"))
         return result
 
 

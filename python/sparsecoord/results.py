@@ -3,11 +3,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from sparsecoord.policy import Policy
+
 CURVE_FIELDS = ("steps", "reward", "collisions", "arps")
+#: the version of the files RunResult.save writes (load refuses other versions)
+RUN_FORMAT = 1
 
 
 @dataclass(eq=False)
@@ -30,6 +38,18 @@ class RunResult:
     evaluation: Dict[str, np.ndarray]
     summary: Dict[str, Any]
     degrees: Optional[Dict[str, np.ndarray]] = field(default=None, repr=False)
+    #: what was learned (core learners): the greedy policy, to play again or save
+    policy: Optional["Policy"] = field(default=None, repr=False)
+
+    def save(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """Writes the run (curves, evaluation, summary, parameters, degrees and policy) to
+        ``path``, a compressed .npz file in format ``RUN_FORMAT``; returns the path."""
+        return save_run(self, path)
+
+    @classmethod
+    def load(cls, path: Union[str, "os.PathLike[str]"]) -> "RunResult":
+        """A run written by ``save``; ValueError naming the file if it is not one."""
+        return load_run(path)
 
     def __eq__(self, other: object) -> bool:
         """Equal when every field is, arrays compared by value, wall-clock timings left out:
@@ -84,3 +104,58 @@ def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[f
     return {"steps": steps.tolist(), "reward": reward.tolist(),
             "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps.tolist(),
             "reached": evaluation["reached"].mean(axis=0).tolist()}
+
+
+# -- saved runs -------------------------------------------------------------------------------
+def save_run(result: RunResult, path: Union[str, "os.PathLike[str]"]) -> Path:
+    target = Path(path)
+    meta = {"format": RUN_FORMAT, "learner": result.learner, "game": result.game, "seed": result.seed,
+            "params": result.params, "summary": result.summary}
+    arrays: Dict[str, Any] = {"meta": json.dumps(meta, default=_json_value)}
+    for prefix, table in (("curves", result.curves), ("evaluation", result.evaluation),
+                          ("degrees", result.degrees or {})):
+        arrays.update({f"{prefix}/{k}": np.asarray(v) for k, v in table.items()})
+    if result.policy is not None:
+        arrays.update({f"policy/{k}": v for k, v in result.policy.arrays().items()})
+    try:
+        with open(target, "wb") as handle:
+            np.savez_compressed(handle, **arrays)
+    except OSError as exc:
+        raise OSError(f"cannot write {target}: {exc.strerror or exc}") from exc
+    return target
+
+
+def load_run(path: Union[str, "os.PathLike[str]"]) -> RunResult:
+    from sparsecoord.policy import Policy
+
+    source = Path(path)
+    try:
+        with np.load(source, allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files}
+        meta = json.loads(str(arrays.pop("meta")))
+    except (OSError, ValueError, KeyError) as exc:
+        raise ValueError(f"{source}: not a run saved by RunResult.save ({exc})") from exc
+    if meta.get("format") != RUN_FORMAT:
+        raise ValueError(f"{source}: saved run format {meta.get('format')!r}, this version reads {RUN_FORMAT}")
+
+    def table(prefix: str) -> Dict[str, np.ndarray]:
+        return {k[len(prefix) + 1:]: v for k, v in arrays.items() if k.startswith(prefix + "/")}
+
+    policy = table("policy")
+    return RunResult(learner=meta["learner"], game=meta["game"], seed=int(meta["seed"]), params=meta["params"],
+                     curves=table("curves"), evaluation=table("evaluation"), summary=meta["summary"],
+                     degrees=table("degrees") or None,
+                     policy=Policy.from_arrays({k: _scalar(v) for k, v in policy.items()}, f"{source}: policy")
+                     if policy else None)
+
+
+def _scalar(value: np.ndarray) -> Any:
+    return value.item() if value.ndim == 0 else value
+
+
+def _json_value(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"cannot save a value of type {type(value).__name__} in a run's summary")

@@ -105,6 +105,7 @@ class RunSpec:
     overrides: Tuple[Tuple[str, Any], ...] = ()
     time_limit: Optional[float] = None  # seconds per run; not part of the run's identity
     progress: float = 0.0  # seconds between the run's progress lines on stderr (0: none); nor this
+    keep_policy: bool = False  # store what the run learned (--keep-policies); nor this
 
     @property
     def key(self) -> str:
@@ -153,6 +154,7 @@ class Sweep:
     overrides: Dict[str, Dict[str, Any]] = field(default_factory=dict)  # per learner, from --set
     time_limit: Optional[float] = None  # seconds per run (--time-limit)
     progress: float = 0.0  # seconds between a run's progress lines (--progress; 0: none)
+    keep_policies: bool = False  # store each run's learned policy (--keep-policies)
 
     def runs(self) -> List[RunSpec]:
         """Every run, largest games first; learners of one (game, scenario, run) share a seed."""
@@ -166,7 +168,7 @@ class Sweep:
                         specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
                                              self.protocol.episodes, self.protocol.eval_episodes,
                                              self.protocol.max_steps, overrides, self.time_limit,
-                                             self.progress))
+                                             self.progress, self.keep_policies))
         return specs
 
 
@@ -281,7 +283,8 @@ def _unique(items: Iterable[str]) -> List[str]:
 
 # -- one run, in a worker ---------------------------------------------------------------------
 def execute_run(spec: RunSpec) -> Dict[str, Any]:
-    """Trains one run and returns ``{"record": ..., "curves": ...}``; an exception becomes a
+    """Trains one run and returns ``{"record": ..., "curves": ..., "policy": ...}`` (the
+    policy's arrays with ``keep_policy``, if the learner keeps one); an exception becomes a
     record with status ``error`` (and no curves) instead of escaping. Runs in any process."""
     started = _now()
     clock, cpu = time.perf_counter(), time.process_time()
@@ -300,7 +303,8 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
     record = base_record(spec, started, time.perf_counter() - clock)
     record.update(status="ok", agents=game.n_agents, params=result.params, summary=result.summary,
                   cpu_seconds=time.process_time() - cpu)
-    return {"record": record, "curves": compact_curves(result.curves)}
+    policy = result.policy.arrays() if spec.keep_policy and result.policy is not None else None
+    return {"record": record, "curves": compact_curves(result.curves), "policy": policy}
 
 
 def base_record(spec: RunSpec, started: str, seconds: float) -> Dict[str, Any]:
@@ -438,7 +442,7 @@ def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Pr
     except Exception as exc:  # the executor failed (a worker died, pickling, ...), not the run
         outcome = {"record": failure_record(spec, exc), "curves": None}
     record = outcome["record"]
-    store.append(record, outcome["curves"])
+    store.append(record, outcome["curves"], outcome.get("policy"))
     ok = record["status"] == "ok"
     if ok:
         tally.finished += 1
@@ -496,6 +500,9 @@ def add_bench_command(commands: Any) -> None:
     bench.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
                        help=f"seconds between a slow run's progress lines on stderr (episode counters; "
                             f"default {DEFAULT_INTERVAL:g}; 0: none)")
+    bench.add_argument("--keep-policies", action="store_true",
+                       help="store each run's learned policy beside its record (policies/*.npz; "
+                            "sparsecoord replay DIR KEY plays it)")
     bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                        help="a learner parameter, applied to the selected learners that declare it (repeatable)")
     bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
@@ -536,7 +543,7 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
         raise ValueError("--time-limit needs local workers (a timer in each run's process), not --dask")
     time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
     return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments),
-                 time_limit, check_interval(args.progress)), missing
+                 time_limit, check_interval(args.progress), args.keep_policies), missing
 
 
 def _positive_seconds(value: float) -> float:

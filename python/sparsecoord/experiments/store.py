@@ -28,13 +28,17 @@ import zlib
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, Optional, Union
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from sparsecoord.policy import Policy
 
 MANIFEST = "manifest.json"
 RUNS = "runs.jsonl"
 CURVES = "curves"
+POLICIES = "policies"
 LOCK = ".lock"
 
 #: fields every record has (and their JSON types); a successful one also has OK_FIELDS
@@ -94,13 +98,18 @@ class ResultsStore:
             _lock(handle, self.root)
             yield self
 
-    def append(self, record: Mapping[str, Any], curves: Optional[Mapping[str, np.ndarray]] = None) -> None:
-        """Stores one run: its curves (if any), then its record as one line, flushed to disk."""
+    def append(self, record: Mapping[str, Any], curves: Optional[Mapping[str, np.ndarray]] = None,
+               policy: Optional[Mapping[str, Any]] = None) -> None:
+        """Stores one run: its curves and its policy's arrays (if any), then its record as one
+        line, flushed to disk."""
         record = dict(record)
-        if curves is not None:
-            path = self.root / CURVES / f"{run_id(record['key'])}.npz"
-            _write_atomically(path, lambda handle: np.savez_compressed(handle, **curves))
-            record["curves"] = f"{CURVES}/{path.name}"
+        for folder, arrays, field in ((CURVES, curves, "curves"), (POLICIES, policy, "policy")):
+            if arrays is None:
+                continue
+            prepare_directory(self.root / folder, f"{folder} directory")
+            path = self.root / folder / f"{run_id(record['key'])}.npz"
+            _write_atomically(path, lambda handle, a=arrays: np.savez_compressed(handle, **a))
+            record[field] = f"{folder}/{path.name}"
         line = json.dumps(record, default=json_default) + "\n"
         try:
             with open(self.runs_path, "a+", encoding="utf-8") as handle:
@@ -224,6 +233,24 @@ class ResultsStore:
     def failed(self) -> Dict[str, Dict[str, Any]]:
         """Runs whose latest record is an error, by key."""
         return {key: r for key, r in self.latest().items() if r.get("status") != "ok"}
+
+    def load_policy(self, record: Mapping[str, Any]) -> "Policy":
+        """The greedy policy a run kept (``bench --keep-policies``); ValueError naming the run
+        or the file if it kept none or the file is damaged."""
+        from sparsecoord.policy import Policy
+
+        name = record.get("policy")
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"run {record.get('key')} kept no policy (run bench with --keep-policies)")
+        path = self.root / name
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: (data[key].item() if data[key].ndim == 0 else data[key]) for key in data.files}
+        except OSError as exc:
+            raise read_error(path, exc) from exc
+        except Exception as exc:  # not an archive, truncated: numpy and zipfile raise several kinds
+            raise ValueError(f"{path}: damaged policy file ({type(exc).__name__}: {str(exc)[:120]})") from None
+        return Policy.from_arrays(arrays, str(path))
 
     def load_curves(self, record: Mapping[str, Any]) -> Dict[str, np.ndarray]:
         """The per-episode curves of a successful run (``arps``: shape (episodes, agents));

@@ -1,0 +1,103 @@
+"""What a run learned (sparsecoord.policy, RunResult.save/load, bench --keep-policies): kept,
+saved, loaded and played again exactly as the run's own evaluation played it."""
+
+import json
+
+import numpy as np
+import pytest
+
+from sparsecoord import RunResult, make_game, train
+from sparsecoord.cli import main
+from sparsecoord.experiments.store import ResultsStore
+
+LEARNERS = ["ddl", "ddl-ni", "cq", "mtga", "iql", "jsq"]
+
+
+@pytest.fixture(scope="module")
+def runs():
+    game = make_game("ISR", rho=0.8, sigma=-10.0)
+    return game, {name: train(name, game, seed=11, episodes=400, eval_episodes=30) for name in LEARNERS}
+
+
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_a_kept_policy_replays_the_runs_own_evaluation(runs, learner):
+    game, results = runs
+    result = results[learner]
+    episodes = result.policy.play(game, episodes=30)
+    assert [e.steps for e in episodes] == list(result.evaluation["length"])
+    assert np.array_equal([e.collided.sum(axis=0) for e in episodes], result.evaluation["collisions"])
+    assert np.array_equal([e.reached for e in episodes], result.evaluation["reached"])
+    first = episodes[0]
+    assert first.states.shape == (first.steps + 1, 2) and first.actions.shape == (first.steps, 2)
+    assert list(first.states[0]) == list(game.starts)
+
+
+def test_each_family_says_where_it_coordinates(runs):
+    _, results = runs
+    ddl = results["ddl"].policy
+    assert ddl.coordination == "pairwise" and ddl.coordinated_states(0) == set(ddl.pairs[ddl.pairs[:, 0] == 0, 1])
+    assert results["mtga"].policy.coordination == "joint" and results["mtga"].policy.coordinated_states(0)
+    assert results["iql"].policy.coordinated_states(1) == set()
+    assert len(results["jsq"].policy.coordinated_states(0)) == 43
+
+
+def test_another_seed_plays_other_episodes(runs):
+    game, results = runs
+    policy = results["ddl"].policy
+    assert [e.steps for e in policy.play(game, seed=5, episodes=20)] != [e.steps for e in policy.play(game, episodes=20)]
+    assert [e.steps for e in policy.play(game, seed=5, episodes=3)] == [e.steps for e in policy.play(game, seed=5, episodes=3)]
+
+
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_a_saved_run_loads_equal_and_plays_the_same(runs, tmp_path, learner):
+    game, results = runs
+    result = results[learner]
+    path = result.save(tmp_path / "run.npz")
+    loaded = RunResult.load(path)
+    assert loaded == result
+    assert [e.steps for e in loaded.policy.play(game, episodes=5)] == [e.steps for e in result.policy.play(game, episodes=5)]
+    for mine, theirs in zip(loaded.policy.augmented_values, result.policy.augmented_values):
+        assert np.array_equal(mine, theirs)
+
+
+def test_loading_refuses_what_is_not_a_saved_run(tmp_path, runs):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="bad.npz: not a run saved by RunResult.save"):
+        RunResult.load(bad)
+    _, results = runs
+    path = results["ddl"].save(tmp_path / "old.npz")
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    meta = json.loads(str(arrays["meta"]))
+    meta["format"] = 99
+    arrays["meta"] = json.dumps(meta)
+    np.savez(tmp_path / "future.npz", **arrays)
+    with pytest.raises(ValueError, match="saved run format 99, this version reads 1"):
+        RunResult.load(tmp_path / "future.npz")
+
+
+def test_a_policy_only_plays_its_own_map(runs):
+    _, results = runs
+    with pytest.raises(ValueError, match="does not fit game CMU"):
+        results["ddl"].policy.play(make_game("CMU"))
+    with pytest.raises(ValueError, match="episodes must be an integer in"):
+        results["ddl"].policy.play(make_game("ISR"), episodes=-1)
+
+
+def test_bench_keeps_policies_only_when_asked(tmp_path):
+    common = ["bench", "--learners", "ddl,iql", "--games", "TTG", "--runs", "1", "--episodes", "100",
+              "--eval-episodes", "10", "--workers", "1", "--no-report", "--progress", "0"]
+    assert main([*common, "--out", str(tmp_path / "kept"), "--keep-policies"]) == 0
+    store = ResultsStore(tmp_path / "kept")
+    records = store.finished()
+    policy = store.load_policy(records["ddl/TTG/stochastic/0"])
+    assert policy.learner == "ddl" and (tmp_path / "kept" / records["ddl/TTG/stochastic/0"]["policy"]).is_file()
+    episodes = policy.play(make_game("TTG", rho=0.8, sigma=-10.0), episodes=10)
+    per_agent = [[int(np.argmax(e.absorbed[:, i])) if e.reached[i] else e.steps for i in range(2)] for e in episodes]
+    # the stored policy plays the run's own 10 evaluation episodes again
+    assert np.mean(per_agent, axis=0) == pytest.approx(records["ddl/TTG/stochastic/0"]["summary"]["steps"])
+    assert main([*common, "--out", str(tmp_path / "plain")]) == 0
+    plain = ResultsStore(tmp_path / "plain")
+    with pytest.raises(ValueError, match="kept no policy"):
+        plain.load_policy(plain.finished()["ddl/TTG/stochastic/0"])
