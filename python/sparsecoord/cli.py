@@ -196,26 +196,32 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(handler=cmd_run)
 
     degree = commands.add_parser("degree", help="model difference degrees over the map (paper Figure 3)")
-    degree.add_argument("game", help="a registered game or a layout file")
+    degree.add_argument("game", help="a registered game or a layout file; several games separated by commas "
+                                     "(TTG,TR,HG) are drawn side by side in one figure")
     degree.add_argument("--agent", type=int, default=1, help="whose degrees (1-based, as everywhere in the CLI)")
+    degree.add_argument("--partner", type=int, default=None, metavar="K",
+                        help="only the degrees grouped by agent K's states (1-based; default: every other agent)")
     degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl")
     degree.add_argument("--seed", type=int, default=0)
     add_game_options(degree, rho=1.0, sigma=0.0)
     degree.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE")
     degree.add_argument("--out", default=None,
                         help="PNG heatmap path (needs matplotlib; .png is added to a path without an image "
-                             "suffix; an existing directory gets degree_GAME_agentK.png); the CSV beside it. "
+                             "suffix; an existing directory gets degree_GAME_agentK.png); the CSV beside it "
+                             "(several games: one image with a panel each and one CSV per game, IMAGE_GAME.csv). "
                              "Missing directories are created")
     degree.set_defaults(handler=cmd_degree)
 
     from sparsecoord.experiments.bench import add_bench_command
     from sparsecoord.experiments.paper import add_paper_command
+    from sparsecoord.replay import add_replay_command
     from sparsecoord.experiments.report import add_plot_command, add_report_command
 
     add_bench_command(commands)  # sweeps, their results directory, tables and figures
     add_report_command(commands)
     add_plot_command(commands)
     add_paper_command(commands)  # the paper's §4: every experiment, one report with verdicts
+    add_replay_command(commands, add_game_options)  # watch a learned policy play
     for command in commands.choices.values():  # --debug after the command too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                              help="on an error, print the traceback as well")
@@ -356,48 +362,89 @@ def cmd_degree(args: argparse.Namespace) -> int:
     from sparsecoord.params import parse_assignments
 
     params = parse_assignments(args.variant, ddl_parameters(no_prior=args.variant == "ddl-ni"), args.assignments)
-    game = game_from_args(args)
-    if not 1 <= args.agent <= game.n_agents:
-        raise ValueError(f"--agent must be an integer in 1..{game.n_agents}, got {args.agent}")
+    games = [make_game(name, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral, max_steps=args.max_steps)
+             for name in degree_game_names(args.game)]
+    for game in games:
+        check_degree_agents(args, game.n_agents)
     agent = args.agent - 1
+    partner = None if args.partner is None else args.partner - 1
     if args.out:  # before the work: a path that cannot be written fails at once
         from sparsecoord.experiments.store import prepare_directory
 
-        image, csv_path = degree_paths(Path(args.out), game.name, agent)
+        image, csv_path = degree_paths(Path(args.out), "-".join(g.name for g in games), agent, partner)
         prepare_directory(image.parent, f"--out {args.out}: directory")
-    table = degrees(game, seed=args.seed, variant=args.variant, **params)
-    grid = table.cell_map(agent)
-    print(f"largest model difference degree per cell, agent {args.agent} ({game.name}, rho {args.rho}, "
-          f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")
-    for row in grid:
-        print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
+        csv_paths = [csv_path] if len(games) == 1 else [
+            image.with_name(f"{image.stem}_{_file_part(g.name)}.csv") for g in games]
+    whose = f"agent {args.agent}" + ("" if partner is None else f" grouped by agent {args.partner}")
+    panels = []
+    for game in games:
+        table = degrees(game, seed=args.seed, variant=args.variant, **params)
+        grid = table.cell_map(agent, partner)
+        print(f"largest model difference degree per cell, {whose} ({game.name}, rho {args.rho}, "
+              f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")
+        for row in grid:
+            print(" ".join("  ### " if value != value else f"{value:5.2f}" for value in row))
+        panels.append((game, table, grid))
     if args.out:
-        from sparsecoord.experiments.plot import degree_heatmap
+        from sparsecoord.experiments.plot import degree_heatmap, degree_heatmaps
         from sparsecoord.experiments.store import write_error
 
+        for (_, table, _), path in zip(panels, csv_paths):
+            try:
+                table.to_csv(path)
+            except OSError as exc:
+                raise write_error(path, exc) from exc
+        written = ", ".join(map(str, csv_paths))
         try:
-            table.to_csv(csv_path)
-        except OSError as exc:
-            raise write_error(csv_path, exc) from exc
-        try:
-            degree_heatmap(game, grid, image, title=f"{game.name}: model difference degree, agent {args.agent}")
+            if len(games) == 1:
+                degree_heatmap(games[0], panels[0][2], image,
+                               title=f"{games[0].name}: model difference degree, {whose}")
+            else:
+                degree_heatmaps([(game, grid, game.name) for game, _, grid in panels], image,
+                                title=f"model difference degree, {whose}")
         except ImportError as exc:
-            raise ImportError(f"{exc} (wrote {csv_path} only)") from exc
-        print(f"wrote {image} and {csv_path}")
+            raise ImportError(f"{exc} (wrote {written} only)") from exc
+        print(f"wrote {image} and {written}")
     return 0
+
+
+def degree_game_names(text: str) -> List[str]:
+    """The games of ``degree GAME``: one name or layout file, or several separated by commas
+    (an existing file whose name has a comma is one game)."""
+    if "," not in text or Path(text).exists():
+        return [text]
+    names = [name.strip() for name in text.split(",")]
+    if not all(names):
+        raise ValueError(f"game {text!r}: an empty name between commas; expected e.g. TTG,TR,HG")
+    return names
+
+
+def check_degree_agents(args: argparse.Namespace, n_agents: int) -> None:
+    """--agent and --partner (1-based) name agents of a game of ``n_agents``, two different ones."""
+    if not 1 <= args.agent <= n_agents:
+        raise ValueError(f"--agent must be an integer in 1..{n_agents}, got {args.agent}")
+    if args.partner is not None and (not 1 <= args.partner <= n_agents or args.partner == args.agent):
+        raise ValueError(f"--partner must be an integer in 1..{n_agents} other than --agent {args.agent}, "
+                         f"got {args.partner}")
 
 
 #: file suffixes matplotlib writes an image for; any other --out gets .png appended
 IMAGE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps", ".ps")
 
 
-def degree_paths(out: Path, game: str, agent: int) -> Tuple[Path, Path]:
-    """(image, CSV) that ``degree --out OUT`` writes: OUT itself if it has an image suffix,
-    else OUT.png; inside OUT if it is a directory; the CSV beside the image."""
+def _file_part(name: str) -> str:
     import re
 
+    return re.sub(r"[^A-Za-z0-9.+-]+", "-", name)
+
+
+def degree_paths(out: Path, game: str, agent: int, partner: Optional[int] = None) -> Tuple[Path, Path]:
+    """(image, CSV) that ``degree --out OUT`` writes: OUT itself if it has an image suffix,
+    else OUT.png; inside OUT if it is a directory (degree_GAME_agentK[_partnerJ].png); the
+    CSV beside the image."""
     if out.is_dir():
-        out = out / f"degree_{re.sub(r'[^A-Za-z0-9.+-]+', '-', game)}_agent{agent + 1}.png"
+        tail = "" if partner is None else f"_partner{partner + 1}"
+        out = out / f"degree_{_file_part(game)}_agent{agent + 1}{tail}.png"
     if out.suffix.lower() == ".csv":
         raise ValueError(f"--out {out} names the heatmap image; the CSV is written beside it (use {out.stem}.png)")
     image = out if out.suffix.lower() in IMAGE_SUFFIXES else out.with_name(out.name + ".png")

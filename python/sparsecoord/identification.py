@@ -7,7 +7,7 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -102,14 +102,24 @@ class DegreeTable:
     coordinated_states: List[int]
     threshold: List[float]
 
-    def cell_map(self, agent: int = 0) -> np.ndarray:
-        """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls."""
-        check_int("agent", agent, minimum=0, maximum=self.game.n_agents - 1)
+    def cell_map(self, agent: int = 0, partner: Optional[int] = None) -> np.ndarray:
+        """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls.
+
+        With ``partner`` (0-based, another agent), only the degrees of the groups of that
+        partner: D(s_i | partner, s_partner) maximised over the partner's states."""
+        n = self.game.n_agents
+        check_int("agent", agent, minimum=0, maximum=n - 1)
+        if partner is not None:
+            check_int("partner", partner, minimum=0, maximum=n - 1)
+            if partner == agent:
+                raise ValueError(f"partner must be an agent in [0, {n - 1}] other than agent {agent}, got {partner}")
         layout = self.game.layout
         grid = np.full((layout.rows, layout.cols), np.nan)
         cells = layout.cells
         grid[cells[:, 0], cells[:, 1]] = 0.0
         mine = self.agent == agent
+        if partner is not None:
+            mine &= self.partner == partner
         states = self.state[mine]
         np.maximum.at(grid, (cells[states, 0], cells[states, 1]), self.degree[mine])
         return grid

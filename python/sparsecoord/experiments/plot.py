@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from os import PathLike
-from typing import Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -55,31 +55,131 @@ def _save_png(fig, path: Union[str, PathLike]) -> None:
 
 
 def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], title: str = "") -> None:
-    """The largest model difference degree per cell (walls blank), numbers in the cells."""
+    """The largest model difference degree per cell, numbers in the cells, with the map over
+    it: walls, thin walls, each agent's goal (outline, G1) and start (S1) in its colour."""
+    degree_heatmaps([(game, grid, title)], path)
+
+
+def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[str, PathLike],
+                    title: str = "") -> None:
+    """Several degree heatmaps side by side in one figure (as the paper's Figure 3): each
+    panel is (game, grid of the game's map shape, subtitle), with its own colour scale."""
+    panels = list(panels)
+    if not panels:
+        raise ValueError("panels must hold at least one (game, grid, subtitle), got none")
+    for k, (game, grid, _) in enumerate(panels):
+        shape = (game.layout.rows, game.layout.cols)
+        if np.shape(grid) != shape:
+            raise ValueError(f"panels[{k}]: the grid must have the shape of {game.name}'s map {shape}, "
+                             f"got {np.shape(grid)}")
     plt = _pyplot()
-    rows, cols = grid.shape
-    cell = min(0.55, MAX_FIGURE_INCHES / max(rows, cols))  # big maps shrink their cells, not grow the image
-    fig, ax = plt.subplots(figsize=(max(3.0, cell * cols + 1.5), max(2.5, cell * rows + 1.0)))
-    masked = np.ma.masked_invalid(grid)
-    image = ax.imshow(masked, cmap="viridis", vmin=0.0)
-    ax.set_facecolor("#444444")
-    if rows * cols <= 400:
-        for r in range(rows):
-            for c in range(cols):
-                if np.isfinite(grid[r, c]):
-                    ax.text(c, r, f"{grid[r, c]:.2f}", ha="center", va="center", fontsize=7,
-                            color="white" if grid[r, c] < 0.6 * np.nanmax(grid) else "black")
-    layout = game.layout
-    for agent, (start, goal) in enumerate(zip(layout.starts, layout.goals)):
-        (sr, sc), (gr, gc) = layout.cells[start], layout.cells[goal]
-        ax.text(sc, sr - 0.32, f"S{agent + 1}", ha="center", va="center", fontsize=6, color="red")
-        ax.text(gc, gr + 0.32, f"G{agent + 1}", ha="center", va="center", fontsize=6, color="orange")
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_title(title, fontsize=9)
-    fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
+    sizes = [_panel_inches(np.shape(grid)) for _, grid, _ in panels]
+    shrink = min(1.0, MAX_PANELS_INCHES / sum(w for w, _ in sizes))  # many panels: smaller, not wider
+    widths = [w * shrink for w, _ in sizes]
+    height = max(h for _, h in sizes) * shrink + (0.4 if title else 0.0)
+    fig, axes = plt.subplots(1, len(panels), figsize=(sum(widths), max(2.5, height)),
+                             gridspec_kw={"width_ratios": widths}, squeeze=False)
+    for ax, (game, grid, subtitle), (w, _) in zip(axes[0], panels, sizes):
+        _degree_panel(fig, ax, game, np.asarray(grid, dtype=np.float64), subtitle, w * shrink)
+    if title:
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     _save(plt, fig, path)
+
+
+MAX_PANELS_INCHES = 2 * MAX_FIGURE_INCHES  # the width of a figure of several heatmaps, at most
+
+
+def _panel_inches(shape: Tuple[int, int]) -> Tuple[float, float]:
+    rows, cols = shape
+    cell = min(0.55, MAX_FIGURE_INCHES / max(rows, cols))  # big maps shrink their cells, not grow the image
+    return max(3.0, cell * cols + 1.5), max(2.5, cell * rows + 1.0)
+
+
+def _degree_panel(fig, ax, game: Game, grid: np.ndarray, subtitle: str, inches: float) -> None:
+    rows, cols = grid.shape
+    masked = np.ma.masked_invalid(grid)
+    image = ax.imshow(masked, cmap="viridis", vmin=0.0, interpolation="nearest")
+    ax.set_facecolor("#444444")
+    if rows * cols <= 400 and np.isfinite(grid).any():
+        top = np.nanmax(grid)
+        for r, c in zip(*np.nonzero(np.isfinite(grid))):
+            ax.text(c, r, f"{grid[r, c]:.2f}", ha="center", va="center", fontsize=7,
+                    color="white" if grid[r, c] < 0.6 * top else "black")
+    draw_map(ax, game.layout, cell_points=72.0 * max(0.2, inches - 1.5) / max(cols, 1))
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(subtitle, fontsize=9)
+    fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
+
+
+def map_overlay(layout) -> Dict[str, Any]:
+    """What ``draw_map`` draws, in data coordinates (cell (r, c) is centred on x=c, y=r):
+    ``walls`` (rows, cols, 4) RGBA floats, opaque WALL_COLOUR on walls, clear elsewhere;
+    ``thin_walls`` segments ((x0, y0), (x1, y1)) on the edges between cells; ``goals`` per
+    goal cell (row, col, [agents]); ``starts`` (row, col, agent) per agent (0-based)."""
+    from sparsecoord.drawing import WALL_COLOUR
+    from sparsecoord.render import DOWN, LEFT, RIGHT, UP, thin_walls
+
+    cells = np.asarray(layout.cells)
+    walls = np.zeros((layout.rows, layout.cols, 4))
+    walls[..., :3] = np.asarray(WALL_COLOUR) / 255.0
+    walls[..., 3] = 1.0
+    walls[cells[:, 0], cells[:, 1], 3] = 0.0
+    segments = set()
+    for r, c, action in np.argwhere(thin_walls(layout)):
+        r, c = int(r), int(c)
+        if action in (LEFT, RIGHT):
+            x = c + (0.5 if action == RIGHT else -0.5)
+            segments.add(((x, r - 0.5), (x, r + 0.5)))
+        elif action in (UP, DOWN):
+            y = r + (0.5 if action == DOWN else -0.5)
+            segments.add(((c - 0.5, y), (c + 0.5, y)))
+    goals: Dict[int, List[int]] = {}
+    for agent, goal in enumerate(layout.goals):
+        goals.setdefault(int(goal), []).append(agent)
+    return {"walls": walls, "thin_walls": sorted(segments),
+            "goals": [(int(cells[g, 0]), int(cells[g, 1]), agents) for g, agents in sorted(goals.items())],
+            "starts": [(int(cells[s, 0]), int(cells[s, 1]), agent) for agent, s in enumerate(layout.starts)]}
+
+
+def draw_map(ax, layout, cell_points: float = 40.0) -> None:
+    """The map over a heatmap drawn with imshow on ``ax``: walls as opaque dark cells, thin
+    walls as thick lines, each goal as an outline (nested ones for a shared goal) labelled
+    G1 and each start labelled S1, in the agent's colour; ``cell_points`` is a cell's width
+    in points (for line widths)."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Rectangle
+
+    from sparsecoord.drawing import AGENT_COLOURS, WALL_COLOUR
+
+    overlay = map_overlay(layout)
+    colours = [tuple(v / 255.0 for v in rgb) for rgb in AGENT_COLOURS]
+    ax.imshow(overlay["walls"], interpolation="nearest", zorder=2)
+    if overlay["thin_walls"]:
+        ax.add_collection(LineCollection(overlay["thin_walls"], colors=[tuple(v / 255.0 for v in WALL_COLOUR)],
+                                         linewidths=max(2.5, 0.2 * cell_points), capstyle="butt",
+                                         zorder=3))
+    outline = max(1.0, 0.06 * cell_points)
+    for r, c, agents in overlay["goals"]:
+        for k, agent in enumerate(agents):
+            half = 0.44 - k * 0.08
+            ax.add_patch(Rectangle((c - half, r - half), 2 * half, 2 * half, fill=False, zorder=4,
+                                   edgecolor=colours[agent], linewidth=outline))
+        label = "G" + ",".join(str(a + 1) for a in agents)
+        _tag(ax, c, r + 0.28, label, colours[agents[0]] if len(agents) == 1 else (1.0, 1.0, 1.0))
+    for r, c, agent in overlay["starts"]:
+        _tag(ax, c, r - 0.3, f"S{agent + 1}", colours[agent])
+    ax.set_xlim(-0.5, layout.cols - 0.5)
+    ax.set_ylim(layout.rows - 0.5, -0.5)
+
+
+def _tag(ax, x: float, y: float, text: str, colour) -> None:
+    """A small label on a box of ``colour`` (white text, or black on a light box)."""
+    light = sum(colour) / 3 > 0.7
+    ax.text(x, y, text, ha="center", va="center", fontsize=6, fontweight="bold", zorder=5,
+            color="black" if light else "white",
+            bbox={"boxstyle": "round,pad=0.15", "facecolor": colour, "edgecolor": "none"})
 
 
 def moving_average(values: np.ndarray, window: int) -> np.ndarray:
