@@ -272,15 +272,21 @@ def cmd_list(args: argparse.Namespace) -> int:
     games, learners = games_table(), learners_table()
     failures = [str(f) for f in registry().failures]
     disabled = registry().disabled
+    families = [{"name": f.name, "crossing": f.crossing, "plugin": f.source.plugin,
+                 "distribution": f.source.distribution} for f in sorted(registry().families.values(), key=lambda f: f.name)]
     if args.json:
-        print(json.dumps({"games": games, "learners": learners, "failures": failures, "disabled": disabled},
-                         indent=2))
+        print(json.dumps({"games": games, "families": families, "learners": learners, "failures": failures,
+                          "disabled": disabled}, indent=2))
         return 0
     print("games:")
     for g in games:
         kind = "faithful" if g["faithful"] else "stand-in"
         print(f"  {g['name']:<10} {g['agents']} agents  {g['cells']:>4} cells  {kind:<9} "
               f"collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})")
+    if families:
+        print("generated maps (FAMILY-ROWSxCOLS-aAGENTS[-wWIDTH]-sSEED, e.g. rooms-40x40-a6-s3):")
+        for f in families:
+            print(f"  {f['name']:<10} plugin {f['plugin']} ({f['distribution']})")
     print("learners:")
     for lrn in learners:
         print(f"  {lrn['name']:<10} {lrn['description']}  plugin {lrn['plugin']} ({lrn['distribution']})")

@@ -220,8 +220,15 @@ def resolve_layout(name_or_path: GameSource) -> "tuple[str, Layout]":
     if path.is_file():
         layout = load_layout(path)
         return layout.name, layout
+    from sparsecoord.generate import generated_layout, parse_name
+
+    spec = parse_name(str(name_or_path))
+    if spec is not None:
+        layout = generated_layout(spec)
+        return layout.name, layout
     known = ", ".join(sorted(entry.name for entry in games.values())) or "none"
-    raise ValueError(f"game {str(name_or_path)!r} is neither a registered game ({known}) nor a layout file")
+    raise ValueError(f"game {str(name_or_path)!r} is neither a registered game ({known}), a generated map "
+                     f"(FAMILY-ROWSxCOLS-aAGENTS[-wWIDTH]-sSEED, e.g. rooms-40x40-a6-s3) nor a layout file")
 
 
 # -- argument checks shared by the public API ---------------------------------------------

@@ -32,3 +32,12 @@ def register_games(register: Callable[..., Any]) -> None:
 @hookspec
 def register_learners(register: Callable[..., Any]) -> None:
     """Register learners: ``register(learner_class)``; the class has a unique ``name``."""
+
+
+@hookspec
+def register_game_families(register: Callable[..., Any]) -> None:
+    """Register families of generated maps: ``register(name, generator, crossing=True)``.
+    ``generator(spec)`` gets a ``sparsecoord.generate.MapSpec`` and returns the map as a
+    (rows, cols) array of '#' and '.'; with ``crossing`` the agents start on the left edge
+    and have their goals on the right edge, else anywhere. A name such as
+    ``NAME-40x40-a6-s3`` then works wherever a game name does."""

@@ -72,9 +72,18 @@ class LearnerEntry:
     source: Source
 
 
+@dataclass(frozen=True)
+class FamilyEntry:
+    name: str
+    generator: Any
+    crossing: bool
+    source: Source
+
+
 @dataclass
 class Registry:
     games: Dict[str, GameEntry] = field(default_factory=dict)  # keyed by upper-case name
+    families: Dict[str, FamilyEntry] = field(default_factory=dict)  # generated maps, keyed by lower-case name
     learners: Dict[str, LearnerEntry] = field(default_factory=dict)  # keyed by lower-case name
     failures: List[PluginFailure] = field(default_factory=list)
     disabled: List[str] = field(default_factory=list)  # entry-point names skipped on request
@@ -165,6 +174,8 @@ def _build_registry(manager: pluggy.PluginManager) -> Registry:
         _call_hook(reg, impl, _game_registrar(reg, _source(manager, impl.plugin)))
     for impl in manager.hook.register_learners.get_hookimpls():
         _call_hook(reg, impl, _learner_registrar(reg, _source(manager, impl.plugin)))
+    for impl in manager.hook.register_game_families.get_hookimpls():
+        _call_hook(reg, impl, _family_registrar(reg, _source(manager, impl.plugin)))
     for failure in reg.failures:
         _report(failure)
     return reg
@@ -224,6 +235,19 @@ def _game_registrar(reg: Registry, source: Source) -> Callable[..., None]:
             _invalid(reg, source, f"registered an invalid game {path!r}: {exc}")
             return
         _claim(reg.games, game_name.upper(), GameEntry(game_name, path, source), "game", reg)
+
+    return register
+
+
+def _family_registrar(reg: Registry, source: Source) -> Callable[..., None]:
+    import re
+
+    def register(name: Any, generator: Any, *, crossing: bool = True) -> None:
+        if not isinstance(name, str) or not re.fullmatch(r"[a-z][a-z0-9_]*", name) or not callable(generator):
+            _invalid(reg, source, f"registered an invalid map family {name!r}: it needs a lower-case name "
+                                  "(letters, digits, _) and a callable generator")
+            return
+        _claim(reg.families, name, FamilyEntry(name, generator, bool(crossing), source), "map family", reg)
 
     return register
 

@@ -207,8 +207,8 @@ def select_games(names: Sequence[str]) -> List[GameChoice]:
     for given in names:
         title, layout = resolve_layout(given)
         size = layout.n_states * layout.n_agents
-        if given.upper() in games:
-            choice = GameChoice(title, title, size, title, given)
+        if given.upper() in games or _is_generated(given):
+            choice = GameChoice(title, title, size, title, given)  # the name alone makes the game again
         else:
             path, digest = layout_file_digest(given)
             name = f"{re.sub(r'[^A-Za-z0-9._+-]+', '-', title or path.stem)}@{digest[:10]}"
@@ -222,6 +222,15 @@ def select_games(names: Sequence[str]) -> List[GameChoice]:
                              "(change the layout file's name: line)")
         chosen[choice.name] = choice
     return list(chosen.values())
+
+
+def _is_generated(name: str) -> bool:
+    """A generated map's name (sparsecoord.generate) that is not a file's path."""
+    from pathlib import Path
+
+    from sparsecoord.generate import parse_name
+
+    return parse_name(name) is not None and not Path(name).is_file()
 
 
 def layout_file_digest(path: Any) -> Tuple[Any, str]:
