@@ -83,7 +83,7 @@ nb::tuple solo_model(const Game& game, int agent) {
   const auto S = static_cast<std::size_t>(model.n_states);
   const auto A = static_cast<std::size_t>(model.n_actions);
   std::vector<double> reward(model.reward.data(), model.reward.data() + model.reward.size());
-  return nb::make_tuple(to_numpy(std::move(model.transition), {S, A, S}), to_numpy(std::move(reward), {S, A}),
+  return nb::make_tuple(to_numpy(model.dense_transition(), {S, A, S}), to_numpy(std::move(reward), {S, A}),
                         to_numpy(std::move(model.terminal)));
 }
 

@@ -85,7 +85,7 @@ std::tuple<MatrixRM, int> py_bisimulation_metric(Array3 transition, Array2 rewar
   SoloModel model;
   model.n_states = checked_size(S, "transition");
   model.n_actions = checked_size(A, "transition");
-  model.transition.assign(transition.data(), transition.data() + transition.size());
+  set_dense_transition(model, transition.data());
   model.reward = Eigen::Map<const MatrixRM>(reward.data(), model.n_states, model.n_actions);
   if (terminal) model.terminal.assign(terminal->data(), terminal->data() + S);
   BisimulationOptions options;

@@ -31,11 +31,11 @@ DegreeTerm::DegreeTerm(const SoloModel& solo, const MatrixRM& metric, double gam
 double DegreeTerm::operator()(int state, int action, const TransitionStats& observed) {
   p_index_.clear();
   p_mass_.clear();
-  const double* expected = solo_.next_distribution(state, action);
-  for (int t = 0; t < solo_.n_states; ++t)
-    if (expected[t] > 0.0) {
-      p_index_.push_back(t);
-      p_mass_.push_back(expected[t]);
+  const Outcomes expected = solo_.outcomes(state, action);
+  for (int k = 0; k < expected.size; ++k)
+    if (expected.probability[k] > 0.0) {
+      p_index_.push_back(expected.state[k]);
+      p_mass_.push_back(expected.probability[k]);
     }
   q_index_.clear();
   q_mass_.clear();

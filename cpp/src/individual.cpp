@@ -25,10 +25,12 @@ MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance,
     for (int s = 0; s < S; ++s) {
       if (model.terminal[s]) continue;
       for (int a = 0; a < A; ++a) {
-        const double* p = model.next_distribution(s, a);
+        const Outcomes next = model.outcomes(s, a);  // sorted by next state: the dense loop's order
         double expected = 0.0;
-        for (int t = 0; t < S; ++t)
-          if (p[t] != 0.0 && !model.terminal[t]) expected += p[t] * value[t];
+        for (int k = 0; k < next.size; ++k) {
+          const int t = next.state[k];
+          if (next.probability[k] != 0.0 && !model.terminal[t]) expected += next.probability[k] * value[t];
+        }
         const double updated = model.reward(s, a) + gamma * expected;
         change = std::max(change, std::abs(updated - q(s, a)));
         q(s, a) = updated;

@@ -42,9 +42,19 @@ void check_model(const SoloModel& model) {
     throw InputError("a model needs n_states >= 0 and n_actions >= 1, got " + std::to_string(S) + " and " +
                      std::to_string(A));
   const auto S_ = static_cast<std::size_t>(S), A_ = static_cast<std::size_t>(A);
-  if (model.transition.size() != S_ * A_ * S_)
-    throw InputError("transition must hold n_states * n_actions * n_states = " + std::to_string(S_ * A_ * S_) +
-                     " probabilities, got " + std::to_string(model.transition.size()));
+  if (model.row_start.size() != S_ * A_ + 1 || model.row_start.front() != 0 ||
+      model.next_state.size() != model.probability.size() ||
+      static_cast<std::size_t>(model.row_start.back()) != model.next_state.size())
+    throw InputError("transition must hold n_states * n_actions = " + std::to_string(S_ * A_) +
+                     " rows of outcomes, got " + std::to_string(model.row_start.size() - 1));
+  for (std::size_t r = 0; r < S_ * A_; ++r) {
+    const int b = model.row_start[r], e = model.row_start[r + 1];
+    if (e < b) throw InputError("transition rows must not overlap");
+    for (int k = b; k < e; ++k)
+      if (model.next_state[k] < 0 || model.next_state[k] >= S || (k > b && model.next_state[k] <= model.next_state[k - 1]))
+        throw InputError("a transition row must list next states in 0.." + std::to_string(S - 1) +
+                         " in increasing order");
+  }
   if (model.reward.rows() != S || model.reward.cols() != A)
     throw InputError("reward must have shape (" + std::to_string(S) + ", " + std::to_string(A) + "), got (" +
                      std::to_string(model.reward.rows()) + ", " + std::to_string(model.reward.cols()) + ")");
@@ -56,13 +66,13 @@ void check_model(const SoloModel& model) {
       if (!std::isfinite(model.reward(s, a)))
         throw InputError("reward[" + state_action(s, a) + "] = " + format_number(model.reward(s, a)) +
                          ": rewards must be finite");
-      const double* row = model.next_distribution(s, a);
+      const Outcomes row = model.outcomes(s, a);  // the zeros left out can neither fail nor change the sum
       double sum = 0.0;
-      for (int t = 0; t < S; ++t) {
-        if (!(row[t] >= 0 && row[t] <= 1))
-          throw InputError("transition[" + state_action(s, a) + ", " + std::to_string(t) + "] = " +
-                           format_number(row[t]) + ": probabilities must be in [0, 1]");
-        sum += row[t];
+      for (int k = 0; k < row.size; ++k) {
+        if (!(row.probability[k] >= 0 && row.probability[k] <= 1))
+          throw InputError("transition[" + state_action(s, a) + ", " + std::to_string(row.state[k]) + "] = " +
+                           format_number(row.probability[k]) + ": probabilities must be in [0, 1]");
+        sum += row.probability[k];
       }
       if (std::abs(sum - 1.0) > kRowSumTolerance)
         throw InputError("transition[" + state_action(s, a) + ", :] sums to " + format_number(sum) +
@@ -95,13 +105,13 @@ SparseModel sparsify(const SoloModel& model) {
         sparse.probability.push_back(1.0);
         sparse.reward(s, a) = 0.0;
       } else {  // renormalised, so that every pair of rows has equal totals for the solver
-        const double* row = model.next_distribution(s, a);
+        const Outcomes row = model.outcomes(s, a);
         double sum = 0.0;
-        for (int t = 0; t < S; ++t) sum += row[t];
-        for (int t = 0; t < S; ++t) {
-          if (row[t] == 0) continue;
-          sparse.state.push_back(t);
-          sparse.probability.push_back(row[t] / sum);
+        for (int k = 0; k < row.size; ++k) sum += row.probability[k];
+        for (int k = 0; k < row.size; ++k) {
+          if (row.probability[k] == 0) continue;
+          sparse.state.push_back(row.state[k]);
+          sparse.probability.push_back(row.probability[k] / sum);
         }
       }
       sparse.start.push_back(static_cast<int>(sparse.state.size()));

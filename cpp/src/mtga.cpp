@@ -14,33 +14,6 @@ namespace {
 
 constexpr double kRoundOff = 1e-9;  // distance differences below this are solver noise
 
-// The next-state distributions of a model as sparse rows, (s, a) at s * 4 + a.
-struct SparseRows {
-  std::vector<int> start{0};
-  std::vector<int> state;
-  std::vector<double> mass;
-
-  explicit SparseRows(const SoloModel& model) {
-    for (int s = 0; s < model.n_states; ++s)
-      for (int a = 0; a < model.n_actions; ++a) {
-        const double* row = model.next_distribution(s, a);
-        for (int t = 0; t < model.n_states; ++t)
-          if (row[t] > 0.0) {
-            state.push_back(t);
-            mass.push_back(row[t]);
-          }
-        start.push_back(static_cast<int>(state.size()));
-      }
-  }
-  int begin(int row) const { return start[row]; }
-  int size(int row) const { return start[row + 1] - start[row]; }
-  bool same(int x, int y) const {
-    return size(x) == size(y) &&
-           std::equal(state.begin() + begin(x), state.begin() + begin(x + 1), state.begin() + begin(y)) &&
-           std::equal(mass.begin() + begin(x), mass.begin() + begin(x + 1), mass.begin() + begin(y));
-  }
-};
-
 }  // namespace
 
 void validate(const MtgaConfig& c) {
@@ -58,19 +31,23 @@ SoloModel empirical_model(const AgentSamples& samples, const SoloModel& solo, st
   if (samples.local.size() != static_cast<std::size_t>(solo.n_states) * kNumActions)
     throw InputError("samples and solo model disagree on the number of states");
   SoloModel model = solo;
-  const auto S = static_cast<std::size_t>(solo.n_states);
+  TransitionBuilder rows;  // the solo rows, with the sampled (s, a) replaced by their empirical rows
   for (int s = 0; s < solo.n_states; ++s) {
-    if (!solo.terminal.empty() && solo.terminal[s]) continue;
+    const bool terminal = !solo.terminal.empty() && solo.terminal[s];
     for (int a = 0; a < kNumActions; ++a) {
       const TransitionStats& observed = samples.at(s, a);
-      if (observed.count < min_samples) continue;
-      model.reward(s, a) = observed.mean_reward();
-      double* row = model.transition.data() + (static_cast<std::size_t>(s) * kNumActions + a) * S;
-      std::fill(row, row + S, 0.0);
-      for (const auto& [next, count] : observed.next)
-        row[next] = static_cast<double>(count) / static_cast<double>(observed.count);
+      if (terminal || observed.count < min_samples) {
+        const Outcomes kept = solo.outcomes(s, a);
+        for (int k = 0; k < kept.size; ++k) rows.add(kept.state[k], kept.probability[k]);
+      } else {
+        model.reward(s, a) = observed.mean_reward();
+        for (const auto& [next, count] : observed.next)
+          rows.add(next, static_cast<double>(count) / static_cast<double>(observed.count));
+      }
+      rows.end_row();
     }
   }
+  rows.finish(model);
   return model;
 }
 
@@ -80,7 +57,6 @@ MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, doub
     throw InputError("the ground metric must be n_states x n_states (" + std::to_string(S) + ")");
   TransportSolver solver;
   solver.set_checked_cost_bound(check_cost_matrix(metric.data(), S, S, metric.cols(), "metric"));
-  const SparseRows rows(model);
   MatrixRM d = MatrixRM::Zero(S, S);
   for (int s = 0; s < S; ++s)
     for (int t = s + 1; t < S; ++t) {
@@ -88,11 +64,10 @@ MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, doub
       for (int a = 0; a < A; ++a) {
         const int x = s * A + a, y = t * A + a;
         double term = std::abs(model.reward(s, a) - model.reward(t, a));
-        if (!rows.same(x, y)) {
-          const TransportStatus status =
-              solver.solve_sparse(rows.state.data() + rows.begin(x), rows.mass.data() + rows.begin(x), rows.size(x),
-                                  rows.state.data() + rows.begin(y), rows.mass.data() + rows.begin(y), rows.size(y),
-                                  metric.data(), metric.cols());
+        if (!model.same_outcomes(x, y)) {
+          const Outcomes p = model.outcomes(x), q = model.outcomes(y);
+          const TransportStatus status = solver.solve_sparse(p.state, p.probability, p.size, q.state, q.probability,
+                                                             q.size, metric.data(), metric.cols());
           if (status != TransportStatus::kOptimal)
             throw SolverError("MTGA state distance: transport hit its pivot cap");
           term += gamma * solver.distance();
