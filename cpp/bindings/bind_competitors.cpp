@@ -95,8 +95,9 @@ MatrixRM mtga_solo_distances(const Game& game, int agent, const MtgaConfig& conf
   if (agent < 0 || agent >= game.n_agents())
     throw InputError("agent must be in 0.." + std::to_string(game.n_agents() - 1) + ", got " + std::to_string(agent));
   const std::vector<SoloModel> solo = solo_models(game);
+  MatrixRM storage;
   const MatrixRM metric = config.distance == StateDistance::OneStep
-                              ? ground_metrics(game, solo, config.metric, config.metric_options)[agent]
+                              ? ground_metrics(game, solo, config.metric, config.metric_options)[agent].matrix(storage)
                               : MatrixRM();
   return bindings::without_gil(
       [&](const InterruptCheck& check) { return state_distances(solo[agent], metric, config, check); });

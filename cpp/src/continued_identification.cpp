@@ -7,7 +7,7 @@
 namespace sparsecoord {
 
 ContinuedIdentification::ContinuedIdentification(SampleSet& samples, const std::vector<SoloModel>& solo,
-                                                 const std::vector<MatrixRM>& metrics, const IdentificationRule& rule,
+                                                 const std::vector<GroundCost>& metrics, const IdentificationRule& rule,
                                                  PairwiseCoordination& coordination, std::int64_t interval)
     : samples_(samples), solo_(solo), metrics_(metrics), rule_(rule), coordination_(coordination),
       interval_(interval) {

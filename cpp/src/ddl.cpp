@@ -23,16 +23,17 @@ std::vector<SoloModel> solo_models(const Game& game) {
   return models;
 }
 
-std::vector<MatrixRM> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
+std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
                                      const GroundMetricOptions& options) {
-  std::vector<MatrixRM> metrics;
+  std::vector<GroundCost> metrics;
   for (int i = 0; i < game.n_agents(); ++i) {
-    // The discrete and shortest-path metrics do not depend on the agent.
+    // The discrete and shortest-path metrics do not depend on the agent (copies share).
     if (i > 0 && kind != GroundMetric::Bisimulation) {
       metrics.push_back(metrics.front());
       continue;
     }
-    metrics.push_back(ground_metric(kind, game.layout(), solo[i], options));
+    metrics.push_back(kind == GroundMetric::Discrete ? GroundCost::discrete(game.layout().n_states())
+                                                     : GroundCost(ground_metric(kind, game.layout(), solo[i], options)));
   }
   return metrics;
 }
@@ -81,7 +82,7 @@ namespace {
 struct Identification {
   IdentifiedModel model;
   KnowledgeAndSamples sampled;
-  std::vector<MatrixRM> metrics;
+  std::vector<GroundCost> metrics;
 };
 
 Identification identify_keeping_samples(Game& game, const DdlConfig& config, std::uint64_t seed,

@@ -12,12 +12,12 @@ namespace {
 
 thread_local TransportSolver solver;
 
-void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, const std::vector<MatrixRM>& metrics,
+void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, const std::vector<GroundCost>& metrics,
                   const DegreeConfig& config) {
   if (static_cast<int>(solo.size()) != samples.n_agents || static_cast<int>(metrics.size()) != samples.n_agents)
     throw InputError("need one solo model and one ground metric per agent");
-  for (const MatrixRM& m : metrics)
-    if (m.rows() != samples.n_states || m.cols() != samples.n_states)
+  for (const GroundCost& m : metrics)
+    if (m.n_states() != samples.n_states)
       throw InputError("a ground metric must be n_states x n_states (" + std::to_string(samples.n_states) + ")");
   if (config.min_samples < 1) throw InputError("min_samples must be >= 1");
   if (!(config.gamma >= 0.0 && config.gamma < 1.0)) throw InputError("gamma must be in [0, 1)");
@@ -25,7 +25,7 @@ void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, 
 
 }  // namespace
 
-DegreeTerm::DegreeTerm(const SoloModel& solo, const MatrixRM& metric, double gamma)
+DegreeTerm::DegreeTerm(const SoloModel& solo, const GroundCost& metric, double gamma)
     : solo_(solo), metric_(metric), gamma_(gamma) {}
 
 double DegreeTerm::operator()(int state, int action, const TransitionStats& observed) {
@@ -45,14 +45,14 @@ double DegreeTerm::operator()(int state, int action, const TransitionStats& obse
     q_mass_.push_back(static_cast<double>(count) / total);
   }
   const TransportStatus status =
-      solver.solve_sparse(p_index_.data(), p_mass_.data(), static_cast<int>(p_index_.size()), q_index_.data(),
-                          q_mass_.data(), static_cast<int>(q_index_.size()), metric_.data(), metric_.cols());
+      metric_.solve_sparse(solver, p_index_.data(), p_mass_.data(), static_cast<int>(p_index_.size()), q_index_.data(),
+                           q_mass_.data(), static_cast<int>(q_index_.size()), scratch_);
   if (status != TransportStatus::kOptimal) throw SolverError("Kantorovich solver hit its pivot limit");
   return std::abs(solo_.reward(state, action) - observed.mean_reward()) + gamma_ * solver.distance();
 }
 
 std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                         const std::vector<MatrixRM>& metrics, const DegreeConfig& config) {
+                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config) {
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
   for (int i = 0; i < samples.n_agents; ++i) {
@@ -81,7 +81,7 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
 }
 
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                           const std::vector<MatrixRM>& metrics, const DegreeConfig& config) {
+                                           const std::vector<GroundCost>& metrics, const DegreeConfig& config) {
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
   for (int i = 0; i < samples.n_agents; ++i) {

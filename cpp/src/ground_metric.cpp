@@ -3,6 +3,8 @@
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/metric.hpp"
 
+#include <algorithm>
+
 namespace sparsecoord {
 namespace {
 
@@ -36,6 +38,41 @@ MatrixRM ground_metric(GroundMetric kind, const Layout& layout, const SoloModel&
                                  options.max_iterations);
   }
   throw InputError("unknown ground metric");
+}
+
+GroundCost::GroundCost(MatrixRM matrix)
+    : n_(static_cast<int>(matrix.rows())), matrix_(std::make_shared<const MatrixRM>(std::move(matrix))) {
+  if (matrix_->rows() != matrix_->cols()) throw InputError("a ground metric must be square");
+}
+
+GroundCost GroundCost::discrete(int n_states) {
+  if (n_states < 0) throw InputError("n must be >= 0, got " + std::to_string(n_states));
+  GroundCost cost;
+  cost.n_ = n_states;
+  return cost;
+}
+
+const MatrixRM& GroundCost::matrix(MatrixRM& storage) const {
+  if (matrix_) return *matrix_;
+  storage = discrete_metric(n_);
+  return storage;
+}
+
+TransportStatus GroundCost::solve_sparse(TransportSolver& solver, const int* p_index, const double* p_mass, int n_p,
+                                         const int* q_index, const double* q_mass, int n_q, Scratch& scratch) const {
+  if (matrix_) return solver.solve_sparse(p_index, p_mass, n_p, q_index, q_mass, n_q, matrix_->data(), matrix_->cols());
+  // The supports' costs as a local n_p x n_q matrix over local indices 0.. (the solver
+  // reaches costs only through the indices, so it sees the same values in the same order).
+  scratch.cost.resize(static_cast<std::size_t>(n_p) * static_cast<std::size_t>(n_q));
+  for (int k = 0; k < n_p; ++k)
+    for (int l = 0; l < n_q; ++l) scratch.cost[static_cast<std::size_t>(k) * n_q + l] = p_index[k] == q_index[l] ? 0.0 : 1.0;
+  const int n = std::max(n_p, n_q);
+  if (static_cast<int>(scratch.index.size()) < n) {
+    scratch.index.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) scratch.index[k] = k;
+  }
+  return solver.solve_sparse(scratch.index.data(), p_mass, n_p, scratch.index.data(), q_mass, n_q, scratch.cost.data(),
+                             n_q);
 }
 
 }  // namespace sparsecoord

@@ -120,13 +120,15 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   model.sampling_seconds = sampled.seconds;
 
   const Stopwatch clock;
-  const std::vector<MatrixRM> metrics = config.distance == StateDistance::OneStep
-                                            ? ground_metrics(game, solo, config.metric, config.metric_options)
-                                            : std::vector<MatrixRM>(n);
+  const std::vector<GroundCost> metrics = config.distance == StateDistance::OneStep
+                                              ? ground_metrics(game, solo, config.metric, config.metric_options)
+                                              : std::vector<GroundCost>(n);
   for (int i = 0; i < n; ++i) {
+    MatrixRM storage;  // the one-step distance is n x n anyway: a discrete metric is written out here
+    const MatrixRM& metric = config.distance == StateDistance::OneStep ? metrics[i].matrix(storage) : storage;
     const MatrixRM sampled = state_distances(empirical_model(samples.agents[i], solo[i], config.min_samples),
-                                             metrics[i], config, interrupted);
-    model.similarity.push_back(state_similarity(sampled, state_distances(solo[i], metrics[i], config, interrupted)));
+                                             metric, config, interrupted);
+    model.similarity.push_back(state_similarity(sampled, state_distances(solo[i], metric, config, interrupted)));
     model.threshold.push_back(config.tau * model.similarity.back().maxCoeff());
   }
   if (config.scope == ThresholdScope::Global)

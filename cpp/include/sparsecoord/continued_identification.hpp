@@ -28,7 +28,7 @@ struct IdentificationRule {
 class ContinuedIdentification final : public StepObserver {
  public:
   // `samples`, `solo`, `metrics` and `coordination` must outlive the observer.
-  ContinuedIdentification(SampleSet& samples, const std::vector<SoloModel>& solo, const std::vector<MatrixRM>& metrics,
+  ContinuedIdentification(SampleSet& samples, const std::vector<SoloModel>& solo, const std::vector<GroundCost>& metrics,
                           const IdentificationRule& rule, PairwiseCoordination& coordination,
                           std::int64_t interval);
 
@@ -44,7 +44,7 @@ class ContinuedIdentification final : public StepObserver {
 
   SampleSet& samples_;
   const std::vector<SoloModel>& solo_;
-  const std::vector<MatrixRM>& metrics_;
+  const std::vector<GroundCost>& metrics_;
   IdentificationRule rule_;
   PairwiseCoordination& coordination_;
   std::int64_t interval_;

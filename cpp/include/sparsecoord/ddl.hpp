@@ -80,7 +80,7 @@ KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowle
 
 // The solo models and ground metrics of every agent, as the degrees use them.
 std::vector<SoloModel> solo_models(const Game& game);
-std::vector<MatrixRM> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
+std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
                                      const GroundMetricOptions& options);
 
 // The individual Q-tables of every agent before sampling (zero for IndividualKnowledge::Sampling).

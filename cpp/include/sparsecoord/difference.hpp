@@ -6,6 +6,7 @@
 // no evidence of a difference there).
 #pragma once
 
+#include "sparsecoord/ground_metric.hpp"
 #include "sparsecoord/sampling.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/types.hpp"
@@ -33,21 +34,22 @@ struct DegreeEntry {
 // D(s_i | j, s_j) for every sampled group of every agent (Algorithm 1, lines 8-14).
 // `metrics[i]` is agent i's ground metric (n_states x n_states).
 std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                         const std::vector<MatrixRM>& metrics, const DegreeConfig& config);
+                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config);
 
 // D(s_i) of Definition 3 with the other agents marginalised out (no grouping).
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                           const std::vector<MatrixRM>& metrics, const DegreeConfig& config);
+                                           const std::vector<GroundCost>& metrics, const DegreeConfig& config);
 
 // One term of eq. (4): |R^ - R'| + gamma K_d(T^, T') for one (state, action).
 class DegreeTerm {
  public:
-  DegreeTerm(const SoloModel& solo, const MatrixRM& metric, double gamma);
+  DegreeTerm(const SoloModel& solo, const GroundCost& metric, double gamma);
   double operator()(int state, int action, const TransitionStats& observed);
 
  private:
   const SoloModel& solo_;
-  const MatrixRM& metric_;
+  const GroundCost& metric_;
+  GroundCost::Scratch scratch_;
   double gamma_;
   std::vector<int> p_index_, q_index_;
   std::vector<double> p_mass_, q_mass_;

@@ -7,7 +7,11 @@
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/types.hpp"
 
+#include "sparsecoord/transport.hpp"
+
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace sparsecoord {
 
@@ -24,5 +28,32 @@ struct GroundMetricOptions {
 
 MatrixRM ground_metric(GroundMetric kind, const Layout& layout, const SoloModel& solo,
                        const GroundMetricOptions& options = {});
+
+// A ground metric as the degrees use it: a dense n x n matrix (shared by copies), or the
+// discrete metric, kept implicit so that no n x n matrix is ever allocated for it.
+class GroundCost {
+ public:
+  GroundCost() = default;
+  explicit GroundCost(MatrixRM matrix);
+  static GroundCost discrete(int n_states);
+
+  int n_states() const { return n_; }
+  bool is_discrete() const { return !matrix_; }
+  // The dense matrix: the stored one, or the discrete metric written into `storage`.
+  const MatrixRM& matrix(MatrixRM& storage) const;
+  // The exact transport between sparse histograms (solver.solve_sparse's arguments) under
+  // this metric; `scratch` holds the discrete metric's costs between the two supports (the
+  // same cost values in the same order as the dense matrix, so the same result).
+  struct Scratch {
+    std::vector<double> cost;
+    std::vector<int> index;
+  };
+  TransportStatus solve_sparse(TransportSolver& solver, const int* p_index, const double* p_mass, int n_p,
+                               const int* q_index, const double* q_mass, int n_q, Scratch& scratch) const;
+
+ private:
+  int n_ = 0;
+  std::shared_ptr<const MatrixRM> matrix_;
+};
 
 }  // namespace sparsecoord
