@@ -1,0 +1,181 @@
+"""The scaling study (issue 14): wall time and peak memory of every learner as the map grows
+(2 agents) and as the number of agents grows (a fixed map), with each run's final steps and
+collisions, so speed is not bought with failure.
+
+    python benchmarks/bench_scaling.py [--family rooms] [--sides 10,20,40,70,100] [--agents 2,4,6,8]
+                                       [--agent-side 30] [--learners ddl,ddl-ni,cq,mtga,jsq,iql]
+                                       [--episodes 1000] [--eval-episodes 100] [--time-limit 60]
+                                       [--set KEY=VALUE] [--workers 2] [--out docs/scaling-tables.md] [--plots docs]
+
+Every run is its own process (``python -c``), so its peak resident memory (ru_maxrss) is its
+own; runs past ``--time-limit`` seconds are recorded as infeasible at that budget. Growth
+exponents are least-squares slopes of log(time) and log(memory) against log(cells) or
+log(agents) over the runs that finished (memory above the interpreter's baseline, measured
+in the same run with a process that only imports sparsecoord).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence
+
+import numpy as np
+
+RUN = """
+import json, resource, time, sys
+import sparsecoord
+from sparsecoord.budget import TimeLimitExceeded
+game = sparsecoord.make_game({game!r}, rho=0.8, sigma=-10.0)
+start = time.perf_counter()
+try:
+    summary = sparsecoord.train({learner!r}, game, seed={seed}, episodes={episodes}, eval_episodes={eval_episodes},
+                                time_limit={limit}, **{params!r}).summary
+    out = {{"ok": True, "steps": sum(summary["steps"]) / len(summary["steps"]),
+           "collisions": sum(summary["collisions"]) / len(summary["collisions"]),
+           "reached": min(summary["reached"]), "states": summary["augmented_states_total"]}}
+except TimeLimitExceeded:
+    out = {{"ok": False, "why": "time limit"}}
+except (MemoryError, ValueError) as exc:
+    out = {{"ok": False, "why": type(exc).__name__ + ": " + str(exc)[:80]}}
+out.update(seconds=time.perf_counter() - start, cells=game.layout.n_states,
+           peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+print(json.dumps(out))
+"""
+
+BASELINE = "import resource, sparsecoord; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
+
+
+def measure(learner: str, game: str, args: argparse.Namespace) -> Dict[str, Any]:
+    code = RUN.format(game=game, learner=learner, seed=args.seed, episodes=args.episodes,
+                      eval_episodes=args.eval_episodes, limit=float(args.time_limit), params=dict(args.params))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=args.time_limit * 3 + 60)
+    if done.returncode != 0:  # killed (memory), crashed
+        return {"learner": learner, "game": game, "ok": False, "why": f"exit {done.returncode}: "
+                f"{done.stderr.strip().splitlines()[-1][:80] if done.stderr.strip() else ''}"}
+    return {"learner": learner, "game": game, **json.loads(done.stdout.strip().splitlines()[-1])}
+
+
+def slope(x: Sequence[float], y: Sequence[float]) -> Optional[float]:
+    """Least-squares slope of log y on log x (None with fewer than 3 points)."""
+    if len(x) < 3:
+        return None
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def table(rows: List[Dict[str, Any]], key: str, label: str) -> str:
+    lines = [f"| learner | {label} | cells | wall s | peak MB | steps | collisions | reached (worst agent) | states |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        if r.get("ok"):
+            lines.append(f"| {r['learner']} | {r[key]} | {r['cells']} | {r['seconds']:.2f} | {r['peak_mb']:.0f} | "
+                         f"{r['steps']:.1f} | {r['collisions']:.3f} | {r['reached']:.2f} | {r['states']} |")
+        else:
+            lines.append(f"| {r['learner']} | {r[key]} | {r.get('cells', '-')} | - | - | - | - | - | "
+                         f"infeasible: {r.get('why', '?')} |")
+    return "\n".join(lines)
+
+
+def exponents(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], baseline: float) -> str:
+    lines = [f"| learner | time ~ {key}^k | memory above baseline ~ {key}^k |", "| --- | --- | --- |"]
+    for learner in learners:
+        done = [r for r in rows if r["learner"] == learner and r.get("ok")]
+        x = [r[key] for r in done]
+        t = slope(x, [r["seconds"] for r in done])
+        m = slope(x, [max(1.0, r["peak_mb"] - baseline) for r in done])
+        fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
+        lines.append(f"| {learner} | {fmt(t)} | {fmt(m)} |")
+    return "\n".join(lines)
+
+
+def plot(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for learner in learners:
+        done = [r for r in rows if r["learner"] == learner and r.get("ok")]
+        if done:
+            axes[0].loglog([r[key] for r in done], [r["seconds"] for r in done], "o-", label=learner)
+            axes[1].loglog([r[key] for r in done], [r["peak_mb"] for r in done], "o-", label=learner)
+    for ax, what in zip(axes, ("wall time (s)", "peak memory (MB)")):
+        ax.set_xlabel(key)
+        ax.set_ylabel(what)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _assignment(text: str) -> "tuple[str, Any]":
+    key, _, value = text.partition("=")
+    for kind in (int, float):
+        try:
+            return key, kind(value)
+        except ValueError:
+            pass
+    return key, value
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--family", default="rooms")
+    parser.add_argument("--sides", default="10,20,40,70,100")
+    parser.add_argument("--agents", default="2,4,6,8")
+    parser.add_argument("--agent-side", type=int, default=30)
+    parser.add_argument("--learners", default="ddl,ddl-ni,cq,mtga,jsq,iql")
+    parser.add_argument("--episodes", type=int, default=1_000)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--set", dest="params", action="append", default=[], type=_assignment, metavar="KEY=VALUE",
+                        help="a parameter of every listed learner (repeatable; numbers and words)")
+    parser.add_argument("--out", help="write the Markdown tables here (else stdout)")
+    parser.add_argument("--plots", help="write scaling-cells.png and scaling-agents.png into this directory")
+    args = parser.parse_args()
+    learners = args.learners.split(",")
+    by_size = [(learner, f"{args.family}-{side}x{side}-a2-s{args.seed}", side) for side in map(int, args.sides.split(","))
+               for learner in learners]
+    by_agents = [(learner, f"{args.family}-{args.agent_side}x{args.agent_side}-a{n}-s{args.seed}", n)
+                 for n in map(int, args.agents.split(",")) for learner in learners]
+    baseline = float(subprocess.run([sys.executable, "-c", BASELINE], capture_output=True, text=True).stdout)
+    start = time.perf_counter()
+    with ThreadPoolExecutor(args.workers) as pool:
+        sizes = list(pool.map(lambda job: {**measure(job[0], job[1], args), "side": job[2]}, by_size))
+        agents = list(pool.map(lambda job: {**measure(job[0], job[1], args), "agents": job[2]}, by_agents))
+    for r in sizes:
+        r.setdefault("cells", "-")
+    cells_rows = [r for r in sizes if isinstance(r.get("cells"), int)]
+    for r in agents:
+        r.setdefault("cells", "-")
+    text = "\n\n".join([
+        f"Scaling study: {len(sizes) + len(agents)} runs in {time.perf_counter() - start:.0f} s with "
+        f"{args.workers} workers; {args.episodes} learning + {args.eval_episodes} greedy episodes, rho 0.8, sigma -10, "
+        f"seed {args.seed}, time limit {args.time_limit:g} s per run; interpreter baseline {baseline:.0f} MB.",
+        f"### Map size ({args.family}, 2 agents)", table(sizes, "side", "side"),
+        exponents([{**r, "cells": r["cells"]} for r in cells_rows], "cells", learners, baseline),
+        f"### Agents ({args.family}-{args.agent_side}x{args.agent_side})", table(agents, "agents", "agents"),
+        exponents(agents, "agents", learners, baseline)]) + "\n"
+    if args.out:
+        Path(args.out).write_text(text)
+    print(text)
+    if args.plots:
+        plot(cells_rows, "cells", learners, Path(args.plots) / "scaling-cells.png", "2 agents, growing rooms maps")
+        plot(agents, "agents", learners, Path(args.plots) / "scaling-agents.png",
+             f"{args.family}-{args.agent_side}x{args.agent_side}, growing agents")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
