@@ -364,6 +364,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_degree(args: argparse.Namespace) -> int:
+    from sparsecoord.experiments.report import file_part
     from sparsecoord.identification import ddl_parameters, degrees
     from sparsecoord.params import parse_assignments
 
@@ -380,7 +381,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
         image, csv_path = degree_paths(Path(args.out), "-".join(g.name for g in games), agent, partner)
         prepare_directory(image.parent, f"--out {args.out}: directory")
         csv_paths = [csv_path] if len(games) == 1 else [
-            image.with_name(f"{image.stem}_{_file_part(g.name)}.csv") for g in games]
+            image.with_name(f"{image.stem}_{file_part(g.name)}.csv") for g in games]
     whose = f"agent {args.agent}" + ("" if partner is None else f" grouped by agent {args.partner}")
     panels = []
     for game in games:
@@ -438,19 +439,15 @@ def check_degree_agents(args: argparse.Namespace, n_agents: int) -> None:
 IMAGE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps", ".ps")
 
 
-def _file_part(name: str) -> str:
-    import re
-
-    return re.sub(r"[^A-Za-z0-9.+-]+", "-", name)
-
-
 def degree_paths(out: Path, game: str, agent: int, partner: Optional[int] = None) -> Tuple[Path, Path]:
     """(image, CSV) that ``degree --out OUT`` writes: OUT itself if it has an image suffix,
     else OUT.png; inside OUT if it is a directory (degree_GAME_agentK[_partnerJ].png); the
     CSV beside the image."""
+    from sparsecoord.experiments.report import file_part
+
     if out.is_dir():
         tail = "" if partner is None else f"_partner{partner + 1}"
-        out = out / f"degree_{_file_part(game)}_agent{agent + 1}{tail}.png"
+        out = out / f"degree_{file_part(game)}_agent{agent + 1}{tail}.png"
     if out.suffix.lower() == ".csv":
         raise ValueError(f"--out {out} names the heatmap image; the CSV is written beside it (use {out.stem}.png)")
     image = out if out.suffix.lower() in IMAGE_SUFFIXES else out.with_name(out.name + ".png")

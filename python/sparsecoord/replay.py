@@ -21,6 +21,7 @@ import numpy as np
 
 from sparsecoord.game import Game, make_game
 from sparsecoord.policy import Episode, Policy
+from sparsecoord.watch import is_terminal
 
 #: frames shown or drawn per episode at most: a livelocked episode runs to the step cap
 DEFAULT_MAX_FRAMES = 200
@@ -91,7 +92,7 @@ def animate(game: Game, policy: Policy, episodes: Sequence[Episode], *, fps: flo
     from sparsecoord.drawing import frame_ansi
 
     out = stream or sys.stdout
-    live = _is_terminal(out)
+    live = is_terminal(out)
     for index, episode in enumerate(episodes):
         for moment in moments(policy, episode, max_frames):
             moment.pop("trails")
@@ -118,13 +119,6 @@ def write_picture(path: Path, game: Game, policy: Policy, episodes: Sequence[Epi
     else:
         raise ValueError(f"--out must end in .gif (an animation) or .png (a strip of frames), got {path}")
     return len(frames)
-
-
-def _is_terminal(stream: Any) -> bool:
-    try:
-        return bool(stream.isatty())
-    except (AttributeError, ValueError):
-        return False
 
 
 # -- the command ------------------------------------------------------------------------------

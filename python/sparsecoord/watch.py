@@ -97,7 +97,7 @@ def line_writer(label: str, stream: Optional[TextIO] = None) -> Callable[[Snapsh
 
     def write(snapshot: Snapshot) -> None:
         out = stream or sys.stderr
-        clear = "\r\x1b[2K" if _is_terminal(out) else ""
+        clear = "\r\x1b[2K" if is_terminal(out) else ""
         try:
             out.write(f"{clear}{label}: {snapshot.describe()}\n")
             out.flush()
@@ -107,7 +107,8 @@ def line_writer(label: str, stream: Optional[TextIO] = None) -> Callable[[Snapsh
     return write
 
 
-def _is_terminal(stream: TextIO) -> bool:
+def is_terminal(stream: Any) -> bool:
+    """Whether ``stream`` is a terminal (False for files, pipes and closed streams)."""
     try:
         return stream.isatty()
     except (AttributeError, ValueError):

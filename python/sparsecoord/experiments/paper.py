@@ -414,7 +414,8 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
                        command: str = "sparsecoord paper") -> Dict[str, Any]:
     """Judges every claim against the runs in ``out`` and writes ``report`` (Markdown), the
     HTML beside it and the figures in ``<report stem>-figures``; returns the verdict counts."""
-    from sparsecoord.experiments.store import ResultsStore, write_error
+    from sparsecoord.experiments.report import write_text
+    from sparsecoord.experiments.store import ResultsStore
 
     start = time.perf_counter()
     peaks, tables = figure3_peaks(protocol)
@@ -429,18 +430,12 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     doc = build_report(evidence, judged, figures, protocol, timing, reference_arps(), command)
     html_path = report.with_suffix(".html")
     for path, text in ((report, doc.markdown(report.parent)), (html_path, doc.html())):
-        try:
-            path.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise write_error(path, exc) from exc
+        write_text(path, text)
     counts = {v: sum(o.verdict == v for _, pairs in judged for _, o in pairs) for v in VERDICTS}
     verdicts = {f"{part}: {claim.text}": outcome.verdict for part, pairs in judged for claim, outcome in pairs}
     summary = {"counts": counts, "timing": timing.parts, "runs_made": timing.runs, "verdicts": verdicts}
     json_path = report.parent / f"{report.stem}.json"
-    try:
-        json_path.write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise write_error(json_path, exc) from exc
+    write_text(json_path, json.dumps(summary, indent=1) + "\n")
     return {"counts": counts, "paths": [report, html_path, json_path, figures_dir]}
 
 

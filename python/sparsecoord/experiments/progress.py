@@ -12,6 +12,8 @@ import sys
 import time
 from typing import Callable, List, Optional, TextIO
 
+from sparsecoord.watch import is_terminal
+
 
 def format_duration(seconds: float) -> str:
     """``42s``, ``3m05s``, ``2h07m``."""
@@ -34,7 +36,7 @@ class Progress:
                  clock: Callable[[], float] = time.monotonic):
         self.total = total
         self.stream = stream or sys.stdout
-        self.interactive = _is_terminal(self.stream) if interactive is None else interactive
+        self.interactive = is_terminal(self.stream) if interactive is None else interactive
         self.clock = clock
         self.start = clock()
         self.done = 0
@@ -121,10 +123,3 @@ class Progress:
         self.stream.write(text)
         self.stream.flush()
         self._last_line = self.clock()
-
-
-def _is_terminal(stream: TextIO) -> bool:
-    try:
-        return stream.isatty()
-    except (AttributeError, ValueError):
-        return False

@@ -287,13 +287,14 @@ def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = N
     paths = []
     for (scenario, game), series in groups.items():
         who = "mean over agents" if agent is None else f"agent {agent + 1}"
-        path = target / f"arps_{_file_part(scenario)}_{_file_part(game)}.png"
+        path = target / f"arps_{file_part(scenario)}_{file_part(game)}.png"
         arps_learning_curves(series, path, title=f"{game}, {scenario}: ARPS ({who})", window=window, agent=agent)
         paths.append(path)
     return paths
 
 
-def _file_part(name: str) -> str:
+def file_part(name: str) -> str:
+    """``name`` made safe as part of a file name."""
     return re.sub(r"[^A-Za-z0-9.+@-]+", "-", name)
 
 
