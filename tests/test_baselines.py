@@ -59,7 +59,8 @@ def test_jsq_keys_hold_every_partner_still_acting():
 
 
 def test_jsq_joint_entries_start_from_the_local_q_by_default(ttg):
-    assert JSQ.parameters[-1].name == "augmented_init" and JSQ.parameters[-1].default == "local"
+    declared = {p.name: p.default for p in JSQ.parameters}
+    assert declared["augmented_init"] == "local" and declared["unvisited"] == "local"
     result = sparsecoord.train("jsq", ttg, seed=0, episodes=300, eval_episodes=10)
     assert result.summary["augmented_states"] == result.summary["augmented_entries"]
     zero = sparsecoord.train("jsq", ttg, seed=0, episodes=300, eval_episodes=10, augmented_init="zero")

@@ -1,6 +1,7 @@
 """What a run learned (sparsecoord.policy, RunResult.save/load, bench --keep-policies): kept,
 saved, loaded and played again exactly as the run's own evaluation played it."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -39,6 +40,21 @@ def test_each_family_says_where_it_coordinates(runs):
     assert results["mtga"].policy.coordination == "joint" and results["mtga"].policy.coordinated_states(0)
     assert results["iql"].policy.coordinated_states(1) == set()
     assert len(results["jsq"].policy.coordinated_states(0)) == 43
+
+
+@pytest.mark.parametrize("learner", ["ddl", "mtga"])
+def test_where_learning_never_entered_a_coordinated_state_greedy_play_follows_the_own_q(learner):
+    # No learning episode: every coordinated state is unvisited. With unvisited="local" the agents
+    # play their own Q there, exactly as with no coordination at all; "zero" leaves the action to a
+    # random tie, which on this map leads into walls and collisions.
+    game = make_game("CIT", rho=0.8, sigma=-10.0)
+    local = train(learner, game, seed=3, episodes=0, eval_episodes=40)
+    zero = train(learner, game, seed=3, episodes=0, eval_episodes=40, unvisited="zero")
+    alone = dataclasses.replace(local.policy, pairs=local.policy.pairs[:0], related=local.policy.related[:0])
+    assert local.policy.init == "local" and zero.policy.init == "zero"
+    assert [e.steps for e in alone.play(game, episodes=40)] == list(local.evaluation["length"])
+    assert np.mean(zero.evaluation["length"]) > np.mean(local.evaluation["length"])
+    assert [e.steps for e in zero.policy.play(game, episodes=40)] == list(zero.evaluation["length"])
 
 
 def test_another_seed_plays_other_episodes(runs):

@@ -91,7 +91,7 @@ nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Dou
                                               rows_of<4>(pairs, "pairs"), rows_of<2>(related, "related"));
   LearningConfig config;
   if (init != "zero" && init != "local") throw InputError("init must be 'zero' or 'local', got '" + init + "'");
-  config.init = init == "zero" ? AugmentedInit::Zero : AugmentedInit::Local;
+  config.unvisited = init == "zero" ? AugmentedInit::Zero : AugmentedInit::Local;
   std::vector<Trajectory> trajectories;
   const EpisodeRecords records = bindings::without_gil([&](const InterruptCheck& check) {
     return play_greedy(game, tables, *coordination, config, root, episodes, &trajectories, check);

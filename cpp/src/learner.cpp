@@ -96,13 +96,13 @@ class EpisodeRunner {
 
   ActionValues& entry(int agent, const AugmentedState& key) {
     auto [it, inserted] = tables_.augmented[agent].try_emplace(key);
-    if (inserted) it->second = initial_values(agent, key.own);
+    if (inserted) it->second = initial_values(agent, key.own, config_.init);
     return it->second;
   }
 
-  ActionValues initial_values(int agent, int state) const {
+  ActionValues initial_values(int agent, int state, AugmentedInit init) const {
     ActionValues values{};
-    if (config_.init == AugmentedInit::Local)
+    if (init == AugmentedInit::Local)
       for (int a = 0; a < kNumActions; ++a) values[a] = tables_.local[agent](state, a);
     return values;
   }
@@ -112,7 +112,8 @@ class EpisodeRunner {
     if (v.coordinated) {
       if (learning) return epsilon_greedy(entry(agent, v.key).data(), epsilon, policy);
       const auto it = tables_.augmented[agent].find(v.key);
-      const ActionValues values = it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key.own);
+      const ActionValues values =
+          it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key.own, config_.unvisited);
       return epsilon_greedy(values.data(), epsilon, policy);
     }
     return epsilon_greedy(tables_.local[agent].row(states_before_[agent]).data(), epsilon, policy);

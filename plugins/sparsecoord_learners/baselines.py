@@ -54,6 +54,7 @@ class JSQ(_Baseline):
     parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
                   ddl_parameter("epsilon"),
                   ddl_parameter("augmented_init", default="local",
-                                doc="initial value of a new joint entry: the local Q(s_i, .) or zero"))
+                                doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
+                  ddl_parameter("unvisited"))
     counts = "joint states entered during learning (entries of the joint-state table), per agent"
     core_run = staticmethod(_core.run_joint)

@@ -39,6 +39,7 @@ PARAMETERS = (
     ddl_parameter("gamma"),
     ddl_parameter("epsilon"),
     ddl_parameter("augmented_init"),
+    ddl_parameter("unvisited"),
 )
 
 

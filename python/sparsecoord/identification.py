@@ -44,6 +44,10 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
         Param("augmented_init", "zero", "choice", "initial value of a new augmented entry (paper: zero)",
               choices=("zero", "local")),
+        Param("unvisited", "local", "choice",
+              "what the greedy policy acts on in a coordinated state that learning never entered: the "
+              "agent's own Q ('local') or all-zero values, a tie broken at random ('zero')",
+              choices=("local", "zero")),
     )
 
 
@@ -77,7 +81,7 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
 def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
                     eval_episodes: int) -> "_core.LearningConfig":
     """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
-    declared) augmented_init."""
+    declared) augmented_init and unvisited."""
     learning.episodes = episodes
     learning.eval_episodes = eval_episodes
     learning.alpha = params["alpha"]
@@ -85,6 +89,8 @@ def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any],
     learning.epsilon = params["epsilon"]
     if "augmented_init" in params:
         learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
+    if "unvisited" in params:
+        learning.unvisited = getattr(_core.AugmentedInit, params["unvisited"])
     return learning
 
 

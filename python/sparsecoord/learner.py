@@ -65,7 +65,7 @@ class CoreLearner(Learner):
         result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
         self.extend_summary(result.summary, raw, game)
         result.policy = policy_from_core(self.name, game, raw, self.coordination,
-                                         params.get("augmented_init", "zero"))
+                                         params.get("unvisited", "local"))
         return result
 
 

@@ -54,7 +54,7 @@ class Policy:
     learner: str
     game: str
     coordination: CoordinationKind
-    init: Literal["zero", "local"]  # augmented entries the run never created start so
+    init: Literal["zero", "local"]  # what greedy play acts on where the run never created an entry
     local_q: List[npt.NDArray[np.float64]]  # per agent: (states, 4)
     augmented_keys: List[npt.NDArray[np.int64]]  # per agent: (entries, 1 + agents): own state, partners' (-1)
     augmented_values: List[npt.NDArray[np.float64]]  # per agent: (entries, 4)

@@ -35,6 +35,10 @@ struct LearningConfig {
   double epsilon = 0.1;
   UpdateRule rule = UpdateRule::Paper;
   AugmentedInit init = AugmentedInit::Zero;
+  // What a greedy agent acts on in a coordinated state for which learning never created an
+  // entry: learning knows nothing there, so its own Q is a better guide than all-zero values,
+  // whose tie is broken at random (issue 9: such states caused most of DDL's greedy collisions).
+  AugmentedInit unvisited = AugmentedInit::Local;
 };
 
 void validate(const LearningConfig& config);
@@ -98,7 +102,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
                      const InterruptCheck& interrupted = {});
 
 // Plays `episodes` greedy episodes of the learned `tables` (augmented entries missing from
-// them start as config.init says); episode e uses the game seed derive_seed(root, 2e) and the
+// them act as config.unvisited says); episode e uses the game seed derive_seed(root, 2e) and the
 // tie-breaking stream 2e + 1, as learn's evaluation does from its root. With `trajectories`,
 // every step of every episode is recorded there.
 EpisodeRecords play_greedy(Game& game, AgentTables& tables, const Coordination& coordination,
