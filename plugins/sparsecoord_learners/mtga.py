@@ -38,7 +38,8 @@ PARAMETERS = (
     ddl_parameter("alpha"),
     ddl_parameter("gamma"),
     ddl_parameter("epsilon"),
-    ddl_parameter("augmented_init"),
+    ddl_parameter("augmented_init", default="zero",
+                  doc="initial value of a new joint entry (the paper's Algorithm 2, line 16: zero)"),
     ddl_parameter("unvisited"),
 )
 

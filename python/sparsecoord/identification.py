@@ -42,7 +42,9 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
         Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
-        Param("augmented_init", "zero", "choice", "initial value of a new augmented entry (paper: zero)",
+        Param("augmented_init", "zero" if no_prior else "local", "choice",
+              "initial value of a new augmented entry: zero (Algorithm 2, line 16) or the agent's own "
+              "Q(s_i, .); DDL's default is 'local' (docs/fidelity.md), DDL-NI's the paper's 'zero'",
               choices=("zero", "local")),
         Param("unvisited", "local", "choice",
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
