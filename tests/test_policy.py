@@ -57,6 +57,21 @@ def test_where_learning_never_entered_a_coordinated_state_greedy_play_follows_th
     assert [e.steps for e in zero.policy.play(game, episodes=40)] == list(zero.evaluation["length"])
 
 
+@pytest.mark.parametrize("learner", ["cq", "mtga"])
+def test_a_greedy_livelock_counts_to_the_step_limit_as_if_played_out(learner):
+    # rho 1 and no collision penalty: CQ and MTGA detect nothing and their greedy agents cycle
+    # (the paper's Figure 4). The evaluation accounts for a repeating cycle without playing it
+    # (cycle.hpp); a replay records every step, so it plays the cycle out. Both must agree.
+    game = make_game("TTG", rho=1.0, sigma=0.0, max_steps=3001)
+    run = train(learner, game, seed=5, episodes=200, eval_episodes=12)
+    assert (run.evaluation["length"] == 3001).any()
+    played = run.policy.play(game, episodes=12)
+    assert [e.steps for e in played] == list(run.evaluation["length"])
+    assert np.array_equal([e.collided.sum(axis=0) for e in played], run.evaluation["collisions"])
+    assert np.array_equal([e.rewards.sum(axis=0) for e in played], run.evaluation["reward"])
+    assert np.array_equal([e.reached for e in played], run.evaluation["reached"])
+
+
 def test_another_seed_plays_other_episodes(runs):
     game, results = runs
     policy = results["ddl"].policy

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "sparsecoord/cycle.hpp"
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/progress.hpp"
 #include "sparsecoord/stopwatch.hpp"
@@ -37,12 +38,23 @@ class EpisodeRunner {
     records.reached.resize(row + n_, 0);
     observe(view_, learning);
     if (trace) start_trace(*trace);
+    cycle_.start(!learning && !trace && deterministic(game_), n_);
+    bool cycled = false;
     while (!game_.over()) {
       states_before_ = game_.states();
       absorbed_before_ = game_.absorbed();
+      if (const std::int64_t first = cycle_.first_seen(states_before_, absorbed_before_); first >= 0) {
+        play_out_cycle(first, records, row);
+        cycled = true;
+        break;
+      }
+      tied_ = false;
       for (int i = 0; i < n_; ++i)
         actions_[i] = absorbed_before_[i] ? 0 : choose(i, learning ? config_.epsilon : 0.0, learning, policy);
+      const std::int64_t step = game_.steps();
       game_.step(actions_.data());
+      if (tied_) cycle_.forget();
+      else cycle_.record(states_before_, absorbed_before_, step, game_.rewards(), game_.collided());
       if (learning && observer_)
         observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented);
       observe(next_view_, learning);
@@ -58,11 +70,29 @@ class EpisodeRunner {
       std::swap(view_, next_view_);
     }
     for (int i = 0; i < n_; ++i) records.reached[row + i] = game_.absorbed()[i];
-    records.length.back() = game_.steps();
+    records.length.back() = cycled ? game_.options().max_steps : game_.steps();
     ++records.episodes;
   }
 
  private:
+  static bool deterministic(const Game& game) { return game.options().rho == 0.0 || game.options().rho == 1.0; }
+
+  // The episode cycles from here to its step limit through the steps recorded since `first`:
+  // account for them as playing them would (cycle.hpp). Who is absorbed cannot change in a cycle.
+  void play_out_cycle(std::int64_t first, EpisodeRecords& records, std::size_t row) {
+    const std::int64_t period = cycle_.period(first);
+    const std::int64_t left = game_.options().max_steps - game_.steps();
+    for (std::int64_t j = 0; j < left; ++j) {
+      const std::int64_t offset = j % period;
+      for (int i = 0; i < n_; ++i) {
+        if (absorbed_before_[i]) continue;
+        records.steps[row + i] += 1;
+        records.reward[row + i] += cycle_.reward(first, offset, i);
+        records.collisions[row + i] += cycle_.collided(first, offset, i);
+      }
+    }
+  }
+
   void start_trace(Trajectory& trace) const {
     trace = Trajectory{};
     trace.n_agents = n_;
@@ -114,9 +144,17 @@ class EpisodeRunner {
       const auto it = tables_.augmented[agent].find(v.key);
       const ActionValues values =
           it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key.own, config_.unvisited);
-      return epsilon_greedy(values.data(), epsilon, policy);
+      return greedy(values.data(), policy);
     }
-    return epsilon_greedy(tables_.local[agent].row(states_before_[agent]).data(), epsilon, policy);
+    const double* local = tables_.local[agent].row(states_before_[agent]).data();
+    return learning ? epsilon_greedy(local, epsilon, policy) : greedy(local, policy);
+  }
+
+  int greedy(const double* values, Rng& policy) {
+    bool tied = false;
+    const int action = greedy_action(values, policy, &tied);
+    tied_ = tied_ || tied;
+    return action;
   }
 
   double next_value(int agent) {
@@ -147,6 +185,8 @@ class EpisodeRunner {
   std::vector<AgentView> view_, next_view_;
   std::vector<int> actions_, states_before_;
   std::vector<std::uint8_t> absorbed_before_;
+  CycleWatch cycle_;
+  bool tied_ = false;  // a greedy choice of this step broke a tie
 };
 
 }  // namespace

@@ -48,7 +48,8 @@ inline double max_value(const ActionValues& q) {
 // A fixed first-index rule would likewise trap a greedy agent against a wall forever.
 inline constexpr double kTieTolerance = 1e-9;
 
-inline int greedy_action(const double* q, Rng& rng) {
+// `tied`, when given, is set to whether the choice was a tie (so it drew from `rng`).
+inline int greedy_action(const double* q, Rng& rng, bool* tied = nullptr) {
   double best = q[0];
   for (int a = 1; a < kNumActions; ++a) best = std::max(best, q[a]);
   const double floor = best - kTieTolerance * std::max(1.0, std::abs(best));
@@ -59,6 +60,7 @@ inline int greedy_action(const double* q, Rng& rng) {
     ++ties;
     if (ties == 1 || rng.below(ties) == 0) chosen = a;  // reservoir choice: uniform over the ties
   }
+  if (tied) *tied = ties > 1;
   return chosen;
 }
 

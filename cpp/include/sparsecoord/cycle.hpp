@@ -1,0 +1,52 @@
+// Greedy play in a deterministic game (rho 0 or 1) is a function of the joint state alone as
+// long as no greedy choice is a tie (a tie draws from the generator). Once a joint state
+// repeats, the episode cycles until its step limit: a livelock that the paper's protocol plays
+// out to 50,000 steps (Figure 4: CQ and MTGA without a collision penalty). CycleWatch spots
+// the repeat; the steps left are then accounted from the recorded cycle, adding its rewards in
+// the order playing them would have, so the records are bit-identical to playing them out.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace sparsecoord {
+
+class CycleWatch {
+ public:
+  // A new episode of `n_agents`; watches only when `enabled`.
+  void start(bool enabled, int n_agents);
+  bool enabled() const { return enabled_; }
+
+  // The step at which the joint state (states, absorbed) was left by a tie-free choice, with
+  // no tie since; -1 if none.
+  std::int64_t first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
+  // A tie-free step taken at `step` from (states, absorbed), and what it paid.
+  void record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
+              const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided);
+  // A tie was broken: what was played so far says nothing about what follows.
+  void forget();
+
+  // Steps from `first` to the last recorded one: the cycle, `period()` steps long.
+  std::int64_t period(std::int64_t first) const { return next_step_ - first; }
+  double reward(std::int64_t first, std::int64_t offset, int agent) const;
+  std::uint8_t collided(std::int64_t first, std::int64_t offset, int agent) const;
+
+ private:
+  struct KeyHash {
+    std::size_t operator()(const std::vector<int>& key) const;
+  };
+  void fill_key(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
+  std::size_t slot(std::int64_t first, std::int64_t offset, int agent) const;
+
+  bool enabled_ = false;
+  int n_ = 0;
+  std::int64_t base_step_ = 0;  // the step of rewards_[0 .. n)
+  std::int64_t next_step_ = 0;  // one past the last recorded step
+  std::unordered_map<std::vector<int>, std::int64_t, KeyHash> seen_;
+  std::vector<double> rewards_;           // per recorded step, per agent
+  std::vector<std::uint8_t> collided_;    // per recorded step, per agent
+  mutable std::vector<int> key_;          // scratch: the joint state as a key
+};
+
+}  // namespace sparsecoord

@@ -1,0 +1,64 @@
+#include "sparsecoord/cycle.hpp"
+
+namespace sparsecoord {
+
+void CycleWatch::start(bool enabled, int n_agents) {
+  enabled_ = enabled;
+  n_ = n_agents;
+  forget();
+}
+
+void CycleWatch::forget() {
+  seen_.clear();
+  rewards_.clear();
+  collided_.clear();
+  base_step_ = next_step_ = 0;
+}
+
+// An absorbed agent's entry is -1 - its state: the same cell, out of the game, is another state.
+void CycleWatch::fill_key(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const {
+  key_.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) key_[i] = absorbed[i] ? -1 - states[i] : states[i];
+}
+
+std::int64_t CycleWatch::first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const {
+  if (!enabled_ || seen_.empty()) return -1;
+  fill_key(states, absorbed);
+  const auto it = seen_.find(key_);
+  return it == seen_.end() ? -1 : it->second;
+}
+
+void CycleWatch::record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
+                        const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided) {
+  if (!enabled_) return;
+  if (seen_.empty()) base_step_ = next_step_ = step;
+  fill_key(states, absorbed);
+  seen_.emplace(key_, step);
+  rewards_.insert(rewards_.end(), rewards.begin(), rewards.end());
+  collided_.insert(collided_.end(), collided.begin(), collided.end());
+  next_step_ = step + 1;
+}
+
+std::size_t CycleWatch::slot(std::int64_t first, std::int64_t offset, int agent) const {
+  return static_cast<std::size_t>(first - base_step_ + offset) * n_ + agent;
+}
+
+double CycleWatch::reward(std::int64_t first, std::int64_t offset, int agent) const {
+  return rewards_[slot(first, offset, agent)];
+}
+
+std::uint8_t CycleWatch::collided(std::int64_t first, std::int64_t offset, int agent) const {
+  return collided_[slot(first, offset, agent)];
+}
+
+std::size_t CycleWatch::KeyHash::operator()(const std::vector<int>& key) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (int v : key) {
+    h ^= static_cast<std::uint32_t>(v);
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+}  // namespace sparsecoord
