@@ -1,5 +1,7 @@
-"""Time budgets: a run past its time_limit stops with TimeLimitExceeded, in the core's loops
-and in a pure-Python learner alike; the CLI reports it and bench records it and goes on."""
+"""Budgets. Time: a run past its time_limit stops with TimeLimitExceeded, in the core's loops
+and in a pure-Python learner alike; the CLI reports it and bench records it and goes on.
+Memory: a core run that would create more augmented entries than its max_entries stops with
+EntryLimitExceeded naming the bound; the default bound changes nothing on the paper's maps."""
 
 import json
 import signal
@@ -8,8 +10,10 @@ import time
 import pytest
 
 import sparsecoord
-from sparsecoord.budget import TimeLimitExceeded
+from sparsecoord import _core
+from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.cli import main
+from sparsecoord.limits import DEFAULT_MAX_ENTRIES, MAX_COUNT
 
 
 class Spinner(sparsecoord.Learner):
@@ -68,3 +72,109 @@ def test_bench_records_runs_past_the_limit_as_failed_and_goes_on(tmp_path, capsy
     assert "2 failed" in capsys.readouterr().out
     assert bench(tmp_path / "bad", "--episodes", "200", "--time-limit", "-1") == 2
     assert "--time-limit must be a number of seconds in (0, 1000000000], got -1.0" in capsys.readouterr().err
+
+
+# -- the memory bound: max_entries ------------------------------------------------------------
+ENTRY_LEARNERS = ("ddl", "ddl-ni", "cq", "mtga", "jsq")
+
+
+def ttg():
+    return sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0, max_steps=2000)
+
+
+@pytest.mark.parametrize("learner", ENTRY_LEARNERS)
+def test_every_learner_that_creates_entries_declares_the_bound(learner):
+    declared = {p.name: p for p in sparsecoord.get_learner(learner).parameters}
+    bound = declared["max_entries"]
+    assert (bound.kind, bound.default, bound.low, bound.high) == ("int", DEFAULT_MAX_ENTRIES, 1, MAX_COUNT)
+
+
+def test_independent_learners_create_no_entries_and_declare_no_bound():
+    assert "max_entries" not in {p.name for p in sparsecoord.get_learner("iql").parameters}
+
+
+def test_the_core_and_python_agree_on_the_default_bound():
+    assert _core.LearningConfig().max_entries == DEFAULT_MAX_ENTRIES
+
+
+@pytest.mark.parametrize("learner", ENTRY_LEARNERS)
+def test_a_run_past_max_entries_is_refused_naming_the_bound(learner):
+    with pytest.raises(EntryLimitExceeded) as refused:
+        sparsecoord.train(learner, ttg(), episodes=200, eval_episodes=5, max_entries=1)
+    assert isinstance(refused.value, RuntimeError)
+    message = str(refused.value)
+    assert message.startswith(f"{learner} on TTG: learning would create more than max_entries=1 augmented "
+                              "entries (summed over the 2 agents) in episode "), message
+    assert " of 200; raise max_entries (about 250 bytes of peak memory each) or use fewer agents" in message
+
+
+@pytest.mark.parametrize("learner", ["mtga", "jsq"])
+def test_the_bound_allows_exactly_max_entries_and_changes_nothing_below_it(learner):
+    free = sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5)
+    created = sum(free.summary["augmented_entries"])
+    bounded = sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5, max_entries=created)
+    assert bounded.curves.keys() == free.curves.keys()
+    assert all((bounded.curves[k] == free.curves[k]).all() for k in free.curves)
+    assert bounded.summary["augmented_entries"] == free.summary["augmented_entries"]
+    with pytest.raises(EntryLimitExceeded, match=f"more than max_entries={created - 1} "):
+        sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5, max_entries=created - 1)
+
+
+def test_the_default_bound_cannot_refuse_on_the_paper_maps():
+    """An agent's augmented state is its own state and, per other agent, that agent's state or
+    nothing: a run creates at most agents x cells x (cells + 1)^(agents - 1) entries."""
+    built_in = [e.name for e in sparsecoord.registry().games.values() if e.source.plugin == "games"]
+    assert len(built_in) >= 11
+    for name in built_in:
+        layout = sparsecoord.make_game(name).layout
+        n, cells = layout.n_agents, layout.n_states
+        assert n * cells * (cells + 1) ** (n - 1) < DEFAULT_MAX_ENTRIES, name
+
+
+@pytest.mark.parametrize("learner", ["mtga", "jsq"])
+def test_a_default_run_on_the_largest_joint_state_of_the_paper_finishes(learner):
+    game = sparsecoord.make_game("NTU", rho=0.8, sigma=-10.0)  # 4 agents: the most joint states
+    summary = sparsecoord.train(learner, game, episodes=2000, eval_episodes=20).summary
+    assert sum(summary["augmented_entries"]) > 0
+
+
+@pytest.mark.parametrize("bad", [0, -1])
+def test_the_bound_is_at_least_one(bad):
+    with pytest.raises(ValueError, match=r"max_entries must be an integer in \[1, 1000000000\], got"):
+        sparsecoord.train("jsq", "TTG", episodes=1, eval_episodes=1, max_entries=bad)
+
+
+@pytest.mark.parametrize("bad", [1.5, 1e6, "1000", True])
+def test_the_bound_is_an_integer(bad):
+    with pytest.raises(TypeError, match=r"max_entries must be an integer in \[1, 1000000000\], got"):
+        sparsecoord.train("mtga", "TTG", episodes=1, eval_episodes=1, max_entries=bad)
+
+
+@pytest.mark.parametrize("text", ["0", "1.5", "many"])
+def test_the_cli_refuses_a_bad_bound_on_one_line(capsys, text):
+    assert main(["run", "ddl", "TTG", "--set", f"max_entries={text}"]) == 2
+    assert capsys.readouterr().err == (f"sparsecoord: error: max_entries must be an integer in [1, 1000000000], "
+                                       f"got '{text}'\n")
+
+
+def test_the_core_refuses_a_bound_below_one_too():
+    config = _core.BaselineConfig()
+    config.learning.max_entries = 0
+    with pytest.raises(ValueError, match="max_entries must be >= 1, got 0"):
+        _core.run_joint(ttg()._core, config, 0)
+
+
+def test_the_cli_reports_a_refused_run_on_one_line_without_a_traceback(capsys):
+    assert main(["run", "jsq", "TTG", "--episodes", "100", "--set", "max_entries=5", "--progress", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sparsecoord: error: jsq on TTG: learning would create more than max_entries=5 "
+                          "augmented entries"), err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_bench_records_a_refused_run_as_failed(tmp_path, capsys):
+    assert bench(tmp_path / "bounded", "--episodes", "200", "--set", "max_entries=1") == 0
+    records = statuses(tmp_path / "bounded")
+    assert [r["error"]["type"] for r in records] == ["EntryLimitExceeded", "EntryLimitExceeded"]
+    assert "raise max_entries" in records[0]["error"]["message"]
+

@@ -86,7 +86,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("epsilon", &LearningConfig::epsilon)
       .def_rw("rule", &LearningConfig::rule)
       .def_rw("init", &LearningConfig::init)
-      .def_rw("unvisited", &LearningConfig::unvisited);
+      .def_rw("unvisited", &LearningConfig::unvisited)
+      .def_rw("max_entries", &LearningConfig::max_entries);
   nb::class_<DdlConfig>(m, "DdlConfig")
       .def(nb::init<>())
       .def_static("ddl_ni", &ddl_ni_defaults)

@@ -13,6 +13,9 @@ NB_MODULE(_core, m) {
       PyErr_SetNone(PyExc_KeyboardInterrupt);
     }
   });
+  // A resource bound the user can raise, like the time limit (sparsecoord.budget re-exports it).
+  nb::exception<sparsecoord::EntryLimitExceeded>(m, "EntryLimitExceeded", PyExc_RuntimeError)
+      .attr("__doc__") = "A run would create more augmented entries than its max_entries parameter allows.";
   bind_layout(m);
   bind_game(m);
   bind_vector_game(m);

@@ -11,6 +11,21 @@
 namespace sparsecoord {
 namespace {
 
+// A count for people: 1234567 -> "1,234,567".
+std::string grouped(std::int64_t count) {
+  std::string digits = std::to_string(count);
+  for (int at = static_cast<int>(digits.size()) - 3; at > 0; at -= 3) digits.insert(at, ",");
+  return digits;
+}
+
+std::string entry_limit_message(std::int64_t max_entries, int n_agents, std::int64_t episode,
+                                std::int64_t episodes) {
+  return "learning would create more than max_entries=" + std::to_string(max_entries) +
+         " augmented entries (summed over the " + std::to_string(n_agents) + " agents) in episode " +
+         grouped(episode + 1) + " of " + grouped(episodes) + "; raise max_entries (about " +
+         std::to_string(kPeakBytesPerEntry) + " bytes of peak memory each) or use fewer agents or a smaller map";
+}
+
 // Where each agent stands in the coordination at one moment.
 struct AgentView {
   bool coordinated = false;
@@ -22,13 +37,16 @@ class EpisodeRunner {
   EpisodeRunner(Game& game, AgentTables& tables, const Coordination& coordination, StepObserver* observer,
                 const LearningConfig& config)
       : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
-        n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {}
+        n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {
+    for (const AugmentedTable& table : tables_.augmented) entries_ += static_cast<std::int64_t>(table.size());
+  }
 
   // One episode; learning = epsilon-greedy with updates, else greedy without.
   void run(bool learning, std::uint64_t game_seed, std::uint64_t policy_seed, EpisodeRecords& records,
            std::int64_t& agent_steps, Trajectory* trace = nullptr) {
     game_.reset(game_seed);
     Rng policy(policy_seed);
+    episode_ = records.episodes;
     const std::size_t row = static_cast<std::size_t>(records.episodes) * n_;
     records.length.push_back(0);
     records.steps.resize(row + n_, 0);
@@ -96,8 +114,17 @@ class EpisodeRunner {
 
   ActionValues& entry(int agent, const AugmentedState& key) {
     auto [it, inserted] = tables_.augmented[agent].try_emplace(key);
-    if (inserted) it->second = initial_values(agent, key.own, config_.init);
+    if (inserted) {
+      count_new_entry();
+      it->second = initial_values(agent, key.own, config_.init);
+    }
     return it->second;
+  }
+
+  // Only insertions are counted, so the bound costs one comparison per new entry.
+  void count_new_entry() {
+    if (++entries_ > config_.max_entries)
+      throw EntryLimitExceeded(entry_limit_message(config_.max_entries, n_, episode_, config_.episodes));
   }
 
   ActionValues initial_values(int agent, int state, AugmentedInit init) const {
@@ -144,6 +171,8 @@ class EpisodeRunner {
   StepObserver* observer_;
   const LearningConfig& config_;
   int n_;
+  std::int64_t entries_ = 0;  // in all agents' augmented tables
+  std::int64_t episode_ = 0;  // of the records being played
   std::vector<AgentView> view_, next_view_;
   std::vector<int> actions_, states_before_;
   std::vector<std::uint8_t> absorbed_before_;
@@ -178,6 +207,7 @@ void validate(const LearningConfig& c) {
   if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
   if (!(c.epsilon >= 0.0 && c.epsilon <= 1.0))
     throw InputError("epsilon must be in [0, 1], got " + std::to_string(c.epsilon));
+  if (c.max_entries < 1) throw InputError("max_entries must be >= 1, got " + std::to_string(c.max_entries));
 }
 
 LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,

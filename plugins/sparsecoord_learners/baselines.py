@@ -55,6 +55,6 @@ class JSQ(_Baseline):
                   ddl_parameter("epsilon"),
                   ddl_parameter("augmented_init", default="local",
                                 doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
-                  ddl_parameter("unvisited"))
+                  ddl_parameter("unvisited"), ddl_parameter("max_entries"))
     counts = "joint states entered during learning (entries of the joint-state table), per agent"
     core_run = staticmethod(_core.run_joint)

@@ -40,6 +40,7 @@ PARAMETERS = (
     ddl_parameter("epsilon"),
     ddl_parameter("augmented_init"),
     ddl_parameter("unvisited"),
+    ddl_parameter("max_entries"),
 )
 
 

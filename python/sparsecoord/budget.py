@@ -1,10 +1,14 @@
-"""Time budgets: a run that takes longer than its ``time_limit`` is stopped with
-``TimeLimitExceeded``, whether it is in Python or in the C++ core (whose loops notice pending
-signals; see ``interrupt.hpp``). A learner whose greedy policy livelocks then costs its
-budget, not 1,000 evaluation episodes at the 50,000-step cap.
+"""Budgets of a run, in time and in memory.
 
-The budget is a real-time timer (``SIGALRM``), so it works in the main thread of a POSIX
-process: ``train`` in a script, ``sparsecoord run``, and ``bench``'s local workers.
+Time: a run that takes longer than its ``time_limit`` is stopped with ``TimeLimitExceeded``,
+whether it is in Python or in the C++ core (whose loops notice pending signals; see
+``interrupt.hpp``). A learner whose greedy policy livelocks then costs its budget, not 1,000
+evaluation episodes at the 50,000-step cap. The budget is a real-time timer (``SIGALRM``), so
+it works in the main thread of a POSIX process: ``train`` in a script, ``sparsecoord run``, and
+``bench``'s local workers.
+
+Memory: a core learner that would create more augmented entries than its ``max_entries``
+parameter allows is stopped by the core with ``EntryLimitExceeded`` (docs/limits.md).
 """
 
 from __future__ import annotations
@@ -15,7 +19,10 @@ import threading
 from contextlib import contextmanager
 from typing import Any, Iterator, Optional
 
+from sparsecoord._core import EntryLimitExceeded
 from sparsecoord.limits import MAX_COUNT
+
+__all__ = ["EntryLimitExceeded", "TimeLimitExceeded", "budgets_available", "check_time_limit", "time_limit"]
 
 
 class TimeLimitExceeded(RuntimeError):

@@ -17,7 +17,7 @@ import traceback
 from pathlib import Path
 from typing import List, NoReturn, Optional, Tuple
 
-from sparsecoord.budget import TimeLimitExceeded
+from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.game import make_game
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
@@ -95,7 +95,7 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
                                "the game) may fit; --debug shows where")
     if isinstance(exc, OSError):
         return EXIT_ERROR, one_line(_os_message(exc))
-    if isinstance(exc, (ValueError, TypeError, ImportError, TimeLimitExceeded)):
+    if isinstance(exc, (ValueError, TypeError, ImportError, TimeLimitExceeded, EntryLimitExceeded)):
         return EXIT_ERROR, text or type(exc).__name__
     name = type(exc).__name__
     return EXIT_INTERNAL, f"internal error: {name}{': ' + text if text else ''} (run with --debug for the traceback)"

@@ -13,6 +13,7 @@ import numpy as np
 
 from sparsecoord import _core
 from sparsecoord.game import Game, check_int, check_seed, make_game
+from sparsecoord.limits import DEFAULT_MAX_ENTRIES, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, resolve
 
 METRICS = ("discrete", "shortest_path", "bisimulation")
@@ -48,6 +49,10 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
               "agent's own Q ('local') or all-zero values, a tie broken at random ('zero')",
               choices=("local", "zero")),
+        Param("max_entries", DEFAULT_MAX_ENTRIES, "int",
+              "the most augmented entries, summed over the agents, learning may create; past it the run "
+              f"stops with EntryLimitExceeded (each entry costs about {PEAK_BYTES_PER_ENTRY} bytes of peak "
+              "memory)", low=1),
     )
 
 
@@ -81,7 +86,7 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
 def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
                     eval_episodes: int) -> "_core.LearningConfig":
     """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
-    declared) augmented_init and unvisited."""
+    declared) augmented_init, unvisited and max_entries."""
     learning.episodes = episodes
     learning.eval_episodes = eval_episodes
     learning.alpha = params["alpha"]
@@ -91,6 +96,8 @@ def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any],
         learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
     if "unvisited" in params:
         learning.unvisited = getattr(_core.AugmentedInit, params["unvisited"])
+    if "max_entries" in params:
+        learning.max_entries = params["max_entries"]
     return learning
 
 

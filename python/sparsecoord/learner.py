@@ -8,7 +8,7 @@ from typing import Any, ClassVar, Dict, Literal, Mapping, Optional, Tuple, Type,
 
 import numpy as np
 
-from sparsecoord.budget import check_time_limit
+from sparsecoord.budget import EntryLimitExceeded, check_time_limit
 from sparsecoord.budget import time_limit as budget_of
 from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
@@ -61,7 +61,10 @@ class CoreLearner(Learner):
             params: Dict[str, Any]) -> RunResult:
         config = self.core_config(params, episodes=episodes, eval_episodes=eval_episodes)
         with Stopwatch() as clock:
-            raw = self.core_run(game._core, config, seed)
+            try:
+                raw = self.core_run(game._core, config, seed)
+            except EntryLimitExceeded as exc:  # the core does not know whose run it was
+                raise EntryLimitExceeded(f"{self.name} on {game.name}: {exc}") from None
         result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
         self.extend_summary(result.summary, raw, game)
         result.policy = policy_from_core(self.name, game, raw, self.coordination,

@@ -11,3 +11,9 @@ MAX_COUNT = 10**9
 MAX_SEED = 2**64 - 1  # seeds are unsigned 64-bit integers
 MAX_AGENTS = 8  # the layout format's starts '1'..'8'
 MAX_LAYOUT_CELLS = 2**24  # rows x cols of a map, walls included (4096 x 4096)
+#: peak memory of one augmented entry, measured (docs/limits.md): its hash-table node in the
+#: core and its copy in the arrays handed to Python, which coexist at the end of a run
+PEAK_BYTES_PER_ENTRY = 250
+#: the default of every learner's ``max_entries``, the most augmented entries (summed over the
+#: agents) a run may create: about 2.5 GB at the peak
+DEFAULT_MAX_ENTRIES = 10_000_000

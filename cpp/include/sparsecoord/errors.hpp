@@ -1,5 +1,6 @@
 // Exceptions thrown by the core. The binding layer maps them to Python:
-// InputError -> ValueError, SolverError -> RuntimeError, Interrupted -> KeyboardInterrupt.
+// InputError -> ValueError, SolverError -> RuntimeError, Interrupted -> KeyboardInterrupt,
+// EntryLimitExceeded -> sparsecoord.budget.EntryLimitExceeded (a RuntimeError).
 #pragma once
 
 #include <stdexcept>
@@ -15,6 +16,12 @@ class InputError : public std::invalid_argument {
 
 // An algorithm could not finish (e.g. an iteration cap was hit).
 class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A run would create more augmented entries than LearningConfig::max_entries allows.
+class EntryLimitExceeded : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

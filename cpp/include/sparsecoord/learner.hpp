@@ -27,6 +27,12 @@ enum class AugmentedInit {
   Local,  // copy Q_i(s_i, .) (CQ-learning's choice)
 };
 
+// Peak memory per augmented entry, measured (docs/limits.md): its node in the hash table and
+// its copy in the arrays handed to Python, which coexist at the end of a run.
+inline constexpr int kPeakBytesPerEntry = 250;
+// The default bound on augmented entries: 10 million keep a run near 2.5 GB.
+inline constexpr std::int64_t kDefaultMaxEntries = 10'000'000;
+
 struct LearningConfig {
   std::int64_t episodes = 10000;
   std::int64_t eval_episodes = 1000;
@@ -39,6 +45,10 @@ struct LearningConfig {
   // entry: learning knows nothing there, so its own Q is a better guide than all-zero values,
   // whose tie is broken at random (issue 9: such states caused most of DDL's greedy collisions).
   AugmentedInit unvisited = AugmentedInit::Local;
+  // The most augmented entries, summed over the agents, that learning may create: joint-state
+  // tables grow exponentially with the agents, and past this a run stops with
+  // EntryLimitExceeded instead of exhausting the machine's memory.
+  std::int64_t max_entries = kDefaultMaxEntries;
 };
 
 void validate(const LearningConfig& config);
