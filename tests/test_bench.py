@@ -15,11 +15,11 @@ from sparsecoord import plugins
 from sparsecoord.experiments import bench
 from sparsecoord.cli import main
 from sparsecoord.experiments.store import ResultsStore
+from sparsecoord.results import MEASURED_KEYS
 
 from conftest import default_sigint
 
 TINY = ["--episodes", "100", "--eval-episodes", "20", "--set", "sampling_episodes=50"]
-TIMINGS = ("seconds", "learning_agent_steps_per_second")
 
 
 def sweep_args(out, *extra):
@@ -28,8 +28,8 @@ def sweep_args(out, *extra):
 
 
 def summaries(out):
-    """Summaries by run key, without the wall-clock fields."""
-    return {key: {k: v for k, v in r["summary"].items() if k not in TIMINGS}
+    """Summaries by run key, without what the machine measured (time, memory)."""
+    return {key: {k: v for k, v in r["summary"].items() if k not in MEASURED_KEYS}
             for key, r in ResultsStore(out).finished().items()}
 
 

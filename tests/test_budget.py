@@ -178,3 +178,25 @@ def test_bench_records_a_refused_run_as_failed(tmp_path, capsys):
     assert [r["error"]["type"] for r in records] == ["EntryLimitExceeded", "EntryLimitExceeded"]
     assert "raise max_entries" in records[0]["error"]["message"]
 
+
+# -- what a run reports about memory ----------------------------------------------------------
+def test_the_summary_reports_the_entries_and_the_process_peak_so_far():
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    result = sparsecoord.train("jsq", ttg(), episodes=50, eval_episodes=2)
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    summary = result.summary
+    assert summary["augmented_entries"] == [len(k) for k in result.policy.augmented_keys]
+    assert before - 0.1 <= summary["process_peak_rss_mb"] <= after + 0.1  # the process's, rounded to 0.1 MB
+    changed = dict(summary, process_peak_rss_mb=summary["process_peak_rss_mb"] + 100)
+    assert result == sparsecoord.RunResult(**{**vars(result), "summary": changed})  # measured, like timings
+
+
+def test_the_cli_prints_the_entries_and_the_process_peak(capsys):
+    assert main(["run", "jsq", "TTG", "--episodes", "50", "--eval-episodes", "2", "--json", "--progress", "0"]) == 0
+    entries = sum(json.loads(capsys.readouterr().out)["summary"]["augmented_entries"])
+    assert main(["run", "jsq", "TTG", "--episodes", "50", "--eval-episodes", "2", "--progress", "0"]) == 0
+    memory = [line for line in capsys.readouterr().out.splitlines() if line.startswith("  memory: ")]
+    assert len(memory) == 1 and memory[0].startswith(f"  memory: {entries:,} augmented entries, process peak ")
+    assert memory[0].endswith(" MB resident")

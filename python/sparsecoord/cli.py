@@ -360,7 +360,18 @@ def cmd_run(args: argparse.Namespace) -> int:
               f"augmented states {s['augmented_states'][i]}")
     seconds = ", ".join(f"{k.replace('_seconds', '')} {v:.3f} s" for k, v in s["seconds"].items())
     print(f"  time: {seconds}")
+    print(f"  memory: {memory_line(s)}")
     return 0
+
+
+def memory_line(summary: dict) -> str:
+    """The augmented entries at the end (core learners) and the process's peak resident memory."""
+    parts = []
+    if "augmented_entries" in summary:
+        parts.append(f"{sum(summary['augmented_entries']):,} augmented entries")
+    peak = summary.get("process_peak_rss_mb")
+    parts.append("process peak unknown" if peak is None else f"process peak {peak:,.0f} MB resident")
+    return ", ".join(parts)
 
 
 def cmd_degree(args: argparse.Namespace) -> int:

@@ -12,7 +12,8 @@ A ``run`` returns a :class:`RunResult` whose ``curves`` (the learning episodes) 
 ``summary`` may hold anything learner-specific; ``augmented_states`` (one count per agent,
 what ``Learner.counts`` says) defaults to zeros. The framework then writes the common keys
 from the evaluation table (``steps``, ``reward``, ``collisions``, ``arps``, ``reached``),
-``augmented_states_total`` and ``_mean``, and ``seconds["total"]``, the wall time of ``run``.
+``augmented_states_total`` and ``_mean``, ``seconds["total"]``, the wall time of ``run``, and
+``process_peak_rss_mb``, the process's peak resident memory so far.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from typing import Any, Dict, Mapping
 
 import numpy as np
 
-from sparsecoord.results import RunResult, evaluation_summary
+from sparsecoord.results import RunResult, evaluation_summary, process_peak_rss_mb
 
 INTEGER_FIELDS = ("steps", "collisions")
 TABLE_FIELDS = ("length", "steps", "reward", "collisions", "reached")
@@ -89,4 +90,5 @@ def common_summary(summary: Mapping[str, Any], evaluation: Mapping[str, np.ndarr
         raise ContractError(f"learner {learner!r}: summary['seconds'] must be a dict of phase timings")
     return {**evaluation_summary(evaluation), "augmented_states": counts,
             "augmented_states_total": sum(counts), "augmented_states_mean": float(np.mean(counts)),
-            "seconds": {**{k: float(v) for k, v in seconds.items()}, "total": wall_seconds}}
+            "seconds": {**{k: float(v) for k, v in seconds.items()}, "total": wall_seconds},
+            "process_peak_rss_mb": process_peak_rss_mb()}

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import json
 import os
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Union
 
@@ -27,7 +28,10 @@ class RunResult:
     ``arps`` (reward / steps), plus ``length`` (episodes,). ``summary``: per-agent lists of
     the greedy evaluation's means (``steps``, ``reward``, ``collisions``, ``arps`` = mean
     reward / mean steps as in the paper, ``reached``), ``augmented_states`` (per agent; what
-    each learner counts is in its docs) and timings.
+    each learner counts is in its docs), timings and ``process_peak_rss_mb``, the peak
+    resident memory of the whole process up to the end of the run (not of the run alone: an
+    earlier, larger run in the same process shows here too). Core learners add
+    ``augmented_entries``, the entries of each agent's augmented Q-table at the end.
     """
 
     learner: str
@@ -52,20 +56,32 @@ class RunResult:
         return load_run(path)
 
     def __eq__(self, other: object) -> bool:
-        """Equal when every field is, arrays compared by value, wall-clock timings left out:
-        two runs with the same seed compare equal."""
+        """Equal when every field is, arrays compared by value, what the machine measured (wall
+        time, speed, memory) left out: two runs with the same seed compare equal."""
         if not isinstance(other, RunResult):
             return NotImplemented
         fields = ("learner", "game", "seed", "params", "curves", "evaluation", "degrees")
         return all(_same(getattr(self, f), getattr(other, f)) for f in fields) and _same(
-            _without_timings(self.summary), _without_timings(other.summary))
+            _without_measurements(self.summary), _without_measurements(other.summary))
 
 
-TIMING_KEYS = ("seconds", "learning_agent_steps_per_second")
+#: what the machine measured: it differs between two runs of the same seed
+MEASURED_KEYS = ("seconds", "learning_agent_steps_per_second", "process_peak_rss_mb")
 
 
-def _without_timings(summary: Mapping[str, Any]) -> Dict[str, Any]:
-    return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+def _without_measurements(summary: Mapping[str, Any]) -> Dict[str, Any]:
+    return {k: v for k, v in summary.items() if k not in MEASURED_KEYS}
+
+
+def process_peak_rss_mb() -> Optional[float]:
+    """The peak resident memory of this process so far, in MB (None where it is unknown)."""
+    try:
+        import resource
+    except ImportError:  # not POSIX
+        return None
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    kilobytes = peak / 1024 if sys.platform == "darwin" else peak  # macOS counts bytes
+    return round(kilobytes / 1024, 1)
 
 
 def _same(a: Any, b: Any) -> bool:

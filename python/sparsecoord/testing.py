@@ -684,8 +684,8 @@ def _difference(a: Any, b: Any, where: str) -> str:
 
 
 def _result_difference(a: Any, b: Any, fields: Sequence[str] = TIMING_FREE_FIELDS, summary: bool = True) -> str:
-    """Where two RunResults differ, wall-clock timings aside ('' if nowhere)."""
-    from sparsecoord.results import TIMING_KEYS
+    """Where two RunResults differ, what the machine measured aside ('' if nowhere)."""
+    from sparsecoord.results import MEASURED_KEYS
 
     for name in fields:
         found = _difference(getattr(a, name), getattr(b, name), name)
@@ -693,7 +693,7 @@ def _result_difference(a: Any, b: Any, fields: Sequence[str] = TIMING_FREE_FIELD
             return found
     if not summary:
         return ""
-    untimed = [{k: v for k, v in r.summary.items() if k not in TIMING_KEYS} for r in (a, b)]
+    untimed = [{k: v for k, v in r.summary.items() if k not in MEASURED_KEYS} for r in (a, b)]
     return _difference(untimed[0], untimed[1], "summary")
 
 
