@@ -17,7 +17,7 @@ import traceback
 from pathlib import Path
 from typing import List, NoReturn, Optional, Tuple
 
-from sparsecoord.budget import TimeLimitExceeded
+from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.game import make_game
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
@@ -95,7 +95,7 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
                                "the game) may fit; --debug shows where")
     if isinstance(exc, OSError):
         return EXIT_ERROR, one_line(_os_message(exc))
-    if isinstance(exc, (ValueError, TypeError, ImportError, TimeLimitExceeded)):
+    if isinstance(exc, (ValueError, TypeError, ImportError, TimeLimitExceeded, EntryLimitExceeded)):
         return EXIT_ERROR, text or type(exc).__name__
     name = type(exc).__name__
     return EXIT_INTERNAL, f"internal error: {name}{': ' + text if text else ''} (run with --debug for the traceback)"
@@ -360,7 +360,18 @@ def cmd_run(args: argparse.Namespace) -> int:
               f"augmented states {s['augmented_states'][i]}")
     seconds = ", ".join(f"{k.replace('_seconds', '')} {v:.3f} s" for k, v in s["seconds"].items())
     print(f"  time: {seconds}")
+    print(f"  memory: {memory_line(s)}")
     return 0
+
+
+def memory_line(summary: dict) -> str:
+    """The augmented entries at the end (core learners) and the process's peak resident memory."""
+    parts = []
+    if "augmented_entries" in summary:
+        parts.append(f"{sum(summary['augmented_entries']):,} augmented entries")
+    peak = summary.get("process_peak_rss_mb")
+    parts.append("process peak unknown" if peak is None else f"process peak {peak:,.0f} MB resident")
+    return ", ".join(parts)
 
 
 def cmd_degree(args: argparse.Namespace) -> int:
