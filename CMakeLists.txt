@@ -93,6 +93,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/policy.cpp
   cpp/src/learner.cpp
   cpp/src/cycle.cpp
+  cpp/src/collision_coordination.cpp
   cpp/src/ddl.cpp
   cpp/src/student_t.cpp
   cpp/src/cq.cpp

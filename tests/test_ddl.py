@@ -216,7 +216,8 @@ def test_algorithm_1_runs_again_every_k_learning_episodes_and_only_adds_states()
     game = sparsecoord.make_game("CIT", rho=0.8, sigma=-10.0)
 
     def run(every):
-        params = resolve("ddl", ddl_parameters(no_prior=False), {"reidentify_every": every})
+        params = resolve("ddl", ddl_parameters(no_prior=False), {"reidentify_every": every,
+                                                                 "coordinate_collisions": False})
         return _core.run_ddl(game._core, ddl_config(params, no_prior=False, episodes=1000, eval_episodes=0), 5)
 
     once, continued = run(0), run(250)
@@ -224,6 +225,30 @@ def test_algorithm_1_runs_again_every_k_learning_episodes_and_only_adds_states()
     # the same sampling and first identification; the later ones never remove a state
     assert all(c >= o for c, o in zip(continued["coordinated_states"], once["coordinated_states"]))
     assert sum(continued["coordinated_states"]) > sum(once["coordinated_states"])
+
+
+# -- coordination learned from collisions ---------------------------------------------------
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni"])
+def test_a_collision_while_learning_coordinates_both_agents_where_they_met(learner):
+    # tau 1 lets Algorithm 1 coordinate nothing (D > max D never holds), so every coordinated
+    # state comes from a collision: a pair of agents at most two cells apart, for both of them.
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    settings = dict(seed=2, episodes=300, eval_episodes=0, tau=1.0, reidentify_every=0)
+    learned = sparsecoord.train(learner, game, coordinate_collisions=True, **settings)
+    pairs = {tuple(int(x) for x in row) for row in learned.policy.pairs}
+    cells = game.layout.cells
+    assert pairs and all(abs(cells[s] - cells[t]).sum() <= 2 for _, s, _, t in pairs)
+    assert all((j, t, i, s) in pairs for i, s, j, t in pairs)
+    assert not len(sparsecoord.train(learner, game, **settings).policy.pairs)  # off by default
+
+
+def test_coordinating_where_agents_collide_keeps_four_agents_from_livelocking_on_a_large_map():
+    # rooms-30x30 with 4 agents: without it, collisions charged to the local Q leave the move
+    # towards the goal below its neighbours and two agents shuttle for ever (docs/scaling.md).
+    game = sparsecoord.make_game("rooms-30x30-a4-s0", rho=0.8, sigma=-10.0, max_steps=5000)
+    with_it = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30, coordinate_collisions=True)
+    without = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30)
+    assert min(with_it.summary["reached"]) >= 0.9 > min(without.summary["reached"])
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])

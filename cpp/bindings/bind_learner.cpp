@@ -100,6 +100,7 @@ void bind_learner(nb::module_& m) {
       .def_rw("tau", &DdlConfig::tau)
       .def_rw("scope", &DdlConfig::scope)
       .def_rw("reidentify_every", &DdlConfig::reidentify_every)
+      .def_rw("coordinate_collisions", &DdlConfig::coordinate_collisions)
       .def_rw("learning", &DdlConfig::learning);
 
   m.def("identify", &identify_binding, "game"_a, "config"_a, "seed"_a,

@@ -14,16 +14,18 @@ ContinuedIdentification::ContinuedIdentification(SampleSet& samples, const std::
   if (interval < 0) throw InputError("reidentify_every must be >= 0, got " + std::to_string(interval));
 }
 
-void ContinuedIdentification::observe(const std::vector<int>& states_before,
+// Re-identification happens between episodes, so no step's updates move.
+bool ContinuedIdentification::observe(const std::vector<int>& states_before,
                                       const std::vector<std::uint8_t>& absorbed_before,
                                       const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>&,
                                       std::vector<AugmentedTable>&) {
-  if (interval_ == 0) return;
+  if (interval_ == 0) return false;
   record_step(samples_, game, states_before, absorbed_before, actions);
   ++samples_.steps;
-  if (!game.over()) return;
+  if (!game.over()) return false;
   ++samples_.episodes;
   if (++episodes_ % interval_ == 0) identify_again();
+  return false;
 }
 
 void ContinuedIdentification::identify_again() {

@@ -114,13 +114,16 @@ CqDetector::CqDetector(PairwiseCoordination& coordination, std::vector<MatrixRM>
   }
 }
 
-void CqDetector::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+// A detection takes effect from the next step: the detecting step's reward updates what the
+// agent acted on (CQ-learning's order).
+bool CqDetector::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
                          const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>&,
                          std::vector<AugmentedTable>&) {
   ++step_;
   if (game.steps() == 1) ++episode_;
   for (int k = 0; k < static_cast<int>(expected_.size()); ++k)
     if (!absorbed_before[k]) observe_agent(k, states_before, absorbed_before, actions[k], game.rewards()[k]);
+  return false;
 }
 
 void CqDetector::observe_agent(int k, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,

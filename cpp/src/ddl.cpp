@@ -1,5 +1,6 @@
 #include "sparsecoord/ddl.hpp"
 
+#include "sparsecoord/collision_coordination.hpp"
 #include "sparsecoord/individual.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/stopwatch.hpp"
@@ -117,7 +118,11 @@ DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const
   IdentifiedModel& model = result.model;
   ContinuedIdentification continued(identified.sampled.samples, identified.sampled.solo, identified.metrics,
                                     config.identification_rule(), model.coordination, config.reidentify_every);
-  result.learning = learn(game, model.individual_q, model.coordination, config.reidentify_every > 0 ? &continued : nullptr,
+  CollisionCoordination collisions(model.coordination);
+  ObserverChain observers;
+  if (config.reidentify_every > 0) observers.add(&continued);
+  if (config.coordinate_collisions) observers.add(&collisions);
+  result.learning = learn(game, model.individual_q, model.coordination, observers.empty() ? nullptr : &observers,
                           config.learning, derive_seed(seed, 1), interrupted);
   model.identifications += continued.identifications();
   if (continued.identifications() > 0) model.degrees = continued.degrees();

@@ -73,8 +73,9 @@ class EpisodeRunner {
       game_.step(actions_.data());
       if (tied_) cycle_.forget();
       else cycle_.record(states_before_, absorbed_before_, step, game_.rewards(), game_.collided());
-      if (learning && observer_)
-        observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented);
+      if (learning && observer_ &&
+          observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented))
+        observe_before_step();
       observe(next_view_, learning);
       for (int i = 0; i < n_; ++i) {
         if (absorbed_before_[i]) continue;
@@ -139,6 +140,16 @@ class EpisodeRunner {
     for (int i = 0; i < n_; ++i) {
       view[i].coordinated = !absorbed[i] && coordination_.augmented(i, states, absorbed, view[i].key);
       if (view[i].coordinated && create) entry(i, view[i].key);
+    }
+  }
+
+  // The observer changed the coordination of the state the step began in: the step's
+  // updates go where the coordination now puts that state.
+  void observe_before_step() {
+    for (int i = 0; i < n_; ++i) {
+      view_[i].coordinated =
+          !absorbed_before_[i] && coordination_.augmented(i, states_before_, absorbed_before_, view_[i].key);
+      if (view_[i].coordinated) entry(i, view_[i].key);
     }
   }
 
@@ -219,6 +230,15 @@ class EpisodeRunner {
 };
 
 }  // namespace
+
+bool ObserverChain::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+                            const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+                            std::vector<AugmentedTable>& augmented) {
+  bool moved = false;
+  for (StepObserver* observer : observers_)
+    moved = observer->observe(states_before, absorbed_before, actions, game, local_q, augmented) || moved;
+  return moved;
+}
 
 void EpisodeRecords::start(int agents, std::int64_t capacity) {
   n_agents = agents;

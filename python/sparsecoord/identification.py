@@ -40,6 +40,9 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               choices=("agent", "global")),
         Param("reidentify_every", 500, "int", "run Algorithm 1 again every this many learning episodes, on all "
               "samples so far including the learning steps (0: once, before learning, as the paper)", low=0),
+        Param("coordinate_collisions", False, "bool", "make (s_i, j, s_j) coordinated for both agents as soon as "
+              "they collide there while learning, so that the local Q never pays for a collision (for large "
+              "maps with many agents; docs/scaling.md)"),
         Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
@@ -79,7 +82,8 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
     config.degree = degree
     config.metric = getattr(_core.GroundMetric, params["metric"])
     config.tau = params["tau"]
-    config.reidentify_every = params.get("reidentify_every", 0)  # MTGA shares this config, not the option
+    config.reidentify_every = params.get("reidentify_every", 0)  # MTGA shares this config, not these options
+    config.coordinate_collisions = params.get("coordinate_collisions", False)
     config.scope = _core.ThresholdScope.agent if params["threshold_scope"] == "agent" else _core.ThresholdScope.global_
     config.learning = learning_config(config.learning, params, episodes=episodes, eval_episodes=eval_episodes)
     return config

@@ -32,7 +32,7 @@ class ContinuedIdentification final : public StepObserver {
                           const IdentificationRule& rule, PairwiseCoordination& coordination,
                           std::int64_t interval);
 
-  void observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+  bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
                const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 

@@ -117,7 +117,7 @@ class CqDetector final : public StepObserver {
              double significance, JointSampling joint_sampling = JointSampling::OnRejection,
              std::vector<MatrixRM> reward_variances = {});
 
-  void observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+  bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
                const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 

@@ -36,6 +36,10 @@ struct DdlConfig {
   // Algorithm 1 again every this many learning episodes, on all samples so far (0: once,
   // before learning, as the paper does); continued_identification.hpp.
   std::int64_t reidentify_every = 500;
+  // Make (s_i, j, s_j) coordinated as soon as the agents collide there while learning
+  // (collision_coordination.hpp): for large maps with many agents; off on the paper's maps,
+  // where it adds states to CIT that leave some greedy runs stuck (docs/scaling.md).
+  bool coordinate_collisions = false;
   LearningConfig learning;
 
   IdentificationRule identification_rule() const { return IdentificationRule{degree, tau, scope}; }

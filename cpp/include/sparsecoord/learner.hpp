@@ -67,13 +67,28 @@ struct EpisodeRecords {
 };
 
 // Called after every learning step, before the updates: CQ-learning's online detector
-// watches rewards here and may add coordinated states.
+// watches rewards here and may add coordinated states. Returns true when the step's own
+// updates must go where the coordination now says (the state before the step became
+// coordinated for some agent), false when they follow the coordination the step began with.
 class StepObserver {
  public:
   virtual ~StepObserver() = default;
-  virtual void observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+  virtual bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
                        const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                        std::vector<AugmentedTable>& augmented) = 0;
+};
+
+// Several observers, called in order; true when any of them says so.
+class ObserverChain final : public StepObserver {
+ public:
+  void add(StepObserver* observer) { observers_.push_back(observer); }
+  bool empty() const { return observers_.empty(); }
+  bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
+               const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+               std::vector<AugmentedTable>& augmented) override;
+
+ private:
+  std::vector<StepObserver*> observers_;
 };
 
 struct AgentTables {
