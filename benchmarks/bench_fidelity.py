@@ -65,6 +65,8 @@ VARIANTS: Tuple[Variant, ...] = (
             params={"threshold_scope": "global"}, learners=("ddl", "ddl-ni")),
     Variant("reidentify_every=0", "Algorithm 1 once, before learning, as the paper (no continued identification)",
             params={"reidentify_every": 0}, learners=("ddl", "ddl-ni")),
+    Variant("coordinate_collisions=True", "a collision while learning makes the pair coordinated at once",
+            params={"coordinate_collisions": True}, learners=("ddl", "ddl-ni")),
     Variant("min_samples=3", "an action counts in eq. (4) after 3 samples under a group",
             params={"min_samples": 3}, learners=("ddl", "ddl-ni")),
     Variant("variance_floor=none", "CQ's t-test on the sample variance alone (constant windows: t = +-inf)",

@@ -75,6 +75,25 @@ def test_stochastic_ddl_rises_faster_than_mtga_on_ttg():
     assert np.mean(early["ddl"]) > np.mean(early["mtga"]), early
 
 
+def test_stochastic_ddl_rises_faster_than_cq_and_mtga_and_ends_highest_on_cmu():
+    """Figure 6 and §4.2.2 on CMU (rho 0.8, sigma -10, full learning budget): over the first
+    1,000 learning episodes DDL's ARPS is above CQ-learning's (which detects its states while
+    learning) and MTGA's, and its final ARPS is above MTGA's and DDL-NI's. Against CQ the
+    final ARPS is a tie here (6.29 against 6.24, Mann-Whitney p = 0.19 over 10 runs:
+    docs/results.md), where the paper's CQ never converged."""
+    game = sparsecoord.make_game("CMU", rho=0.8, sigma=-10.0)
+    budget = {"episodes": 10_000, "eval_episodes": 100}
+    early = {name: [] for name in ("ddl", "cq", "mtga", "ddl-ni")}
+    final = {name: [] for name in early}
+    for seed in SEEDS:
+        for name in early:
+            run = sparsecoord.train(name, game, seed=seed, **budget)
+            early[name].append(run.curves["arps"][:1000].mean())
+            final[name].append(np.mean(run.summary["arps"]))
+    assert np.mean(early["ddl"]) > max(np.mean(early["cq"]), np.mean(early["mtga"])), early
+    assert np.mean(final["ddl"]) > max(np.mean(final["mtga"]), np.mean(final["ddl-ni"])), final
+
+
 def test_without_collision_penalty_mtga_similarities_are_all_zero():
     """§4.2.1: under the 0/1 ground metric the transition distance between different states
     "always keeps 1", so MTGA's similarities vanish and nothing is related."""
