@@ -30,17 +30,21 @@ import numpy as np
 RUN = """
 import json, resource, time, sys
 import sparsecoord
-from sparsecoord.budget import TimeLimitExceeded
+from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
+from sparsecoord.params import parse_assignments
 game = sparsecoord.make_game({game!r}, rho=0.8, sigma=-10.0)
+params = parse_assignments({learner!r}, sparsecoord.registry().learners[{learner!r}].learner.parameters, {params!r})
 start = time.perf_counter()
 try:
     summary = sparsecoord.train({learner!r}, game, seed={seed}, episodes={episodes}, eval_episodes={eval_episodes},
-                                time_limit={limit}, **{params!r}).summary
+                                time_limit={limit}, **params).summary
     out = {{"ok": True, "steps": sum(summary["steps"]) / len(summary["steps"]),
            "collisions": sum(summary["collisions"]) / len(summary["collisions"]),
            "reached": min(summary["reached"]), "states": summary["augmented_states_total"]}}
 except TimeLimitExceeded:
     out = {{"ok": False, "why": "time limit"}}
+except EntryLimitExceeded:
+    out = {{"ok": False, "why": "max_entries"}}
 except (MemoryError, ValueError) as exc:
     out = {{"ok": False, "why": type(exc).__name__ + ": " + str(exc)[:80]}}
 out.update(seconds=time.perf_counter() - start, cells=game.layout.n_states,
@@ -53,7 +57,7 @@ BASELINE = "import resource, sparsecoord; print(resource.getrusage(resource.RUSA
 
 def measure(learner: str, game: str, args: argparse.Namespace) -> Dict[str, Any]:
     code = RUN.format(game=game, learner=learner, seed=args.seed, episodes=args.episodes,
-                      eval_episodes=args.eval_episodes, limit=float(args.time_limit), params=dict(args.params))
+                      eval_episodes=args.eval_episodes, limit=float(args.time_limit), params=list(args.params))
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=args.time_limit * 3 + 60)
     if done.returncode != 0:  # killed (memory), crashed
@@ -117,14 +121,11 @@ def plot(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], path: Pa
     plt.close(fig)
 
 
-def _assignment(text: str) -> "tuple[str, Any]":
-    key, _, value = text.partition("=")
-    for kind in (int, float):
-        try:
-            return key, kind(value)
-        except ValueError:
-            pass
-    return key, value
+def _assignment(text: str) -> str:
+    """KEY=VALUE, parsed in each run against the learner's declared parameter (as `run --set`)."""
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    return text
 
 
 def main() -> int:

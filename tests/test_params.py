@@ -8,6 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import sparsecoord
+from sparsecoord.budget import EntryLimitExceeded
 from sparsecoord.game import OPTION_DEFAULTS
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import Param
@@ -48,6 +49,9 @@ def test_any_value_of_any_parameter_runs_or_is_refused_naming_it(tiny_game, lear
         result = sparsecoord.train(learner, tiny_game, seed=0, episodes=3, eval_episodes=1, **{name: value})
     except (ValueError, TypeError) as exc:
         assert name in str(exc), str(exc)
+        return
+    except EntryLimitExceeded as exc:  # a valid bound the run needs more than: it says which
+        assert name == "max_entries" and name in str(exc), str(exc)
         return
     assert result.params[name] == declared[name].check(value)
 
