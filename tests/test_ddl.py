@@ -251,6 +251,23 @@ def test_coordinating_where_agents_collide_keeps_four_agents_from_livelocking_on
     assert min(with_it.summary["reached"]) >= 0.9 > min(without.summary["reached"])
 
 
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni"])
+def test_the_rule_7_target_matters_only_where_a_next_state_is_coordinated(learner):
+    # local_target="local" replaces rule (7)'s augmented bootstrap by the agent's own Q. With
+    # nothing coordinated (tau 1, no re-identification) rule (7) never applies: same run.
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    budget = dict(seed=4, episodes=300, eval_episodes=20)
+    nothing = dict(tau=1.0, reidentify_every=0)
+    same = [sparsecoord.train(learner, game, **budget, **nothing),
+            sparsecoord.train(learner, game, local_target="local", **budget, **nothing)]
+    for field in ("steps", "reward", "collisions"):
+        assert np.array_equal(same[0].curves[field], same[1].curves[field]), field
+    paper = sparsecoord.train(learner, game, **budget)
+    alone = sparsecoord.train(learner, game, local_target="local", **budget)
+    assert paper.params["local_target"] == "augmented"
+    assert not np.array_equal(paper.curves["reward"], alone.curves["reward"])
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
 def test_ddl_greedy_agents_do_not_collide_on_cit(seed):
     """Table 1: DDL's greedy policy never collides on CIT (the paper: 0). Identified once, the

@@ -87,6 +87,7 @@ void bind_learner(nb::module_& m) {
       .def_rw("rule", &LearningConfig::rule)
       .def_rw("init", &LearningConfig::init)
       .def_rw("unvisited", &LearningConfig::unvisited)
+      .def_rw("local_from_augmented", &LearningConfig::local_from_augmented)
       .def_rw("max_entries", &LearningConfig::max_entries);
   nb::class_<DdlConfig>(m, "DdlConfig")
       .def(nb::init<>())

@@ -2,6 +2,8 @@
 // while still noticing Ctrl-C.
 #pragma once
 
+#include <chrono>
+
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/interrupt.hpp"
 
@@ -33,11 +35,14 @@ NumpyArray<T> to_numpy(std::vector<T> values) {
   return to_numpy(std::move(values), {n});
 }
 
-// Asks Python about pending signals every `every` calls (taking the GIL only then).
-inline InterruptCheck python_interrupt_check(int every = 256) {
-  return [every, calls = 0]() mutable {
-    if (++calls < every) return false;
-    calls = 0;
+// Asks Python about pending signals (Ctrl-C, a time limit's SIGALRM) at most every
+// `interval`, taking the GIL only then: polls cost a clock read however often the core makes
+// them, and a signal is seen within the interval whatever the length of an episode.
+inline InterruptCheck python_interrupt_check(std::chrono::milliseconds interval = std::chrono::milliseconds(20)) {
+  return [interval, last = std::chrono::steady_clock::now()]() mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < interval) return false;
+    last = now;
     nb::gil_scoped_acquire gil;
     return PyErr_CheckSignals() != 0;
   };

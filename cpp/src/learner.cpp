@@ -36,8 +36,9 @@ struct AgentView {
 class EpisodeRunner {
  public:
   EpisodeRunner(Game& game, AgentTables& tables, const Coordination& coordination, StepObserver* observer,
-                const LearningConfig& config)
+                const LearningConfig& config, const InterruptCheck& interrupted)
       : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
+        interrupted_(interrupted),
         n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {
     for (const AugmentedTable& table : tables_.augmented) entries_ += static_cast<std::int64_t>(table.size());
   }
@@ -59,6 +60,7 @@ class EpisodeRunner {
     cycle_.start(!learning && !trace && deterministic(game_), n_);
     bool cycled = false;
     while (!game_.over()) {
+      poll_interrupt_at_step(interrupted_, game_.steps());
       states_before_ = game_.states();
       absorbed_before_ = game_.absorbed();
       if (const std::int64_t first = cycle_.first_seen(states_before_, absorbed_before_); first >= 0) {
@@ -198,7 +200,9 @@ class EpisodeRunner {
   double next_value(int agent) {
     if (game_.absorbed()[agent]) return 0.0;  // reached its goal: terminal
     const AgentView& next = next_view_[agent];
-    if (next.coordinated && config_.rule != UpdateRule::CQ) return max_value(entry(agent, next.key));  // (5), (7)
+    const bool rule_7 = !view_[agent].coordinated;
+    if (next.coordinated && config_.rule != UpdateRule::CQ && (config_.local_from_augmented || !rule_7))
+      return max_value(entry(agent, next.key));  // (5), (7)
     return tables_.local[agent].row(game_.states()[agent]).maxCoeff();  // (6), (8), CQ
   }
 
@@ -219,6 +223,7 @@ class EpisodeRunner {
   const Coordination& coordination_;
   StepObserver* observer_;
   const LearningConfig& config_;
+  const InterruptCheck& interrupted_;
   int n_;
   std::int64_t entries_ = 0;  // in all agents' augmented tables
   std::int64_t episode_ = 0;  // of the records being played
@@ -282,7 +287,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   LearningResult result;
   result.tables.local = std::move(initial_q);
   result.tables.augmented.resize(n);
-  EpisodeRunner runner(game, result.tables, coordination, observer, config);
+  EpisodeRunner runner(game, result.tables, coordination, observer, config, interrupted);
 
   Stopwatch clock;
   result.learning.start(n, config.episodes);
@@ -312,7 +317,7 @@ EpisodeRecords play_greedy(Game& game, AgentTables& tables, const Coordination& 
   for (const MatrixRM& q : tables.local)
     if (q.rows() != game.n_states() || q.cols() != kNumActions)
       throw InputError("each local Q-table must be n_states x 4");
-  EpisodeRunner runner(game, tables, coordination, nullptr, config);
+  EpisodeRunner runner(game, tables, coordination, nullptr, config, interrupted);
   EpisodeRecords records;
   std::int64_t ignored = 0;
   records.start(n, episodes);

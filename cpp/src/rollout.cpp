@@ -14,6 +14,7 @@ RolloutStats random_rollouts(Game& game, std::int64_t episodes, std::uint64_t se
     game.reset(derive_seed(seed, 2 * e));
     Rng policy(derive_seed(seed, 2 * e + 1));
     while (!game.over()) {
+      poll_interrupt_at_step(interrupted, game.steps());
       for (int& a : actions) a = static_cast<int>(policy.below(kNumActions));
       for (auto absorbed : game.absorbed()) stats.agent_steps += !absorbed;
       game.step(actions.data());

@@ -90,6 +90,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
     game.reset(derive_seed(seed, 2 * e));
     Rng policy(derive_seed(seed, 2 * e + 1));
     while (!game.over()) {
+      poll_interrupt_at_step(interrupted, game.steps());
       before = game.states();
       absorbed_before = game.absorbed();
       for (int i = 0; i < n; ++i)

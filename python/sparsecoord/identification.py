@@ -40,6 +40,10 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               choices=("agent", "global")),
         Param("reidentify_every", 500, "int", "run Algorithm 1 again every this many learning episodes, on all "
               "samples so far including the learning steps (0: once, before learning, as the paper)", low=0),
+        Param("local_target", "augmented", "choice", "what rule (7) bootstraps an agent's local Q from when it "
+              "acts alone and its next state is coordinated: that augmented entry (the paper) or its own "
+              "local Q, as rule (8) (for large maps with many agents; docs/scaling.md)",
+              choices=("augmented", "local")),
         Param("coordinate_collisions", False, "bool", "make (s_i, j, s_j) coordinated for both agents as soon as "
               "they collide there while learning, so that the local Q never pays for a collision (for large "
               "maps with many agents; docs/scaling.md)"),
@@ -92,7 +96,7 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
 def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
                     eval_episodes: int) -> "_core.LearningConfig":
     """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
-    declared) augmented_init, unvisited and max_entries."""
+    declared) augmented_init, unvisited, local_target and max_entries."""
     learning.episodes = episodes
     learning.eval_episodes = eval_episodes
     learning.alpha = params["alpha"]
@@ -102,6 +106,8 @@ def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any],
         learning.init = getattr(_core.AugmentedInit, params["augmented_init"])
     if "unvisited" in params:
         learning.unvisited = getattr(_core.AugmentedInit, params["unvisited"])
+    if "local_target" in params:
+        learning.local_from_augmented = params["local_target"] == "augmented"
     if "max_entries" in params:
         learning.max_entries = params["max_entries"]
     return learning

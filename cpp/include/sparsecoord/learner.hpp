@@ -45,6 +45,12 @@ struct LearningConfig {
   // entry: learning knows nothing there, so its own Q is a better guide than all-zero values,
   // whose tie is broken at random (issue 9: such states caused most of DDL's greedy collisions).
   AugmentedInit unvisited = AugmentedInit::Local;
+  // Rule (7): an agent acting alone whose next state is coordinated bootstraps its local Q
+  // from that augmented entry (true, the paper), or from its own local Q as in rule (8)
+  // (false). On large maps with many agents the augmented values, learned under the others'
+  // interference, drag the local values down until the moves towards the goal fall below
+  // the rest (docs/scaling.md).
+  bool local_from_augmented = true;
   // The most augmented entries, summed over the agents, that learning may create: joint-state
   // tables grow exponentially with the agents, and past this a run stops with
   // EntryLimitExceeded instead of exhausting the machine's memory.
