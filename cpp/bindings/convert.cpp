@@ -4,6 +4,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
+#include <tuple>
 #include <utility>
 
 namespace nb = nanobind;
@@ -24,22 +25,26 @@ std::vector<std::int64_t> augmented_counts(const AgentTables& tables) {
 
 // Per agent, its augmented states as rows [own, s_0, ..., s_{n-1}] (-1: not part of it),
 // sorted, and their action values in the same order.
+// Each agent's entries as two arrays, rows sorted by key: (own, partners) and the 4 values.
+// Sorting pointers to the table's nodes keeps the extra memory at one pointer per entry.
 void add_augmented_tables(nb::dict& out, const AgentTables& tables) {
   const int n_agents = static_cast<int>(tables.augmented.size());
   nb::list keys_out, values_out;
   for (const AugmentedTable& table : tables.augmented) {
-    std::vector<std::pair<std::vector<std::int64_t>, ActionValues>> rows;
-    for (const auto& [key, values] : table) {
-      std::vector<std::int64_t> row{key.own};
-      for (int j = 0; j < n_agents; ++j) row.push_back(key.partner[j]);
-      rows.emplace_back(std::move(row), values);
-    }
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<const AugmentedTable::value_type*> rows;
+    rows.reserve(table.size());
+    for (const auto& entry : table) rows.push_back(&entry);
+    std::sort(rows.begin(), rows.end(), [](const auto* a, const auto* b) {
+      return std::tie(a->first.own, a->first.partner) < std::tie(b->first.own, b->first.partner);
+    });
     std::vector<std::int64_t> keys;
     std::vector<double> values;
-    for (const auto& [row, q] : rows) {
-      keys.insert(keys.end(), row.begin(), row.end());
-      values.insert(values.end(), q.begin(), q.end());
+    keys.reserve(rows.size() * static_cast<std::size_t>(n_agents + 1));
+    values.reserve(rows.size() * kNumActions);
+    for (const auto* row : rows) {
+      keys.push_back(row->first.own);
+      for (int j = 0; j < n_agents; ++j) keys.push_back(row->first.partner[j]);
+      values.insert(values.end(), row->second.begin(), row->second.end());
     }
     keys_out.append(to_numpy(std::move(keys), {rows.size(), static_cast<std::size_t>(n_agents) + 1}));
     values_out.append(to_numpy(std::move(values), {rows.size(), static_cast<std::size_t>(kNumActions)}));
