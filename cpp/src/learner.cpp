@@ -1,10 +1,12 @@
 #include "sparsecoord/learner.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sparsecoord/cycle.hpp"
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/progress.hpp"
+#include "sparsecoord/q_average.hpp"
 #include "sparsecoord/stopwatch.hpp"
 
 #include <string>
@@ -36,9 +38,9 @@ struct AgentView {
 class EpisodeRunner {
  public:
   EpisodeRunner(Game& game, AgentTables& tables, const Coordination& coordination, StepObserver* observer,
-                const LearningConfig& config, const InterruptCheck& interrupted)
+                const LearningConfig& config, const InterruptCheck& interrupted, QAverage* average = nullptr)
       : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
-        interrupted_(interrupted),
+        interrupted_(interrupted), average_(average),
         n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {
     for (const AugmentedTable& table : tables_.augmented) entries_ += static_cast<std::int64_t>(table.size());
   }
@@ -160,6 +162,7 @@ class EpisodeRunner {
     if (inserted) {
       count_new_entry();
       it->second = initial_values(agent, key.own, config_.init);
+      if (averaging()) average_->created(it->second, episode_);
     }
     return it->second;
   }
@@ -210,13 +213,18 @@ class EpisodeRunner {
     const double target = game_.rewards()[agent] + config_.gamma * next_value(agent);
     const int a = actions_[agent];
     if (view_[agent].coordinated) {
-      double& q = entry(agent, view_[agent].key)[a];
-      q += config_.alpha * (target - q);
+      ActionValues& values = entry(agent, view_[agent].key);
+      if (averaging()) average_->before_augmented_update(values, episode_);
+      values[a] += config_.alpha * (target - values[a]);
     } else if (config_.rule == UpdateRule::Paper) {
-      double& q = tables_.local[agent](states_before_[agent], a);
+      const int s = states_before_[agent];
+      if (averaging()) average_->before_local_update(agent, s, tables_.local[agent], episode_);
+      double& q = tables_.local[agent](s, a);
       q += config_.alpha * (target - q);
     }
   }
+
+  bool averaging() const { return average_ && average_->active(episode_); }
 
   Game& game_;
   AgentTables& tables_;
@@ -224,6 +232,7 @@ class EpisodeRunner {
   StepObserver* observer_;
   const LearningConfig& config_;
   const InterruptCheck& interrupted_;
+  QAverage* average_;  // learning only
   int n_;
   std::int64_t entries_ = 0;  // in all agents' augmented tables
   std::int64_t episode_ = 0;  // of the records being played
@@ -273,6 +282,12 @@ void validate(const LearningConfig& c) {
   if (!(c.epsilon >= 0.0 && c.epsilon <= 1.0))
     throw InputError("epsilon must be in [0, 1], got " + std::to_string(c.epsilon));
   if (c.max_entries < 1) throw InputError("max_entries must be >= 1, got " + std::to_string(c.max_entries));
+  if (!(c.average_last >= 0.0 && c.average_last <= 1.0))
+    throw InputError("average_last must be in [0, 1], got " + std::to_string(c.average_last));
+}
+
+std::int64_t averaged_episodes(const LearningConfig& config) {
+  return std::llround(config.average_last * static_cast<double>(config.episodes));
 }
 
 LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
@@ -287,7 +302,8 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   LearningResult result;
   result.tables.local = std::move(initial_q);
   result.tables.augmented.resize(n);
-  EpisodeRunner runner(game, result.tables, coordination, observer, config, interrupted);
+  QAverage average(result.tables.local, config.episodes - averaged_episodes(config), config.episodes);
+  EpisodeRunner runner(game, result.tables, coordination, observer, config, interrupted, &average);
 
   Stopwatch clock;
   result.learning.start(n, config.episodes);
@@ -297,6 +313,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
     runner.run(true, derive_seed(seed, 2 * e), derive_seed(seed, 2 * e + 1), result.learning, result.agent_steps);
     report_progress(Phase::Learning, e + 1, config.episodes);
   }
+  average.finish(result.tables.local);
   result.learning_seconds = clock.seconds();
 
   clock = Stopwatch();

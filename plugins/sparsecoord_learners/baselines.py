@@ -38,7 +38,7 @@ class IQL(_Baseline):
 
     name = "iql"
     parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
-                  ddl_parameter("epsilon"))
+                  ddl_parameter("epsilon"), ddl_parameter("average_last"))
     counts = "always 0: independent learners never augment a state"
     core_run = staticmethod(_core.run_independent)
 
@@ -55,6 +55,6 @@ class JSQ(_Baseline):
                   ddl_parameter("epsilon"),
                   ddl_parameter("augmented_init", default="local",
                                 doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
-                  ddl_parameter("unvisited"), ddl_parameter("max_entries"))
+                  ddl_parameter("unvisited"), ddl_parameter("average_last"), ddl_parameter("max_entries"))
     counts = "joint states entered during learning (entries of the joint-state table), per agent"
     core_run = staticmethod(_core.run_joint)

@@ -58,6 +58,7 @@ class CQ(CoreLearner):
         ddl_parameter("augmented_init", default="local",
                       doc="initial value of a new augmented entry (CQ-learning: the local Q)"),
         ddl_parameter("unvisited"),
+        ddl_parameter("average_last"),
         ddl_parameter("max_entries"),
     )
     counts = ("augmented states (s_k, l, s_l) added online by the second t-test, per agent "

@@ -41,6 +41,7 @@ PARAMETERS = (
     ddl_parameter("augmented_init", default="zero",
                   doc="initial value of a new joint entry (the paper's Algorithm 2, line 16: zero)"),
     ddl_parameter("unvisited"),
+    ddl_parameter("average_last"),
     ddl_parameter("max_entries"),
 )
 

@@ -58,6 +58,11 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
               "agent's own Q ('local') or all-zero values, a tie broken at random ('zero')",
               choices=("local", "zero")),
+        Param("average_last", 0.1, "float",
+              "the evaluated greedy policy acts on the Q-values averaged over the ends of the last this "
+              "fraction of learning episodes (Polyak-Ruppert averaging: a constant alpha leaves noise that "
+              "can make the last episode's greedy policy push against a wall for ever, docs/fidelity.md); "
+              "0: the values the last episode left, as the paper", low=0.0, high=1.0),
         Param("max_entries", DEFAULT_MAX_ENTRIES, "int",
               "the most augmented entries, summed over the agents, learning may create; past it the run "
               f"stops with EntryLimitExceeded (each entry costs about {PEAK_BYTES_PER_ENTRY} bytes of peak "
@@ -96,7 +101,7 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
 def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any], *, episodes: int,
                     eval_episodes: int) -> "_core.LearningConfig":
     """``learning`` with the episode counts and the checked alpha, gamma, epsilon and (when
-    declared) augmented_init, unvisited, local_target and max_entries."""
+    declared) augmented_init, unvisited, local_target, average_last and max_entries."""
     learning.episodes = episodes
     learning.eval_episodes = eval_episodes
     learning.alpha = params["alpha"]
@@ -110,6 +115,7 @@ def learning_config(learning: "_core.LearningConfig", params: Mapping[str, Any],
         learning.local_from_augmented = params["local_target"] == "augmented"
     if "max_entries" in params:
         learning.max_entries = params["max_entries"]
+    learning.average_last = params.get("average_last", 0.0)
     return learning
 
 

@@ -55,7 +55,14 @@ struct LearningConfig {
   // tables grow exponentially with the agents, and past this a run stops with
   // EntryLimitExceeded instead of exhausting the machine's memory.
   std::int64_t max_entries = kDefaultMaxEntries;
+  // The greedy policy that is evaluated acts on the Q-values averaged over the ends of the
+  // last this fraction of learning episodes (q_average.hpp); 0 evaluates the values the last
+  // episode left, as the paper does. Learning itself is the same either way.
+  double average_last = 0.1;
 };
+
+// How many of the final learning episodes average_last averages over.
+std::int64_t averaged_episodes(const LearningConfig& config);
 
 void validate(const LearningConfig& config);
 
