@@ -54,6 +54,8 @@ VARIANTS: Tuple[Variant, ...] = (
             params={"augmented_init": "local"}, learners=("mtga", "ddl-ni")),
     Variant("augmented_init=zero", "new augmented entries start at 0 (Algorithm 2, line 16)",
             params={"augmented_init": "zero"}, learners=("cq", "ddl")),
+    Variant("average_last=0", "the evaluated policy acts on the values the last learning episode left (the paper), "
+            "not on their average over the last 10% of episodes", params={"average_last": 0.0}),
     Variant("unvisited=zero", "greedy play in a coordinated state learning never entered acts on all-zero values",
             params={"unvisited": "zero"}),
     Variant("tau=0.2", "MTGA with the paper's threshold, 0.2 x the largest similarity (DDL's default)",
