@@ -67,8 +67,18 @@ VARIANTS: Tuple[Variant, ...] = (
             params={"threshold_scope": "global"}, learners=("ddl", "ddl-ni")),
     Variant("reidentify_every=0", "Algorithm 1 once, before learning, as the paper (no continued identification)",
             params={"reidentify_every": 0}, learners=("ddl", "ddl-ni")),
-    Variant("coordinate_collisions=True", "a collision while learning makes the pair coordinated at once",
-            params={"coordinate_collisions": True}, learners=("ddl", "ddl-ni")),
+    Variant("coordinate_collisions=True", "a collision while learning makes the pair coordinated at once "
+            "(DDL's default)", params={"coordinate_collisions": True}, learners=("ddl-ni",)),
+    Variant("coordinate_collisions=False", "only Algorithm 1 coordinates (the paper; DDL-NI's default)",
+            params={"coordinate_collisions": False}, learners=("ddl",)),
+    Variant("local_target=augmented", "rule (7) as the paper: acting alone into a coordinated state "
+            "bootstraps from its augmented entry (DDL-NI's default)", params={"local_target": "augmented"},
+            learners=("ddl",)),
+    Variant("local_target=local", "acting alone always bootstraps from the local Q (DDL's default)",
+            params={"local_target": "local"}, learners=("ddl-ni",)),
+    Variant("paper_rules", "DDL with the paper's rule (7) and no coordination from collisions (DDL's "
+            "defaults until December 2026)", params={"local_target": "augmented", "coordinate_collisions": False},
+            learners=("ddl",)),
     Variant("min_samples=3", "an action counts in eq. (4) after 3 samples under a group",
             params={"min_samples": 3}, learners=("ddl", "ddl-ni")),
     Variant("variance_floor=none", "CQ's t-test on the sample variance alone (constant windows: t = +-inf)",

@@ -239,15 +239,24 @@ def test_a_collision_while_learning_coordinates_both_agents_where_they_met(learn
     cells = game.layout.cells
     assert pairs and all(abs(cells[s] - cells[t]).sum() <= 2 for _, s, _, t in pairs)
     assert all((j, t, i, s) in pairs for i, s, j, t in pairs)
-    assert not len(sparsecoord.train(learner, game, **settings).policy.pairs)  # off by default
+    off = sparsecoord.train(learner, game, coordinate_collisions=False, **settings)
+    assert not len(off.policy.pairs)
+
+
+def test_ddl_coordinates_where_agents_collide_by_default_and_ddl_ni_does_not():
+    defaults = {name: {p.name: p.default for p in sparsecoord.get_learner(name).parameters}
+                for name in ("ddl", "ddl-ni")}
+    assert defaults["ddl"]["coordinate_collisions"] and not defaults["ddl-ni"]["coordinate_collisions"]
+    assert (defaults["ddl"]["local_target"], defaults["ddl-ni"]["local_target"]) == ("local", "augmented")
 
 
 def test_coordinating_where_agents_collide_keeps_four_agents_from_livelocking_on_a_large_map():
     # rooms-30x30 with 4 agents: without it, collisions charged to the local Q leave the move
     # towards the goal below its neighbours and two agents shuttle for ever (docs/scaling.md).
     game = sparsecoord.make_game("rooms-30x30-a4-s0", rho=0.8, sigma=-10.0, max_steps=5000)
-    with_it = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30, coordinate_collisions=True)
-    without = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30)
+    with_it = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30)
+    without = sparsecoord.train("ddl", game, seed=0, episodes=1000, eval_episodes=30, coordinate_collisions=False,
+                                local_target="augmented")
     assert min(with_it.summary["reached"]) >= 0.9 > min(without.summary["reached"])
 
 
@@ -257,14 +266,13 @@ def test_the_rule_7_target_matters_only_where_a_next_state_is_coordinated(learne
     # nothing coordinated (tau 1, no re-identification) rule (7) never applies: same run.
     game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
     budget = dict(seed=4, episodes=300, eval_episodes=20)
-    nothing = dict(tau=1.0, reidentify_every=0)
+    nothing = dict(tau=1.0, reidentify_every=0, coordinate_collisions=False)
     same = [sparsecoord.train(learner, game, **budget, **nothing),
             sparsecoord.train(learner, game, local_target="local", **budget, **nothing)]
     for field in ("steps", "reward", "collisions"):
         assert np.array_equal(same[0].curves[field], same[1].curves[field]), field
-    paper = sparsecoord.train(learner, game, **budget)
+    paper = sparsecoord.train(learner, game, local_target="augmented", **budget)
     alone = sparsecoord.train(learner, game, local_target="local", **budget)
-    assert paper.params["local_target"] == "augmented"
     assert not np.array_equal(paper.curves["reward"], alone.curves["reward"])
 
 

@@ -68,9 +68,11 @@ def test_the_last_episodes_policy_can_push_against_a_wall_where_the_average_reac
     # Root seed 2468's first DDL run on CIT (docs/fidelity.md): 50 episodes before and after
     # the end of learning its greedy policy reaches the goal; the last episode left the wall
     # bump beside the goal 0.001 above the move into it.
+    # (with the paper's rule (7) and no coordination from collisions, DDL's earlier defaults).
     game = make_game("CIT", rho=0.8, sigma=-10.0)
-    last = train("ddl", game, seed=2468001, episodes=10_000, eval_episodes=100, average_last=0.0)
-    averaged = train("ddl", game, seed=2468001, episodes=10_000, eval_episodes=100)
+    paper_rules = dict(local_target="augmented", coordinate_collisions=False)
+    last = train("ddl", game, seed=2468001, episodes=10_000, eval_episodes=100, average_last=0.0, **paper_rules)
+    averaged = train("ddl", game, seed=2468001, episodes=10_000, eval_episodes=100, **paper_rules)
     assert last.evaluation["reached"].all(axis=1).mean() < 0.5
     assert averaged.evaluation["reached"].all() and max(averaged.summary["steps"]) < 20
 

@@ -40,13 +40,14 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               choices=("agent", "global")),
         Param("reidentify_every", 500, "int", "run Algorithm 1 again every this many learning episodes, on all "
               "samples so far including the learning steps (0: once, before learning, as the paper)", low=0),
-        Param("local_target", "augmented", "choice", "what rule (7) bootstraps an agent's local Q from when it "
-              "acts alone and its next state is coordinated: that augmented entry (the paper) or its own "
-              "local Q, as rule (8) (for large maps with many agents; docs/scaling.md)",
+        Param("local_target", "augmented" if no_prior else "local", "choice",
+              "what rule (7) bootstraps an agent's local Q from when it acts alone and its next state is "
+              "coordinated: that augmented entry (the paper) or its own local Q, as rule (8); DDL's default "
+              "is 'local', DDL-NI's the paper's 'augmented' (docs/scaling.md, docs/fidelity.md)",
               choices=("augmented", "local")),
-        Param("coordinate_collisions", False, "bool", "make (s_i, j, s_j) coordinated for both agents as soon as "
-              "they collide there while learning, so that the local Q never pays for a collision (for large "
-              "maps with many agents; docs/scaling.md)"),
+        Param("coordinate_collisions", not no_prior, "bool", "make (s_i, j, s_j) coordinated for both agents as "
+              "soon as they collide there while learning, so that the local Q never pays for a collision; on "
+              "for DDL, off for DDL-NI (docs/scaling.md, docs/fidelity.md)"),
         Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
