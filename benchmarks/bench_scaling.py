@@ -43,8 +43,8 @@ try:
            "reached": min(summary["reached"]), "states": summary["augmented_states_total"]}}
 except TimeLimitExceeded:
     out = {{"ok": False, "why": "time limit"}}
-except EntryLimitExceeded:
-    out = {{"ok": False, "why": "max_entries"}}
+except EntryLimitExceeded as exc:
+    out = {{"ok": False, "why": "max_groups" if "max_groups" in str(exc) else "max_entries"}}
 except (MemoryError, ValueError) as exc:
     out = {{"ok": False, "why": type(exc).__name__ + ": " + str(exc)[:80]}}
 out.update(seconds=time.perf_counter() - start, cells=game.layout.n_states,

@@ -1,7 +1,8 @@
 """Budgets. Time: a run past its time_limit stops with TimeLimitExceeded, in the core's loops
 and in a pure-Python learner alike; the CLI reports it and bench records it and goes on.
-Memory: a core run that would create more augmented entries than its max_entries stops with
-EntryLimitExceeded naming the bound; the default bound changes nothing on the paper's maps."""
+Memory: a core run that would create more augmented entries than its max_entries, or keep
+more grouped samples than its max_groups, stops with EntryLimitExceeded naming the bound; the
+default bounds change nothing on the paper's maps."""
 
 import json
 import signal
@@ -13,7 +14,7 @@ import sparsecoord
 from sparsecoord import _core
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.cli import main
-from sparsecoord.limits import DEFAULT_MAX_ENTRIES, MAX_COUNT
+from sparsecoord.limits import DEFAULT_MAX_ENTRIES, DEFAULT_MAX_GROUPS, MAX_COUNT
 
 
 class Spinner(sparsecoord.Learner):
@@ -177,6 +178,79 @@ def test_bench_records_a_refused_run_as_failed(tmp_path, capsys):
     records = statuses(tmp_path / "bounded")
     assert [r["error"]["type"] for r in records] == ["EntryLimitExceeded", "EntryLimitExceeded"]
     assert "raise max_entries" in records[0]["error"]["message"]
+
+
+# -- the memory bound on samples: max_groups -------------------------------------------------
+SAMPLING_LEARNERS = ("ddl", "ddl-ni", "mtga")
+
+
+@pytest.mark.parametrize("learner", SAMPLING_LEARNERS)
+def test_every_learner_that_samples_declares_the_sample_bound(learner):
+    bound = {p.name: p for p in sparsecoord.get_learner(learner).parameters}["max_groups"]
+    assert (bound.kind, bound.default, bound.low, bound.high) == ("int", DEFAULT_MAX_GROUPS, 1, MAX_COUNT)
+
+
+@pytest.mark.parametrize("learner", ["cq", "iql", "jsq"])
+def test_learners_that_do_not_sample_declare_no_sample_bound(learner):
+    assert "max_groups" not in {p.name for p in sparsecoord.get_learner(learner).parameters}
+
+
+def test_the_core_and_python_agree_on_the_default_sample_bound():
+    assert _core.SamplingConfig().max_groups == DEFAULT_MAX_GROUPS
+
+
+@pytest.mark.parametrize("learner", SAMPLING_LEARNERS)
+def test_a_run_past_max_groups_is_refused_naming_the_bound(learner):
+    with pytest.raises(EntryLimitExceeded) as refused:
+        sparsecoord.train(learner, ttg(), episodes=20, eval_episodes=1, max_groups=1)
+    message = str(refused.value)
+    assert message.startswith(f"{learner} on TTG: sampling would keep more than max_groups=1 grouped statistics "
+                              "(s_i, a_i, j, s_j), summed over the 2 agents, after "), message
+    assert "; raise max_groups (about 110 bytes of peak memory each), lower sampling_episodes" in message
+
+
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "mtga"])
+def test_the_sample_bound_allows_exactly_max_groups_and_changes_nothing_below_it(learner):
+    # DDL's continued identification keeps recording while learning: its count includes those steps
+    free = sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5)
+    kept = free.summary["sampled_groups"]
+    assert kept > 0
+    bounded = sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5, max_groups=kept)
+    assert all((bounded.curves[k] == free.curves[k]).all() for k in free.curves)
+    assert bounded.summary["sampled_groups"] == kept
+    with pytest.raises(EntryLimitExceeded, match=f"more than max_groups={kept - 1} "):
+        sparsecoord.train(learner, ttg(), seed=3, episodes=100, eval_episodes=5, max_groups=kept - 1)
+
+
+def test_the_default_sample_bound_cannot_refuse_on_the_paper_maps():
+    """A grouped statistic is (s_i, a_i, j, s_j): at most agents x (agents - 1) x cells^2 x 4."""
+    for entry in sparsecoord.registry().games.values():
+        if entry.source.plugin != "games":
+            continue
+        layout = sparsecoord.make_game(entry.name).layout
+        n, cells = layout.n_agents, layout.n_states
+        assert n * (n - 1) * cells * cells * 4 < DEFAULT_MAX_GROUPS, entry.name
+
+
+@pytest.mark.parametrize("text", ["0", "-3", "2.5"])
+def test_the_cli_refuses_a_bad_sample_bound_on_one_line(capsys, text):
+    assert main(["run", "ddl-ni", "TTG", "--set", f"max_groups={text}"]) == 2
+    assert capsys.readouterr().err == (f"sparsecoord: error: max_groups must be an integer in [1, 1000000000], "
+                                       f"got '{text}'\n")
+
+
+def test_the_cli_reports_a_refused_sampling_on_one_line(capsys):
+    assert main(["run", "mtga", "TTG", "--episodes", "10", "--set", "max_groups=3", "--progress", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sparsecoord: error: mtga on TTG: sampling would keep more than max_groups=3 "), err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_the_core_refuses_a_sample_bound_below_one_too():
+    config = _core.DdlConfig()
+    config.sampling.max_groups = 0
+    with pytest.raises(ValueError, match="max_groups must be >= 1, got 0"):
+        _core.run_ddl(ttg()._core, config, 0)
 
 
 # -- what a run reports about memory ----------------------------------------------------------

@@ -51,7 +51,7 @@ def test_any_value_of_any_parameter_runs_or_is_refused_naming_it(tiny_game, lear
         assert name in str(exc), str(exc)
         return
     except EntryLimitExceeded as exc:  # a valid bound the run needs more than: it says which
-        assert name == "max_entries" and name in str(exc), str(exc)
+        assert name in ("max_entries", "max_groups") and name in str(exc), str(exc)
         return
     assert result.params[name] == declared[name].check(value)
 

@@ -71,6 +71,7 @@ nb::dict mtga_model_dict(const MtgaModel& model, int n_agents, int n_states) {
   out["related_states"] = bindings::identified_counts(model.coordination, n_agents);
   out["degrees"] = bindings::degrees_dict(similarity_entries(model));
   out["sampling_steps"] = model.sampling_steps;
+  out["sampled_groups"] = model.sampled_groups;
   out["sampling_seconds"] = model.sampling_seconds;
   out["identification_seconds"] = model.identification_seconds;
   return out;

@@ -66,7 +66,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("epsilon_min", &SamplingConfig::epsilon_min)
       .def_rw("learn", &SamplingConfig::learn)
       .def_rw("alpha", &SamplingConfig::alpha)
-      .def_rw("gamma", &SamplingConfig::gamma);
+      .def_rw("gamma", &SamplingConfig::gamma)
+      .def_rw("max_groups", &SamplingConfig::max_groups);
   nb::class_<DegreeConfig>(m, "DegreeConfig")
       .def(nb::init<>())
       .def_rw("gamma", &DegreeConfig::gamma)

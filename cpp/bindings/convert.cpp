@@ -98,6 +98,7 @@ nb::dict identified_dict(const IdentifiedModel& model, int n_agents) {
   out["coordinated_states"] = identified_counts(model.coordination, n_agents);
   out["coordinated"] = coordinated_rows(model.coordination);
   out["sampling_steps"] = model.sampling_steps;
+  out["sampled_groups"] = model.sampled_groups;
   out["sampling_seconds"] = model.sampling_seconds;
   out["identification_seconds"] = model.identification_seconds;
   out["identifications"] = model.identifications;

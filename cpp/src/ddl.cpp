@@ -95,6 +95,7 @@ Identification identify_keeping_samples(Game& game, const DdlConfig& config, std
   IdentifiedModel& model = out.model;
   model.individual_q = out.sampled.individual_q;
   model.sampling_steps = out.sampled.samples.steps;
+  model.sampled_groups = out.sampled.samples.groups;
   model.sampling_seconds = out.sampled.seconds;
 
   const Stopwatch clock;
@@ -125,6 +126,7 @@ DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const
   result.learning = learn(game, model.individual_q, model.coordination, observers.empty() ? nullptr : &observers,
                           config.learning, derive_seed(seed, 1), interrupted);
   model.identifications += continued.identifications();
+  model.sampled_groups = identified.sampled.samples.groups;
   if (continued.identifications() > 0) model.degrees = continued.degrees();
   return result;
 }

@@ -117,6 +117,7 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   const SampleSet& samples = sampled.samples;
   model.individual_q = std::move(sampled.individual_q);
   model.sampling_steps = samples.steps;
+  model.sampled_groups = samples.groups;
   model.sampling_seconds = sampled.seconds;
 
   const Stopwatch clock;

@@ -17,6 +17,14 @@ double learning_target(const MatrixRM& q, double reward, int next, bool terminal
   return reward + (terminal ? 0.0 : gamma * q.row(next).maxCoeff());
 }
 
+std::string group_limit_message(const SampleSet& set) {
+  return "sampling would keep more than max_groups=" + std::to_string(set.max_groups) +
+         " grouped statistics (s_i, a_i, j, s_j), summed over the " + std::to_string(set.n_agents) +
+         " agents, after " + std::to_string(set.steps) + " recorded steps and " + std::to_string(set.episodes) +
+         " complete episodes; raise max_groups (about " + std::to_string(kPeakBytesPerGroup) +
+         " bytes of peak memory each), lower sampling_episodes or use fewer agents or a smaller map";
+}
+
 }  // namespace
 
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
@@ -30,7 +38,12 @@ void record_step(SampleSet& set, const Game& game, const std::vector<int>& befor
     agent.local[before[i] * kNumActions + actions[i]].add(r, next);
     for (int j = 0; j < n; ++j) {
       if (j == i || absorbed_before[j]) continue;  // an absorbed partner influences nothing
-      agent.grouped[GroupKey{before[i], j, before[j], actions[i]}.packed()].add(r, next);
+      auto [group, inserted] = agent.grouped.try_emplace(GroupKey{before[i], j, before[j], actions[i]}.packed());
+      if (inserted && ++set.groups > set.max_groups) {
+        agent.grouped.erase(group);
+        throw EntryLimitExceeded(group_limit_message(set));
+      }
+      group->second.add(r, next);
     }
   }
 }
@@ -67,6 +80,7 @@ void validate(const SamplingConfig& c) {
   probability(c.epsilon_min, "epsilon floor");
   probability(c.alpha, "alpha");
   if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
+  if (c.max_groups < 1) throw InputError("max_groups must be >= 1, got " + std::to_string(c.max_groups));
 }
 
 SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& config, std::uint64_t seed,
@@ -78,6 +92,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
   SampleSet set;
   set.n_agents = n;
   set.n_states = game.n_states();
+  set.max_groups = config.max_groups;
   set.agents.resize(n);
   for (auto& agent : set.agents) agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);
 

@@ -25,6 +25,7 @@ PARAMETERS = (
     ddl_parameter("sampling_epsilon"),
     ddl_parameter("epsilon_decay"),
     ddl_parameter("epsilon_min"),
+    ddl_parameter("max_groups"),
     Param("distance", "one_step", "choice",
           "state distance: one step with K under the ground metric, or the Ferns et al. fixed point",
           choices=DISTANCES),

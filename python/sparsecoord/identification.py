@@ -13,7 +13,7 @@ import numpy as np
 
 from sparsecoord import _core
 from sparsecoord.game import Game, check_int, check_seed, make_game
-from sparsecoord.limits import DEFAULT_MAX_ENTRIES, PEAK_BYTES_PER_ENTRY
+from sparsecoord.limits import DEFAULT_MAX_ENTRIES, DEFAULT_MAX_GROUPS, PEAK_BYTES_PER_ENTRY, PEAK_BYTES_PER_GROUP
 from sparsecoord.params import Param, resolve
 
 METRICS = ("discrete", "shortest_path", "bisimulation")
@@ -33,6 +33,10 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
         Param("epsilon_decay", 0.99 if no_prior else 1.0, "float", "d_eps, per sampling episode",
               low=0.0, high=1.0),
         Param("epsilon_min", 0.1, "float", "m_eps, floor of the decayed sampling exploration", low=0.0, high=1.0),
+        Param("max_groups", DEFAULT_MAX_GROUPS, "int",
+              "the most grouped sample statistics (s_i, a_i, j, s_j), summed over the agents, that sampling "
+              "and continued identification may keep; past it the run stops with EntryLimitExceeded (each "
+              f"costs about {PEAK_BYTES_PER_GROUP} bytes of peak memory)", low=1),
         Param("metric", "discrete", "choice", "ground metric of the Kantorovich term", choices=METRICS),
         Param("min_samples", 1, "int", "samples an action needs under a group to count in eq. (4)", low=1),
         Param("tau", 0.2, "float", "threshold as a fraction of the largest degree", low=0.0, high=1.0),
@@ -85,6 +89,7 @@ def ddl_config(params: Dict[str, Any], *, no_prior: bool, episodes: int = 0,
     sampling.epsilon_min = params["epsilon_min"]
     sampling.alpha = params["alpha"]
     sampling.gamma = params["gamma"]
+    sampling.max_groups = params["max_groups"]
     config.sampling = sampling
     degree = config.degree
     degree.gamma = params["gamma"]

@@ -134,6 +134,8 @@ def result_from_core(learner: Learner, game: Game, seed: int, params: Mapping[st
     summary["augmented_states_total"] = int(sum(counts))
     summary["augmented_states_mean"] = float(np.mean(counts)) if counts else 0.0
     summary["augmented_entries"] = [int(x) for x in raw.get("augmented_entries", [])]
+    if "sampled_groups" in raw:  # learners that sample (DDL, DDL-NI, MTGA): what max_groups bounds
+        summary["sampled_groups"] = int(raw["sampled_groups"])
     timings = {key: float(raw[key]) for key in ("sampling_seconds", "identification_seconds",
                                                 "learning_seconds", "evaluation_seconds") if key in raw}
     summary["seconds"] = {**timings, "total": wall_seconds}

@@ -54,6 +54,7 @@ struct IdentifiedModel {
   std::vector<DegreeEntry> degrees;    // grouped, every sampled (s_i, j, s_j)
   PairwiseCoordination coordination;
   std::int64_t sampling_steps = 0;  // Algorithm 1's sampling only
+  std::int64_t sampled_groups = 0;  // grouped statistics kept, learning's own steps included
   double sampling_seconds = 0.0;
   double identification_seconds = 0.0;
   std::int64_t identifications = 1;  // 1 + the times Algorithm 1 ran again while learning

@@ -20,7 +20,8 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A run would create more augmented entries than LearningConfig::max_entries allows.
+// A run would create more augmented entries than LearningConfig::max_entries allows, or keep
+// more grouped samples than SamplingConfig::max_groups.
 class EntryLimitExceeded : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

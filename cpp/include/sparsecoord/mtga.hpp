@@ -69,6 +69,7 @@ struct MtgaModel {
   std::vector<double> threshold;   // per agent: related where similarity > threshold
   JointCoordination coordination;
   std::int64_t sampling_steps = 0;
+  std::int64_t sampled_groups = 0;  // grouped statistics sampling kept
   double sampling_seconds = 0.0;
   double identification_seconds = 0.0;
 };

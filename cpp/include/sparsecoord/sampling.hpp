@@ -42,12 +42,24 @@ struct AgentSamples {
   const TransitionStats& at(int state, int action) const { return local[state * kNumActions + action]; }
 };
 
+// Peak memory per grouped statistic, measured (docs/limits.md: DDL-NI on rooms-100x100-a2-s0
+// stopped at 4 and 8 million): its hash-table node and its histogram of next states.
+inline constexpr int kPeakBytesPerGroup = 110;
+// The default bound on grouped statistics: 20 million keep them near 2.2 GB.
+inline constexpr std::int64_t kDefaultMaxGroups = 20'000'000;
+
 struct SampleSet {
   int n_agents = 0;
   int n_states = 0;
   std::int64_t episodes = 0;
   std::int64_t steps = 0;
   std::vector<AgentSamples> agents;
+  // Grouped statistics (s_i, a_i, j, s_j) summed over the agents, and how many may be kept:
+  // they grow with the pairs of states the agents visit together, which on a large map with
+  // a random walk is far more than memory holds; past the bound recording stops with
+  // EntryLimitExceeded.
+  std::int64_t groups = 0;
+  std::int64_t max_groups = kDefaultMaxGroups;
 };
 
 struct SamplingConfig {
@@ -58,12 +70,14 @@ struct SamplingConfig {
   bool learn = false;           // DDL-NI: update the individual Q while sampling (eq. 3)
   double alpha = 0.05;
   double gamma = 0.9;
+  std::int64_t max_groups = kDefaultMaxGroups;  // SampleSet::max_groups
 };
 
 void validate(const SamplingConfig& config);
 
 // Records one game step (taken from `before` with `actions`) into `set`: per local (s_i, a_i)
-// and grouped by each other agent still acting. Does not count the step.
+// and grouped by each other agent still acting. Does not count the step. Throws
+// EntryLimitExceeded when a new grouped statistic would pass set.max_groups.
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
                  const std::vector<std::uint8_t>& absorbed_before, const std::vector<int>& actions);
 
