@@ -46,6 +46,8 @@ VARIANTS: Tuple[Variant, ...] = (
     Variant("defaults", "the library's defaults"),
     Variant("reward_model=arrival", "goal reward paid on arrival only, wall bumps only when the move succeeds",
             game={"reward_model": "arrival"}),
+    Variant("reward_noise=1", "every reward gets normal noise of spread 1 (the paper's \"expected\" rewards; "
+            "CQ-learning's original experiments)", game={"reward_noise": 1.0}),
     Variant("standing_collisions=True", "moving into an agent that stays is a collision",
             game={"standing_collisions": True}),
     Variant("swap_collisions=False", "agents that swap cells pass each other", game={"swap_collisions": False}),
@@ -87,6 +89,9 @@ VARIANTS: Tuple[Variant, ...] = (
             params={"bootstrap": "next_state"}, learners=("cq",)),
     Variant("joint_sampling=after_detection", "CQ feeds joint windows at every visit after a rejection",
             params={"joint_sampling": "after_detection"}, learners=("cq",)),
+    Variant("reward_noise=1,joint_sampling=after_detection", "CQ with noisy rewards and joint windows fed at "
+            "every visit after a rejection: the most augmented states of any CQ reading",
+            game={"reward_noise": 1.0}, params={"joint_sampling": "after_detection"}, learners=("cq",)),
 )
 
 

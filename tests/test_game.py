@@ -188,6 +188,25 @@ def test_success_probability_rho(game_from):
     assert abs(successes / n - rho) < bound
 
 
+def test_reward_noise_adds_normal_noise_of_the_given_spread_to_every_reward(game_from):
+    # rho 1: moves always succeed, so the same actions give the same path with or without
+    # noise, and the difference of the rewards is the noise alone
+    def rewards(noise):
+        game = game_from("1..a", rho=1.0, reward_noise=noise)
+        game.reset(99)
+        out = []
+        for t in range(20_000):
+            out.append(game.step([RIGHT if t % 2 else LEFT]).rewards[0])  # bumps the edge, then back
+        return np.array(out)
+
+    nominal, noisy = rewards(0.0), rewards(2.0)
+    assert set(np.unique(nominal)) <= {0.0, -1.0}
+    difference = noisy - nominal
+    assert abs(difference.mean()) < 4.5 * 2.0 / math.sqrt(difference.size)
+    assert abs(difference.std() - 2.0) < 0.05
+    assert np.array_equal(noisy, rewards(2.0))  # the episode's seed fixes the noise too
+
+
 def test_same_seed_same_episode_and_different_seeds_differ():
     def trajectory(seed):
         game = sparsecoord.make_game("ISR", rho=0.8)
@@ -243,6 +262,9 @@ def test_solo_model_is_the_agent_alone(reward_model, paid):
     ("reset", "home", ValueError, "reset must be one of 'previous', 'start'"),
     ("unilateral", "yes", TypeError, "unilateral must be True or False"),
     ("max_steps", 0, ValueError, "max_steps must be an integer in [1, 1000000000]"),
+    ("reward_noise", -0.5, ValueError, "reward_noise must be a finite number in [0.0, inf], got -0.5"),
+    ("reward_noise", math.inf, ValueError, "reward_noise must be a finite number in [0.0, inf]"),
+    ("reward_noise", True, TypeError, "reward_noise must be a real number"),
     ("speed", 3, ValueError, "unknown game option(s) speed"),
 ])
 def test_options_are_validated(option, value, error, words):

@@ -72,6 +72,15 @@ def test_a_greedy_livelock_counts_to_the_step_limit_as_if_played_out(learner):
     assert np.array_equal([e.reached for e in played], run.evaluation["reached"])
 
 
+def test_with_reward_noise_a_deterministic_game_is_played_out_not_accounted_as_a_cycle():
+    # the cycle's states repeat but its rewards do not: every step must be played
+    game = make_game("TTG", rho=1.0, sigma=0.0, max_steps=2001, reward_noise=0.5)
+    run = train("cq", game, seed=5, episodes=200, eval_episodes=6)
+    assert (run.evaluation["length"] == 2001).any()
+    played = run.policy.play(game, episodes=6)
+    assert np.array_equal([e.rewards.sum(axis=0) for e in played], run.evaluation["reward"])
+
+
 def test_another_seed_plays_other_episodes(runs):
     game, results = runs
     policy = results["ddl"].policy

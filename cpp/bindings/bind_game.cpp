@@ -44,7 +44,8 @@ int collision_scope(const std::string& name) {
 
 Game make_game(std::shared_ptr<Layout> layout, double rho, double sigma, double goal_reward,
                const std::string& rewards, const std::string& collisions, const std::string& reset,
-               bool swap_collisions, bool standing_collisions, bool unilateral, std::int64_t max_steps) {
+               bool swap_collisions, bool standing_collisions, bool unilateral, std::int64_t max_steps,
+               double reward_noise) {
   GameOptions options;
   options.rho = rho;
   options.sigma = sigma;
@@ -56,6 +57,7 @@ Game make_game(std::shared_ptr<Layout> layout, double rho, double sigma, double 
   options.reset = reset_target(reset);
   options.unilateral = unilateral;
   options.max_steps = max_steps;
+  options.reward_noise = reward_noise;
   return Game(std::move(layout), options);
 }
 
@@ -106,7 +108,7 @@ void bind_game(nb::module_& m) {
       .def(nb::new_(&make_game), "layout"_a, "rho"_a = 1.0, "sigma"_a = -10.0, "goal_reward"_a = NAN,
            "reward_model"_a = "action", "collisions"_a = "default", "reset"_a = "previous",
            "swap_collisions"_a = true, "standing_collisions"_a = false, "unilateral"_a = false,
-           "max_steps"_a = 50000)
+           "max_steps"_a = 50000, "reward_noise"_a = 0.0)
       .def("reset", &Game::reset, "seed"_a, "Starts a new episode; the seed fixes all its random draws.")
       .def("step", &step, "actions"_a,
            "One step; returns (states, rewards, collided, done, truncated).")
@@ -134,6 +136,7 @@ void bind_game(nb::module_& m) {
       .def_prop_ro("standing_collisions", [](const Game& g) { return g.options().standing_collisions; })
       .def_prop_ro("unilateral", [](const Game& g) { return g.options().unilateral; })
       .def_prop_ro("max_steps", [](const Game& g) { return g.options().max_steps; })
+      .def_prop_ro("reward_noise", [](const Game& g) { return g.options().reward_noise; })
       .def_prop_ro("states", [](const Game& g) { return g.states(); })
       .def_prop_ro("absorbed", [](const Game& g) { return std::vector<bool>(g.absorbed().begin(), g.absorbed().end()); })
       .def_prop_ro("steps", &Game::steps)

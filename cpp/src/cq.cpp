@@ -162,7 +162,10 @@ CqResult run_cq(Game& game, const CqConfig& config, std::uint64_t seed, const In
   std::vector<MatrixRM> expected, variances;
   for (int k = 0; k < game.n_agents(); ++k) {
     expected.push_back(solo[k].reward);
-    if (config.variance_floor == VarianceFloor::Solo) variances.push_back(solo[k].reward_variance);
+    // alone, a reward's variance is the model's plus the game's reward noise
+    const double noise = game.options().reward_noise;
+    if (config.variance_floor == VarianceFloor::Solo)
+      variances.push_back(solo[k].reward_variance.array() + noise * noise);
   }
   std::vector<MatrixRM> q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
                                                  config.learning.gamma, derive_seed(seed, 2));

@@ -13,6 +13,8 @@ void validate(const GameOptions& o) {
   if (o.collision_scope < -1 || o.collision_scope > 1)
     throw InputError("collisions must be 'anywhere' or 'shaded'");
   if (o.max_steps < 1) throw InputError("max_steps must be >= 1, got " + std::to_string(o.max_steps));
+  if (!(std::isfinite(o.reward_noise) && o.reward_noise >= 0.0))
+    throw InputError("reward_noise must be a finite number >= 0, got " + std::to_string(o.reward_noise));
 }
 
 Game::Game(std::shared_ptr<const Layout> layout, GameOptions options)
@@ -55,6 +57,7 @@ void Game::step(const int* actions) {
   previous_ = position_;
   propose_moves(actions);
   resolve_collisions();
+  if (options_.reward_noise > 0.0) add_reward_noise();
   position_ = proposed_;
   absorb_arrivals();
   ++steps_;
@@ -115,6 +118,11 @@ void Game::resolve_collisions() {
       if (collided_[k])
         proposed_[k] = options_.reset == ResetTarget::Previous ? previous_[k] : layout_->starts[k];
   }
+}
+
+void Game::add_reward_noise() {
+  for (int i = 0; i < n_agents(); ++i)
+    if (!absorbed_[i]) reward_[i] += options_.reward_noise * rng_.normal();
 }
 
 void Game::absorb_arrivals() {

@@ -98,7 +98,10 @@ class EpisodeRunner {
   }
 
  private:
-  static bool deterministic(const Game& game) { return game.options().rho == 0.0 || game.options().rho == 1.0; }
+  static bool deterministic(const Game& game) {
+    const GameOptions& o = game.options();
+    return (o.rho == 0.0 || o.rho == 1.0) && o.reward_noise == 0.0;
+  }
 
   // The episode cycles from here to its step limit through the steps recorded since `first`:
   // account for them as playing them would (cycle.hpp). Who is absorbed cannot change in a cycle.

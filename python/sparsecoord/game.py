@@ -39,6 +39,7 @@ class GameOptions(TypedDict, total=False):
     standing_collisions: bool
     unilateral: bool
     max_steps: int
+    reward_noise: float
 
 
 class StepResult(NamedTuple):
@@ -144,7 +145,7 @@ class Game:
         return {"rho": c.rho, "sigma": c.sigma, "goal_reward": c.goal_reward, "reward_model": c.reward_model,
                 "collisions": c.collisions, "reset": c.reset_target, "swap_collisions": c.swap_collisions,
                 "standing_collisions": c.standing_collisions, "unilateral": c.unilateral,
-                "max_steps": c.max_steps}
+                "max_steps": c.max_steps, "reward_noise": c.reward_noise}
 
     def _check_agent(self, agent: int) -> None:
         check_int("agent", agent, minimum=0, maximum=self.n_agents - 1)
@@ -164,6 +165,7 @@ OPTION_DEFAULTS: Dict[str, Any] = {
     "standing_collisions": False,
     "unilateral": False,
     "max_steps": 50_000,
+    "reward_noise": 0.0,  # std of normal noise on every reward
 }
 
 
@@ -178,7 +180,9 @@ def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.
     ('previous' or 'start': where a colliding agent goes), ``swap_collisions`` (agents that
     swap cells collide), ``standing_collisions`` (moving into the cell of an agent that stays
     collides; if False only two movers collide), ``unilateral`` (only agent 1 is affected by
-    collisions), ``max_steps`` (1..10**9, ``limits.MAX_COUNT``).
+    collisions), ``max_steps`` (1..10**9, ``limits.MAX_COUNT``), ``reward_noise`` (a finite
+    number >= 0: the standard deviation of normal noise added to every reward an acting agent
+    receives, drawn from the episode's seed; 0, the default, pays the nominal rewards).
     """
     unknown = sorted(set(options) - set(OPTION_DEFAULTS))
     if unknown:
@@ -199,6 +203,7 @@ def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.
         standing_collisions=check_bool("standing_collisions", opts["standing_collisions"]),
         unilateral=check_bool("unilateral", opts["unilateral"]),
         max_steps=check_int("max_steps", opts["max_steps"], minimum=1, maximum=MAX_COUNT),
+        reward_noise=check_real("reward_noise", opts["reward_noise"], low=0.0),
     )
     return Game(core, name)
 

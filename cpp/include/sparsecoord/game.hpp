@@ -10,7 +10,8 @@
 //   whether swaps count (default yes), and whether entering the cell of an agent that stays
 //   does (default no), are options;
 //   resets can cause further collisions, which are resolved the same way;
-// - unilateral: only agent 0 is penalised and bounced; the others move as if alone.
+// - unilateral: only agent 0 is penalised and bounced; the others move as if alone;
+// - reward_noise: every reward an acting agent receives gets normal noise of that spread.
 #pragma once
 
 #include "sparsecoord/layout.hpp"
@@ -40,6 +41,10 @@ struct GameOptions {
                                      // cell of one that stays)
   bool unilateral = false;
   std::int64_t max_steps = 50000;  // step limit per episode, >= 1
+  // Standard deviation of normal noise added to every reward an acting agent receives (the
+  // paper speaks of "expected" rewards; CQ-learning's original experiments drew them from a
+  // normal distribution). 0: the rewards are the nominal values.
+  double reward_noise = 0.0;
 };
 
 // Throws InputError naming the option when a value is out of range.
@@ -79,6 +84,7 @@ class Game {
   bool collides(int i, int j) const;
   bool moves(int i) const { return proposed_[i] != previous_[i]; }
   bool counts_here(int cell_state) const;
+  void add_reward_noise();
   void absorb_arrivals();
 
   std::shared_ptr<const Layout> layout_;

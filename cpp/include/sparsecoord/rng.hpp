@@ -3,6 +3,7 @@
 // platform and standard library (std::uniform_int_distribution and friends do not).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace sparsecoord {
@@ -46,6 +47,14 @@ class Rng {
 
   // Uniform in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+  // Standard normal (Box-Muller from two uniforms; the second value is not kept, so one draw
+  // always costs two).
+  double normal() {
+    const double u = 1.0 - uniform();  // in (0, 1]
+    const double v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.141592653589793 * v);
+  }
 
   // True with probability p (p outside [0, 1] behaves as the nearest bound).
   bool bernoulli(double p) { return uniform() < p; }
