@@ -7,7 +7,7 @@
 // then occasionally prefers the bump, and greedy play pushes against the wall for 50,000 steps,
 // although the policies 50 episodes earlier and later reach the goal (issue 9, docs/fidelity.md).
 // The average of the values over the last K episode ends keeps learning's fixed point and
-// drops that noise by about sqrt(K / (2 / alpha)).
+// shrinks that noise roughly by sqrt(K alpha / 2) for a value updated once per episode.
 //
 // The average is kept lazily, at O(1) per update: a value unchanged since episode `since` has
 // been the value at the end of every episode from `since` on, so it is added to the sum once,
@@ -50,7 +50,7 @@ class QAverage {
   static void advance(Running& running, const double* values, std::int64_t episode);
 
   std::int64_t first_, end_;
-  std::vector<std::vector<Running>> local_;  // per agent, per state; empty until the window opens
+  std::vector<std::vector<Running>> local_;  // per agent, per state; empty without a window
   std::vector<std::vector<std::uint8_t>> local_touched_;
   // Keyed by the entry's address: nodes of an unordered_map stay where they are.
   std::unordered_map<ActionValues*, Running> augmented_;
