@@ -274,3 +274,14 @@ def test_the_cli_prints_the_entries_and_the_process_peak(capsys):
     memory = [line for line in capsys.readouterr().out.splitlines() if line.startswith("  memory: ")]
     assert len(memory) == 1 and memory[0].startswith(f"  memory: {entries:,} augmented entries, process peak ")
     assert memory[0].endswith(" MB resident")
+
+
+def test_the_cli_prints_the_grouped_samples_of_a_learner_that_samples(capsys):
+    args = ["run", "ddl-ni", "TTG", "--episodes", "50", "--eval-episodes", "2", "--progress", "0"]
+    assert main(args + ["--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)["summary"]
+    assert main(args) == 0
+    memory = [line for line in capsys.readouterr().out.splitlines() if line.startswith("  memory: ")]
+    entries, groups = sum(summary["augmented_entries"]), summary["sampled_groups"]
+    assert len(memory) == 1 and groups > 0
+    assert memory[0].startswith(f"  memory: {entries:,} augmented entries, {groups:,} grouped samples, process peak ")

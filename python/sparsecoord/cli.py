@@ -365,10 +365,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def memory_line(summary: dict) -> str:
-    """The augmented entries at the end (core learners) and the process's peak resident memory."""
+    """The augmented entries at the end (core learners), the grouped samples kept (learners that
+    sample) and the process's peak resident memory."""
     parts = []
     if "augmented_entries" in summary:
         parts.append(f"{sum(summary['augmented_entries']):,} augmented entries")
+    if "sampled_groups" in summary:
+        parts.append(f"{summary['sampled_groups']:,} grouped samples")
     peak = summary.get("process_peak_rss_mb")
     parts.append("process peak unknown" if peak is None else f"process peak {peak:,.0f} MB resident")
     return ", ".join(parts)
