@@ -52,10 +52,10 @@ VARIANTS: Tuple[Variant, ...] = (
             game={"standing_collisions": True}),
     Variant("swap_collisions=False", "agents that swap cells pass each other", game={"swap_collisions": False}),
     Variant("reset=start", "a colliding agent goes back to its start", game={"reset": "start"}),
-    Variant("augmented_init=local", "new augmented entries copy the local Q (DDL's and CQ-learning's default)",
-            params={"augmented_init": "local"}, learners=("mtga", "ddl-ni")),
-    Variant("augmented_init=zero", "new augmented entries start at 0 (Algorithm 2, line 16)",
-            params={"augmented_init": "zero"}, learners=("cq", "ddl")),
+    Variant("augmented_init=local", "new augmented entries copy the local Q (DDL's, DDL-NI's and CQ-learning's "
+            "default)", params={"augmented_init": "local"}, learners=("mtga",)),
+    Variant("augmented_init=zero", "new augmented entries start at 0 (Algorithm 2, line 16; MTGA's default)",
+            params={"augmented_init": "zero"}, learners=("cq", "ddl", "ddl-ni")),
     Variant("average_last=0", "the evaluated policy acts on the values the last learning episode left (the paper), "
             "not on their average over the last 10% of episodes", params={"average_last": 0.0}),
     Variant("unvisited=zero", "greedy play in a coordinated state learning never entered acts on all-zero values",
@@ -69,18 +69,19 @@ VARIANTS: Tuple[Variant, ...] = (
             params={"threshold_scope": "global"}, learners=("ddl", "ddl-ni")),
     Variant("reidentify_every=0", "Algorithm 1 once, before learning, as the paper (no continued identification)",
             params={"reidentify_every": 0}, learners=("ddl", "ddl-ni")),
-    Variant("coordinate_collisions=True", "a collision while learning makes the pair coordinated at once "
-            "(DDL's default)", params={"coordinate_collisions": True}, learners=("ddl-ni",)),
-    Variant("coordinate_collisions=False", "only Algorithm 1 coordinates (the paper; DDL-NI's default)",
-            params={"coordinate_collisions": False}, learners=("ddl",)),
+    Variant("coordinate_collisions=False", "only Algorithm 1 coordinates (the paper)",
+            params={"coordinate_collisions": False}, learners=("ddl", "ddl-ni")),
     Variant("local_target=augmented", "rule (7) as the paper: acting alone into a coordinated state "
             "bootstraps from its augmented entry (DDL-NI's default)", params={"local_target": "augmented"},
             learners=("ddl",)),
     Variant("local_target=local", "acting alone always bootstraps from the local Q (DDL's default)",
             params={"local_target": "local"}, learners=("ddl-ni",)),
-    Variant("paper_rules", "DDL with the paper's rule (7) and no coordination from collisions (DDL's "
-            "defaults until December 2026)", params={"local_target": "augmented", "coordinate_collisions": False},
+    Variant("paper_rules", "DDL with the paper's rule (7) and Algorithm 1 alone (its defaults until December "
+            "2026)", params={"local_target": "augmented", "coordinate_collisions": False},
             learners=("ddl",)),
+    Variant("paper_rules_ddl_ni", "DDL-NI with Algorithm 1 alone and zero new entries (its defaults until "
+            "December 2026)", params={"coordinate_collisions": False, "augmented_init": "zero"},
+            learners=("ddl-ni",)),
     Variant("min_samples=3", "an action counts in eq. (4) after 3 samples under a group",
             params={"min_samples": 3}, learners=("ddl", "ddl-ni")),
     Variant("variance_floor=none", "CQ's t-test on the sample variance alone (constant windows: t = +-inf)",

@@ -243,10 +243,11 @@ def test_a_collision_while_learning_coordinates_both_agents_where_they_met(learn
     assert not len(off.policy.pairs)
 
 
-def test_ddl_coordinates_where_agents_collide_by_default_and_ddl_ni_does_not():
+def test_both_coordinate_where_agents_collide_by_default_and_only_ddl_leaves_rule_7():
     defaults = {name: {p.name: p.default for p in sparsecoord.get_learner(name).parameters}
                 for name in ("ddl", "ddl-ni")}
-    assert defaults["ddl"]["coordinate_collisions"] and not defaults["ddl-ni"]["coordinate_collisions"]
+    assert defaults["ddl"]["coordinate_collisions"] and defaults["ddl-ni"]["coordinate_collisions"]
+    assert defaults["ddl"]["augmented_init"] == defaults["ddl-ni"]["augmented_init"] == "local"
     assert (defaults["ddl"]["local_target"], defaults["ddl-ni"]["local_target"]) == ("local", "augmented")
 
 
@@ -271,8 +272,10 @@ def test_the_rule_7_target_matters_only_where_a_next_state_is_coordinated(learne
             sparsecoord.train(learner, game, local_target="local", **budget, **nothing)]
     for field in ("steps", "reward", "collisions"):
         assert np.array_equal(same[0].curves[field], same[1].curves[field]), field
-    paper = sparsecoord.train(learner, game, local_target="augmented", **budget)
-    alone = sparsecoord.train(learner, game, local_target="local", **budget)
+    # where it applies it changes learning (zero new entries: an augmented value differs from
+    # the local one from the start)
+    paper = sparsecoord.train(learner, game, local_target="augmented", augmented_init="zero", **budget)
+    alone = sparsecoord.train(learner, game, local_target="local", augmented_init="zero", **budget)
     assert not np.array_equal(paper.curves["reward"], alone.curves["reward"])
 
 

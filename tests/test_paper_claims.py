@@ -79,7 +79,7 @@ def test_stochastic_ddl_rises_faster_than_cq_and_mtga_and_ends_highest_on_cmu():
     """Figure 6 and §4.2.2 on CMU (rho 0.8, sigma -10, full learning budget): over the first
     1,000 learning episodes DDL's ARPS is above CQ-learning's (which detects its states while
     learning) and MTGA's, and its final ARPS is above MTGA's and DDL-NI's. Against CQ the
-    final ARPS is a tie here (6.29 against 6.24, Mann-Whitney p = 0.19 over 10 runs:
+    final ARPS is a tie here (6.28 against 6.25, Mann-Whitney p = 0.34 over 10 runs:
     docs/results.md), where the paper's CQ never converged."""
     game = sparsecoord.make_game("CMU", rho=0.8, sigma=-10.0)
     budget = {"episodes": 10_000, "eval_episodes": 100}
@@ -92,6 +92,17 @@ def test_stochastic_ddl_rises_faster_than_cq_and_mtga_and_ends_highest_on_cmu():
             final[name].append(np.mean(run.summary["arps"]))
     assert np.mean(early["ddl"]) > max(np.mean(early["cq"]), np.mean(early["mtga"])), early
     assert np.mean(final["ddl"]) > max(np.mean(final["mtga"]), np.mean(final["ddl-ni"])), final
+
+
+@pytest.mark.parametrize("name", ["TTG", "HG"])
+def test_stochastic_ddl_ni_rises_faster_than_cq_early(name):
+    """Figure 6 (rho 0.8, sigma -10): over the first 1,000 learning episodes DDL-NI's ARPS is
+    above CQ-learning's, although CQ starts from the optimal individual Q and DDL-NI from
+    what 500 sampling episodes taught it. (Not on CMU here: docs/fidelity.md.)"""
+    game = sparsecoord.make_game(name, rho=0.8, sigma=-10.0)
+    early = {learner: [sparsecoord.train(learner, game, seed=seed, episodes=1000, eval_episodes=0)
+                       .curves["arps"].mean() for seed in SEEDS] for learner in ("ddl-ni", "cq")}
+    assert np.mean(early["ddl-ni"]) > np.mean(early["cq"]), early
 
 
 def test_without_collision_penalty_mtga_similarities_are_all_zero():

@@ -49,16 +49,16 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               "coordinated: that augmented entry (the paper) or its own local Q, as rule (8); DDL's default "
               "is 'local', DDL-NI's the paper's 'augmented' (docs/scaling.md, docs/fidelity.md)",
               choices=("augmented", "local")),
-        Param("coordinate_collisions", not no_prior, "bool", "make (s_i, j, s_j) coordinated for both agents as "
-              "soon as they collide there while learning, so that the local Q never pays for a collision; on "
-              "for DDL, off for DDL-NI (docs/scaling.md, docs/fidelity.md)"),
+        Param("coordinate_collisions", True, "bool", "make (s_i, j, s_j) coordinated for both agents as soon as "
+              "they collide there while learning, so that the local Q never pays for a collision (not in the "
+              "paper; docs/scaling.md, docs/fidelity.md)"),
         Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
-        Param("augmented_init", "zero" if no_prior else "local", "choice",
-              "initial value of a new augmented entry: zero (Algorithm 2, line 16) or the agent's own "
-              "Q(s_i, .); DDL's default is 'local' (docs/fidelity.md), DDL-NI's the paper's 'zero'",
-              choices=("zero", "local")),
+        Param("augmented_init", "local", "choice",
+              "initial value of a new augmented entry: the agent's own Q(s_i, .) or zero (Algorithm 2, "
+              "line 16; docs/fidelity.md says why 'local')",
+              choices=("local", "zero")),
         Param("unvisited", "local", "choice",
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
               "agent's own Q ('local') or all-zero values, a tie broken at random ('zero')",
