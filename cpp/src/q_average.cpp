@@ -5,10 +5,7 @@ namespace sparsecoord {
 QAverage::QAverage(const std::vector<MatrixRM>& local, std::int64_t first_episode, std::int64_t end_episode)
     : first_(first_episode), end_(end_episode) {
   if (first_ >= end_) return;
-  for (const MatrixRM& q : local) {
-    local_.emplace_back(static_cast<std::size_t>(q.rows()));
-    local_touched_.emplace_back(static_cast<std::size_t>(q.rows()), 0);
-  }
+  for (const MatrixRM& q : local) local_.emplace_back(static_cast<std::size_t>(q.rows()), Running{{}, kUntouched, 0});
 }
 
 void QAverage::advance(Running& running, const double* values, std::int64_t episode) {
@@ -27,10 +24,7 @@ void QAverage::created(ActionValues& values, std::int64_t episode) { running(val
 
 void QAverage::before_local_update(int agent, int state, const MatrixRM& local, std::int64_t episode) {
   Running& r = local_[agent][state];
-  if (!local_touched_[agent][state]) {
-    local_touched_[agent][state] = 1;
-    r.since = r.born = first_;
-  }
+  if (r.since == kUntouched) r.since = r.born = first_;
   advance(r, local.row(state).data(), episode);
 }
 
@@ -44,8 +38,8 @@ void QAverage::finish(std::vector<MatrixRM>& local) {
   for (std::size_t agent = 0; agent < local_.size(); ++agent) {
     MatrixRM& q = local[agent];
     for (Eigen::Index s = 0; s < q.rows(); ++s) {
-      if (!local_touched_[agent][s]) continue;
       Running& r = local_[agent][s];
+      if (r.since == kUntouched) continue;
       advance(r, q.row(s).data(), end_);
       for (int a = 0; a < kNumActions; ++a) q(s, a) = r.sum[a] / static_cast<double>(end_ - r.born);
     }
@@ -55,7 +49,6 @@ void QAverage::finish(std::vector<MatrixRM>& local) {
     for (int a = 0; a < kNumActions; ++a) (*values)[a] = r.sum[a] / static_cast<double>(end_ - r.born);
   }
   local_.clear();
-  local_touched_.clear();
   augmented_.clear();
 }
 

@@ -42,16 +42,17 @@ class QAverage {
  private:
   struct Running {
     ActionValues sum{};
-    std::int64_t since = 0;  // the first episode end not yet in `sum`
+    std::int64_t since = 0;  // the first episode end not yet in `sum` (kUntouched: never updated)
     std::int64_t born = 0;   // the first episode end in the window the entry existed at
   };
+
+  static constexpr std::int64_t kUntouched = -1;
 
   Running& running(ActionValues& values, std::int64_t born);
   static void advance(Running& running, const double* values, std::int64_t episode);
 
   std::int64_t first_, end_;
   std::vector<std::vector<Running>> local_;  // per agent, per state; empty without a window
-  std::vector<std::vector<std::uint8_t>> local_touched_;
   // Keyed by the entry's address: nodes of an unordered_map stay where they are.
   std::unordered_map<ActionValues*, Running> augmented_;
 };
