@@ -15,6 +15,27 @@ def layout_text(map_rows: str, **header: str) -> str:
     return "\n".join(lines + ["map:", textwrap.dedent(map_rows).strip("\n")]) + "\n"
 
 
+def snake_rows(width: int, corridors: int) -> str:
+    """Corridors joined at alternate ends: agent 1 walks all of them to its goal, agent 2
+    stands one step from its own in a dead end of the last row."""
+    rows = []
+    for k in range(corridors):
+        rows.append(list("." * width))
+        if k < corridors - 1:
+            wall = list("#" * width)
+            wall[width - 1 if k % 2 == 0 else 0] = "."
+            rows.append(wall)
+    rows[0][0] = "1"
+    last = rows[-1]
+    goal_col = width - 1 if (corridors - 1) % 2 == 0 else 0
+    last[goal_col] = "a"
+    rows.append(list("#" * width))
+    rows[-1][width // 2] = "2"
+    rows.append(list("#" * width))
+    rows[-1][width // 2] = "b"
+    return "\n".join("".join(r) for r in rows)
+
+
 @pytest.fixture
 def game_from():
     """Builds a game from map rows and header lines: game_from(rows, goal_1='0,3', rho=1.0)."""

@@ -10,6 +10,8 @@ import sparsecoord
 from sparsecoord import _core
 from sparsecoord.cli import main
 
+from conftest import snake_rows
+
 UP, DOWN, LEFT, RIGHT = range(4)
 
 
@@ -32,6 +34,27 @@ def test_value_iteration_satisfies_bellman_equation_with_rho():
     v = np.where(model.terminal, 0.0, q.max(axis=1))
     np.testing.assert_allclose(q[~model.terminal], (model.reward + 0.9 * model.transition @ v)[~model.terminal],
                                atol=1e-8)
+
+
+def test_value_iteration_reaches_states_whose_values_are_far_below_its_tolerance(game_from):
+    # 16 corridors of 31 cells: 510 steps, V about 20 * 0.9^509 = 1e-22 at the start, far below
+    # the 1e-10 an absolute stopping rule would resolve
+    game = game_from(snake_rows(31, 16), rho=1.0)
+    q = _core.value_iteration(game._core, 0, 0.9)
+    dist = game.distances()[:, game.goals[0]]
+    assert dist[game.starts[0]] == 510
+    reachable = [s for s in range(game.n_states[0]) if s != game.goals[0] and np.isfinite(dist[s])]
+    values = np.array([q[s].max() for s in reachable])
+    expected = np.array([20 * 0.9 ** (dist[s] - 1) for s in reachable])
+    np.testing.assert_allclose(values, expected, rtol=1e-8)
+
+
+def test_greedy_play_follows_a_path_far_beyond_the_discount_horizon(game_from):
+    # greedy ties are relative to the best value: an absolute tolerance made every move 200 cells
+    # or more from the goal a tie, and the agent a random walker
+    game = game_from(snake_rows(31, 16), rho=1.0, sigma=-10.0, max_steps=5_000)
+    summary = sparsecoord.train("ddl", game, seed=3, episodes=2, eval_episodes=3).summary
+    assert summary["steps"][0] == 510 and summary["reached"][0] == 1.0
 
 
 # -- model difference degree and coordinated states ---------------------------------------

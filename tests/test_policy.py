@@ -11,6 +11,8 @@ from sparsecoord import RunResult, make_game, train
 from sparsecoord.cli import main
 from sparsecoord.experiments.store import ResultsStore
 
+from conftest import snake_rows
+
 LEARNERS = ["ddl", "ddl-ni", "cq", "mtga", "iql", "jsq"]
 
 
@@ -79,6 +81,32 @@ def test_with_reward_noise_a_deterministic_game_is_played_out_not_accounted_as_a
     assert (run.evaluation["length"] == 2001).any()
     played = run.policy.play(game, episodes=6)
     assert np.array_equal([e.rewards.sum(axis=0) for e in played], run.evaluation["reward"])
+
+
+def test_a_policy_keeps_how_its_ties_compare_small_values(game_from, tmp_path):
+    # exact individual values far from the goal (about 1e-22 here) are compared relatively, in the
+    # run's evaluation and in every replay of its policy, a saved and loaded one too
+    game = game_from(snake_rows(31, 16), rho=1.0, sigma=-10.0, max_steps=5_000)
+    result = train("cq", game, seed=2, episodes=2, eval_episodes=2)
+    assert result.policy.tie_scale < 1e-200
+    assert [e.steps for e in result.policy.play(game, episodes=2)] == [510, 510]
+    loaded = RunResult.load(result.save(tmp_path / "snake.npz"))
+    assert loaded.policy.tie_scale == result.policy.tie_scale
+    assert train("ddl-ni", "ISR", seed=0, episodes=5, eval_episodes=1).policy.tie_scale == 1.0
+
+
+def test_a_policy_saved_before_it_kept_its_tie_scale_loads_with_the_learned_one(runs):
+    _, results = runs
+    arrays = results["ddl"].policy.arrays()
+    del arrays["tie_scale"]
+    assert type(results["ddl"].policy).from_arrays(arrays).tie_scale == 1.0
+
+
+def test_a_tie_scale_outside_its_range_is_refused(runs):
+    game, results = runs
+    policy = dataclasses.replace(results["ddl"].policy, tie_scale=0.0)
+    with pytest.raises(ValueError, match=r"tie_scale must be in \(0, 1\], got 0"):
+        policy.play(game)
 
 
 def test_another_seed_plays_other_episodes(runs):

@@ -119,6 +119,7 @@ nb::dict learning_dict(const LearningResult& r) {
   out["evaluation_seconds"] = r.evaluation_seconds;
   out["agent_steps"] = r.agent_steps;
   out["evaluation_root"] = r.evaluation_root;
+  out["tie_scale"] = r.tie_scale;
   add_augmented_tables(out, r.tables);
   return out;
 }

@@ -14,25 +14,32 @@ void validate(const BaselineConfig& c) {
   validate(c.learning);
 }
 
+namespace {
+
+IndividualKnowledge knowledge_of(const BaselineConfig& config) {
+  return config.from_scratch ? IndividualKnowledge::Sampling : config.knowledge;
+}
+
+}  // namespace
+
 std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed) {
   validate(config);
-  const IndividualKnowledge kind = config.from_scratch ? IndividualKnowledge::Sampling : config.knowledge;
-  return individual_knowledge(game, solo_models(game), kind, config.solo_episodes, config.learning.gamma,
-                              derive_seed(seed, 2));
+  return individual_knowledge(game, solo_models(game), knowledge_of(config), config.solo_episodes,
+                              config.learning.gamma, derive_seed(seed, 2));
 }
 
 LearningResult run_independent(Game& game, const BaselineConfig& config, std::uint64_t seed,
                                const InterruptCheck& interrupted) {
   const NoCoordination none;
-  return learn(game, baseline_initial_q(game, config, seed), none, nullptr, config.learning, derive_seed(seed, 1),
-               interrupted);
+  return learn(game, baseline_initial_q(game, config, seed), none, nullptr,
+               with_tie_scale(config.learning, knowledge_of(config)), derive_seed(seed, 1), interrupted);
 }
 
 LearningResult run_joint(Game& game, const BaselineConfig& config, std::uint64_t seed,
                          const InterruptCheck& interrupted) {
   const FullJointCoordination joint;
-  return learn(game, baseline_initial_q(game, config, seed), joint, nullptr, config.learning, derive_seed(seed, 1),
-               interrupted);
+  return learn(game, baseline_initial_q(game, config, seed), joint, nullptr,
+               with_tie_scale(config.learning, knowledge_of(config)), derive_seed(seed, 1), interrupted);
 }
 
 }  // namespace sparsecoord

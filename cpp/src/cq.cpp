@@ -172,8 +172,8 @@ CqResult run_cq(Game& game, const CqConfig& config, std::uint64_t seed, const In
   CqResult result{PairwiseCoordination(game.n_agents(), game.n_states()), {}, {}, {}};
   CqDetector detector(result.coordination, std::move(expected), config.window, config.significance,
                       config.joint_sampling, std::move(variances));
-  result.learning = learn(game, std::move(q), result.coordination, &detector, config.learning, derive_seed(seed, 1),
-                          interrupted);
+  result.learning = learn(game, std::move(q), result.coordination, &detector,
+                          with_tie_scale(config.learning, config.knowledge), derive_seed(seed, 1), interrupted);
   result.detections = detector.detections();
   result.rejections = detector.rejections();
   return result;

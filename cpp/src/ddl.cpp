@@ -72,7 +72,9 @@ KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowle
   KnowledgeAndSamples out;
   out.solo = solo_models(game);
   out.individual_q = individual_knowledge(game, out.solo, knowledge, solo_episodes, sampling.gamma, derive_seed(seed, 2));
-  out.samples = sample(game, out.individual_q, sampling, derive_seed(seed, 0), interrupted);
+  SamplingConfig with_ties = sampling;
+  with_ties.tie_scale = tie_scale_of(knowledge);
+  out.samples = sample(game, out.individual_q, with_ties, derive_seed(seed, 0), interrupted);
   out.seconds = clock.seconds();
   return out;
 }
@@ -124,7 +126,7 @@ DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const
   if (config.reidentify_every > 0) observers.add(&continued);
   if (config.coordinate_collisions) observers.add(&collisions);
   result.learning = learn(game, model.individual_q, model.coordination, observers.empty() ? nullptr : &observers,
-                          config.learning, derive_seed(seed, 1), interrupted);
+                          with_tie_scale(config.learning, config.knowledge), derive_seed(seed, 1), interrupted);
   model.identifications += continued.identifications();
   model.sampled_groups = identified.sampled.samples.groups;
   if (continued.identifications() > 0) model.degrees = continued.degrees();

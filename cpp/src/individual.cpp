@@ -13,6 +13,11 @@ namespace {
 
 double state_value(const MatrixRM& q, int s) { return q.row(s).maxCoeff(); }
 
+// Changes are measured relative to the value, capped at 1 (absolute from 1 up): far from
+// the goal values are tiny (gamma 0.9: about 1e-10 at 200 cells, 1e-43 at 800), and an
+// absolute bound would stop before they are reached, leaving every move there tied.
+double convergence_scale(double value) { return std::clamp(std::abs(value), kValueFloor, 1.0); }
+
 }  // namespace
 
 MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance, int max_iterations) {
@@ -32,7 +37,7 @@ MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance,
           if (next.probability[k] != 0.0 && !model.terminal[t]) expected += next.probability[k] * value[t];
         }
         const double updated = model.reward(s, a) + gamma * expected;
-        change = std::max(change, std::abs(updated - q(s, a)));
+        change = std::max(change, std::abs(updated - q(s, a)) / convergence_scale(updated));
         q(s, a) = updated;
       }
     }
@@ -51,7 +56,7 @@ MatrixRM solo_q_learning(const Layout& layout, int agent, double rho, const Rewa
   for (std::int64_t e = 0; e < config.episodes; ++e) {
     int s = layout.starts[agent];
     for (std::int64_t step = 0; step < config.max_steps && s != goal; ++step) {
-      const int a = epsilon_greedy(q.row(s).data(), config.epsilon, rng);
+      const int a = epsilon_greedy(q.row(s).data(), config.epsilon, kLearnedTieScale, rng);
       const bool moved = rng.bernoulli(rho);
       const int target = layout.neighbour[s][a];
       const double r = rewards.paid(target, goal, moved);

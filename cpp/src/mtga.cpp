@@ -145,8 +145,8 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
 MtgaResult run_mtga(Game& game, const MtgaConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
   validate(config);
   MtgaResult result{identify_related(game, config, seed, interrupted), {}};
-  result.learning = learn(game, result.model.individual_q, result.model.coordination, nullptr, config.learning,
-                          derive_seed(seed, 1), interrupted);
+  result.learning = learn(game, result.model.individual_q, result.model.coordination, nullptr,
+                          with_tie_scale(config.learning, config.knowledge), derive_seed(seed, 1), interrupted);
   return result;
 }
 

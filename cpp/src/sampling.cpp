@@ -109,7 +109,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
       before = game.states();
       absorbed_before = game.absorbed();
       for (int i = 0; i < n; ++i)
-        actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, policy);
+        actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, config.tie_scale, policy);
       game.step(actions.data());
       record_step(set, game, before, absorbed_before, actions);
       if (config.learn)

@@ -23,6 +23,8 @@ CoordinationKind = Literal["none", "pairwise", "joint", "full_joint"]
 COORDINATION_KINDS = ("none", "pairwise", "joint", "full_joint")
 #: the most greedy episodes one ``play`` call records
 MAX_REPLAY_EPISODES = 10_000
+#: the tie scale of tables learned from zero, and of policies saved before it was kept
+LEARNED_TIE_SCALE = 1.0
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,9 @@ class Policy:
     pairs: npt.NDArray[np.int64]  # (k, 4): agent, state, partner, partner state (pairwise)
     related: npt.NDArray[np.int64]  # (k, 2): agent, state (joint)
     evaluation_seed: int  # play(seed=None) replays the run's own evaluation episodes from it
+    #: below which magnitude greedy ties are absolute: 1 for tables learned from zero, 1e-290 for
+    #: exact individual values (compared relatively; docs/learners.md, "Greedy ties")
+    tie_scale: float = LEARNED_TIE_SCALE
 
     @property
     def n_agents(self) -> int:
@@ -90,7 +95,8 @@ class Policy:
         raw = _core.play_greedy(game._core, self.coordination, [np.ascontiguousarray(q) for q in self.local_q],
                                 [np.ascontiguousarray(k, dtype=np.int64) for k in self.augmented_keys],
                                 [np.ascontiguousarray(v) for v in self.augmented_values],
-                                _rows(self.pairs, 4), _rows(self.related, 2), self.init, root, episodes)
+                                _rows(self.pairs, 4), _rows(self.related, 2), self.init, self.tie_scale, root,
+                                episodes)
         return [Episode(states=e["states"], absorbed=e["absorbed"].astype(bool),
                         coordinated=e["coordinated"].astype(bool), actions=e["actions"],
                         collided=e["collided"].astype(bool), rewards=e["rewards"]) for e in raw["episodes"]]
@@ -100,6 +106,7 @@ class Policy:
         """Named arrays and scalars for an .npz file."""
         out: Dict[str, Any] = {"learner": self.learner, "game": self.game, "coordination": self.coordination,
                                "init": self.init, "evaluation_seed": np.uint64(self.evaluation_seed),
+                               "tie_scale": self.tie_scale,
                                "pairs": self.pairs, "related": self.related}
         for i in range(self.n_agents):
             out[f"local_q/{i}"] = self.local_q[i]
@@ -124,7 +131,8 @@ class Policy:
                                          for i in range(agents)],
                        pairs=np.asarray(arrays["pairs"], dtype=np.int64).reshape(-1, 4),
                        related=np.asarray(arrays["related"], dtype=np.int64).reshape(-1, 2),
-                       evaluation_seed=int(arrays["evaluation_seed"]))
+                       evaluation_seed=int(arrays["evaluation_seed"]),
+                       tie_scale=float(arrays["tie_scale"]) if "tie_scale" in arrays else LEARNED_TIE_SCALE)
         except (KeyError, ValueError, TypeError) as exc:
             raise ValueError(f"{where}: not a saved policy ({exc})") from exc
 
@@ -143,7 +151,8 @@ def policy_from_core(learner: str, game: Game, raw: Mapping[str, Any], coordinat
                   local_q=[np.asarray(q, dtype=np.float64) for q in raw["local_q"]],
                   augmented_keys=[np.asarray(k, dtype=np.int64).reshape(-1, n + 1) for k in raw["augmented_keys"]],
                   augmented_values=[np.asarray(v, dtype=np.float64).reshape(-1, 4) for v in raw["augmented_values"]],
-                  pairs=pairs, related=related, evaluation_seed=int(raw["evaluation_root"]))
+                  pairs=pairs, related=related, evaluation_seed=int(raw["evaluation_root"]),
+                  tie_scale=float(raw["tie_scale"]))
 
 
 def _rows(rows: np.ndarray, width: int) -> np.ndarray:

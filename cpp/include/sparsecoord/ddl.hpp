@@ -24,6 +24,17 @@ enum class IndividualKnowledge {
   Sampling,        // DDL-NI (§3.3): learned from zero during sampling
 };
 
+// How greedy ties treat small values of tables that start from this knowledge (qtable.hpp):
+// exact values are compared relatively, learned ones absolutely below 1.
+inline double tie_scale_of(IndividualKnowledge kind) {
+  return kind == IndividualKnowledge::ValueIteration ? kExactTieScale : kLearnedTieScale;
+}
+
+inline LearningConfig with_tie_scale(LearningConfig config, IndividualKnowledge kind) {
+  config.tie_scale = tie_scale_of(kind);
+  return config;
+}
+
 struct DdlConfig {
   IndividualKnowledge knowledge = IndividualKnowledge::ValueIteration;
   std::int64_t solo_episodes = 1000;  // for SoloQLearning

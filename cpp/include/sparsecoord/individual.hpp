@@ -11,7 +11,8 @@
 namespace sparsecoord {
 
 // Q*(s,a) = R(s,a) + gamma * sum_t T(s,a,t) max_a' Q*(t,a'), terminal states worth 0;
-// iterates until the largest change is below `tolerance` (throws SolverError after max_iter).
+// iterates until no entry changes by `tolerance` times its magnitude, capped at 1 (absolute
+// from 1 up; throws SolverError after max_iter).
 MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance = 1e-10,
                          int max_iterations = 100000);
 

@@ -59,6 +59,10 @@ struct LearningConfig {
   // last this fraction of learning episodes (q_average.hpp); 0 evaluates the values the last
   // episode left, as the paper does. Learning itself is the same either way.
   double average_last = 0.1;
+  // Below which magnitude greedy ties are absolute (qtable.hpp): kLearnedTieScale for tables
+  // learned from zero, kExactTieScale for exact individual values. Each learner sets it from
+  // where its local Q comes from (tie_scale_of in ddl.hpp).
+  double tie_scale = kLearnedTieScale;
 };
 
 // How many of the final learning episodes average_last averages over.
@@ -130,6 +134,7 @@ struct LearningResult {
   double evaluation_seconds = 0.0;
   std::int64_t agent_steps = 0;  // learning phase, summed over acting agents
   std::uint64_t evaluation_root = 0;  // the seed play_greedy got for the evaluation
+  double tie_scale = kLearnedTieScale;  // the config's, which replays of the policy need
 };
 
 // Runs learning then greedy evaluation. Episode e of learning uses the game seed

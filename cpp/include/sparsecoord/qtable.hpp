@@ -40,19 +40,29 @@ inline double max_value(const ActionValues& q) {
   return best;
 }
 
-// Greedy ties: actions whose value is within kTieTolerance * max(1, |best|) of the best
-// are tied, and the tie is broken uniformly at random by the agent's seeded generator.
-// Exact equality is not enough: values that no reward has reached yet drift to subnormal
-// noise (products of alpha and gamma), and an exact argmax turns that noise into a fixed,
-// arbitrary policy whose updates are too small to ever change it (DDL-NI on CMU).
-// A fixed first-index rule would likewise trap a greedy agent against a wall forever.
+// Greedy ties: actions whose value is within kTieTolerance * max(|best|, tie_scale) of the
+// best are tied, and the tie is broken uniformly at random by the agent's seeded generator.
+// - Exact equality is not enough: values that no reward has reached yet drift to subnormal
+//   noise (products of alpha and gamma), and an exact argmax turns that noise into a fixed,
+//   arbitrary policy whose updates are too small to ever change it (DDL-NI on CMU). A fixed
+//   first-index rule would likewise trap a greedy agent against a wall forever.
+// - tie_scale says below which magnitude values are compared absolutely. Values learned from
+//   zero (kLearnedTieScale) carry little information while small, and treating them as ties
+//   keeps an agent exploring there. Exact individual values (value iteration,
+//   kExactTieScale) are compared relatively: with gamma 0.9 a goal 200 cells away is worth
+//   about 1e-10, and an absolute tolerance made every move there a tie, a random walk (the
+//   773-cell path of corridors-100x100-a8-s0).
 inline constexpr double kTieTolerance = 1e-9;
+// Near the subnormal range (below about 1e-308) values carry no usable digits.
+inline constexpr double kValueFloor = 1e-290;
+inline constexpr double kLearnedTieScale = 1.0;
+inline constexpr double kExactTieScale = kValueFloor;
 
 // `tied`, when given, is set to whether the choice was a tie (so it drew from `rng`).
-inline int greedy_action(const double* q, Rng& rng, bool* tied = nullptr) {
+inline int greedy_action(const double* q, double tie_scale, Rng& rng, bool* tied = nullptr) {
   double best = q[0];
   for (int a = 1; a < kNumActions; ++a) best = std::max(best, q[a]);
-  const double floor = best - kTieTolerance * std::max(1.0, std::abs(best));
+  const double floor = best - kTieTolerance * std::max(std::abs(best), tie_scale);
   int chosen = 0;
   std::uint32_t ties = 0;
   for (int a = 0; a < kNumActions; ++a) {
@@ -64,9 +74,9 @@ inline int greedy_action(const double* q, Rng& rng, bool* tied = nullptr) {
   return chosen;
 }
 
-inline int epsilon_greedy(const double* q, double epsilon, Rng& rng) {
+inline int epsilon_greedy(const double* q, double epsilon, double tie_scale, Rng& rng) {
   if (epsilon > 0.0 && rng.bernoulli(epsilon)) return static_cast<int>(rng.below(kNumActions));
-  return greedy_action(q, rng);
+  return greedy_action(q, tie_scale, rng);
 }
 
 }  // namespace sparsecoord

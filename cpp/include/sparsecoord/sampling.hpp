@@ -5,6 +5,7 @@
 
 #include "sparsecoord/game.hpp"
 #include "sparsecoord/interrupt.hpp"
+#include "sparsecoord/qtable.hpp"
 
 #include <cstdint>
 #include <unordered_map>
@@ -71,6 +72,7 @@ struct SamplingConfig {
   double alpha = 0.05;
   double gamma = 0.9;
   std::int64_t max_groups = kDefaultMaxGroups;  // SampleSet::max_groups
+  double tie_scale = kLearnedTieScale;  // greedy ties (qtable.hpp); set from the knowledge sampled with
 };
 
 void validate(const SamplingConfig& config);
