@@ -92,20 +92,27 @@ def test_a_policy_keeps_how_its_ties_compare_small_values(game_from, tmp_path):
     assert [e.steps for e in result.policy.play(game, episodes=2)] == [510, 510]
     loaded = RunResult.load(result.save(tmp_path / "snake.npz"))
     assert loaded.policy.tie_scale == result.policy.tie_scale
+    assert result.policy.augmented_tie_scale == result.policy.tie_scale  # CQ's entries copy the local Q
     assert train("ddl-ni", "ISR", seed=0, episodes=5, eval_episodes=1).policy.tie_scale == 1.0
+    mtga = train("mtga", "ISR", seed=0, episodes=5, eval_episodes=1).policy  # its new entries start at 0
+    assert mtga.tie_scale < 1e-200 and mtga.augmented_tie_scale == 1.0
 
 
 def test_a_policy_saved_before_it_kept_its_tie_scale_loads_with_the_learned_one(runs):
     _, results = runs
     arrays = results["ddl"].policy.arrays()
-    del arrays["tie_scale"]
-    assert type(results["ddl"].policy).from_arrays(arrays).tie_scale == 1.0
+    del arrays["tie_scale"], arrays["augmented_tie_scale"]
+    loaded = type(results["ddl"].policy).from_arrays(arrays)
+    assert loaded.tie_scale == loaded.augmented_tie_scale == 1.0
 
 
 def test_a_tie_scale_outside_its_range_is_refused(runs):
     game, results = runs
     policy = dataclasses.replace(results["ddl"].policy, tie_scale=0.0)
     with pytest.raises(ValueError, match=r"tie_scale must be in \(0, 1\], got 0"):
+        policy.play(game)
+    policy = dataclasses.replace(results["ddl"].policy, augmented_tie_scale=2.0)
+    with pytest.raises(ValueError, match=r"augmented_tie_scale must be in \(0, 1\], got 2"):
         policy.play(game)
 
 

@@ -91,7 +91,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("local_from_augmented", &LearningConfig::local_from_augmented)
       .def_rw("max_entries", &LearningConfig::max_entries)
       .def_rw("average_last", &LearningConfig::average_last)
-      .def_rw("tie_scale", &LearningConfig::tie_scale);
+      .def_rw("tie_scale", &LearningConfig::tie_scale)
+      .def_rw("augmented_tie_scale", &LearningConfig::augmented_tie_scale);
   nb::class_<DdlConfig>(m, "DdlConfig")
       .def(nb::init<>())
       .def_static("ddl_ni", &ddl_ni_defaults)

@@ -83,19 +83,23 @@ nb::dict trajectory_dict(const Trajectory& t) {
   return out;
 }
 
+double checked_tie_scale(const char* name, double scale) {
+  if (!(scale > 0.0 && scale <= 1.0)) throw InputError(std::string(name) + " must be in (0, 1], got " + std::to_string(scale));
+  return scale;
+}
+
 nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Doubles>& local,
                       const std::vector<Integers>& keys, const std::vector<Doubles>& values, const Integers& pairs,
-                      const Integers& related, const std::string& init, double tie_scale, std::uint64_t root,
-                      std::int64_t episodes) {
+                      const Integers& related, const std::string& init, double tie_scale,
+                      double augmented_tie_scale, std::uint64_t root, std::int64_t episodes) {
   AgentTables tables = tables_of(game, local, keys, values);
   const auto coordination = make_coordination(coordination_kind(kind), game.n_agents(), game.n_states(),
                                               rows_of<4>(pairs, "pairs"), rows_of<2>(related, "related"));
   LearningConfig config;
   if (init != "zero" && init != "local") throw InputError("init must be 'zero' or 'local', got '" + init + "'");
   config.unvisited = init == "zero" ? AugmentedInit::Zero : AugmentedInit::Local;
-  if (!(tie_scale > 0.0 && tie_scale <= 1.0))
-    throw InputError("tie_scale must be in (0, 1], got " + std::to_string(tie_scale));
-  config.tie_scale = tie_scale;
+  config.tie_scale = checked_tie_scale("tie_scale", tie_scale);
+  config.augmented_tie_scale = checked_tie_scale("augmented_tie_scale", augmented_tie_scale);
   std::vector<Trajectory> trajectories;
   const EpisodeRecords records = bindings::without_gil([&](const InterruptCheck& check) {
     return play_greedy(game, tables, *coordination, config, root, episodes, &trajectories, check);
@@ -112,6 +116,7 @@ nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Dou
 
 void bind_policy(nb::module_& m) {
   m.def("play_greedy", &play_binding, "game"_a, "coordination"_a, "local_q"_a, "augmented_keys"_a,
-        "augmented_values"_a, "pairs"_a, "related"_a, "init"_a, "tie_scale"_a, "seed"_a, "episodes"_a,
+        "augmented_values"_a, "pairs"_a, "related"_a, "init"_a, "tie_scale"_a,
+        "augmented_tie_scale"_a, "seed"_a, "episodes"_a,
         "Greedy episodes of a kept policy, every step recorded.");
 }

@@ -120,6 +120,7 @@ nb::dict learning_dict(const LearningResult& r) {
   out["agent_steps"] = r.agent_steps;
   out["evaluation_root"] = r.evaluation_root;
   out["tie_scale"] = r.tie_scale;
+  out["augmented_tie_scale"] = r.augmented_tie_scale;
   add_augmented_tables(out, r.tables);
   return out;
 }

@@ -186,19 +186,20 @@ class EpisodeRunner {
   int choose(int agent, double epsilon, bool learning, Rng& policy) {
     const AgentView& v = view_[agent];
     if (v.coordinated) {
-      if (learning) return epsilon_greedy(entry(agent, v.key).data(), epsilon, config_.tie_scale, policy);
+      if (learning)
+        return epsilon_greedy(entry(agent, v.key).data(), epsilon, config_.augmented_tie_scale, policy);
       const auto it = tables_.augmented[agent].find(v.key);
-      const ActionValues values =
-          it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key.own, config_.unvisited);
-      return greedy(values.data(), policy);
+      if (it != tables_.augmented[agent].end()) return greedy(it->second.data(), config_.augmented_tie_scale, policy);
+      const ActionValues values = initial_values(agent, v.key.own, config_.unvisited);  // all 0: a tie anyway
+      return greedy(values.data(), config_.tie_scale, policy);
     }
     const double* local = tables_.local[agent].row(states_before_[agent]).data();
-    return learning ? epsilon_greedy(local, epsilon, config_.tie_scale, policy) : greedy(local, policy);
+    return learning ? epsilon_greedy(local, epsilon, config_.tie_scale, policy) : greedy(local, config_.tie_scale, policy);
   }
 
-  int greedy(const double* values, Rng& policy) {
+  int greedy(const double* values, double tie_scale, Rng& policy) {
     bool tied = false;
-    const int action = greedy_action(values, config_.tie_scale, policy, &tied);
+    const int action = greedy_action(values, tie_scale, policy, &tied);
     tied_ = tied_ || tied;
     return action;
   }
@@ -322,6 +323,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   clock = Stopwatch();
   result.evaluation_root = derive_seed(seed, 1ULL << 62);
   result.tie_scale = config.tie_scale;
+  result.augmented_tie_scale = config.augmented_tie_scale;
   result.evaluation = play_greedy(game, result.tables, coordination, config, result.evaluation_root,
                                   config.eval_episodes, nullptr, interrupted);
   result.evaluation_seconds = clock.seconds();

@@ -63,9 +63,11 @@ class Policy:
     pairs: npt.NDArray[np.int64]  # (k, 4): agent, state, partner, partner state (pairwise)
     related: npt.NDArray[np.int64]  # (k, 2): agent, state (joint)
     evaluation_seed: int  # play(seed=None) replays the run's own evaluation episodes from it
-    #: below which magnitude greedy ties are absolute: 1 for tables learned from zero, 1e-290 for
-    #: exact individual values (compared relatively; docs/learners.md, "Greedy ties")
+    #: below which magnitude greedy ties are absolute, in the local and in the augmented tables:
+    #: 1 for tables learned from zero, 1e-290 for exact individual values (compared relatively;
+    #: docs/learners.md, "Greedy ties")
     tie_scale: float = LEARNED_TIE_SCALE
+    augmented_tie_scale: float = LEARNED_TIE_SCALE
 
     @property
     def n_agents(self) -> int:
@@ -95,8 +97,8 @@ class Policy:
         raw = _core.play_greedy(game._core, self.coordination, [np.ascontiguousarray(q) for q in self.local_q],
                                 [np.ascontiguousarray(k, dtype=np.int64) for k in self.augmented_keys],
                                 [np.ascontiguousarray(v) for v in self.augmented_values],
-                                _rows(self.pairs, 4), _rows(self.related, 2), self.init, self.tie_scale, root,
-                                episodes)
+                                _rows(self.pairs, 4), _rows(self.related, 2), self.init, self.tie_scale,
+                                self.augmented_tie_scale, root, episodes)
         return [Episode(states=e["states"], absorbed=e["absorbed"].astype(bool),
                         coordinated=e["coordinated"].astype(bool), actions=e["actions"],
                         collided=e["collided"].astype(bool), rewards=e["rewards"]) for e in raw["episodes"]]
@@ -106,7 +108,7 @@ class Policy:
         """Named arrays and scalars for an .npz file."""
         out: Dict[str, Any] = {"learner": self.learner, "game": self.game, "coordination": self.coordination,
                                "init": self.init, "evaluation_seed": np.uint64(self.evaluation_seed),
-                               "tie_scale": self.tie_scale,
+                               "tie_scale": self.tie_scale, "augmented_tie_scale": self.augmented_tie_scale,
                                "pairs": self.pairs, "related": self.related}
         for i in range(self.n_agents):
             out[f"local_q/{i}"] = self.local_q[i]
@@ -132,7 +134,8 @@ class Policy:
                        pairs=np.asarray(arrays["pairs"], dtype=np.int64).reshape(-1, 4),
                        related=np.asarray(arrays["related"], dtype=np.int64).reshape(-1, 2),
                        evaluation_seed=int(arrays["evaluation_seed"]),
-                       tie_scale=float(arrays["tie_scale"]) if "tie_scale" in arrays else LEARNED_TIE_SCALE)
+                       tie_scale=_scale(arrays, "tie_scale"),
+                       augmented_tie_scale=_scale(arrays, "augmented_tie_scale"))
         except (KeyError, ValueError, TypeError) as exc:
             raise ValueError(f"{where}: not a saved policy ({exc})") from exc
 
@@ -152,7 +155,11 @@ def policy_from_core(learner: str, game: Game, raw: Mapping[str, Any], coordinat
                   augmented_keys=[np.asarray(k, dtype=np.int64).reshape(-1, n + 1) for k in raw["augmented_keys"]],
                   augmented_values=[np.asarray(v, dtype=np.float64).reshape(-1, 4) for v in raw["augmented_values"]],
                   pairs=pairs, related=related, evaluation_seed=int(raw["evaluation_root"]),
-                  tie_scale=float(raw["tie_scale"]))
+                  tie_scale=float(raw["tie_scale"]), augmented_tie_scale=float(raw["augmented_tie_scale"]))
+
+
+def _scale(arrays: Mapping[str, Any], key: str) -> float:
+    return float(arrays[key]) if key in arrays else LEARNED_TIE_SCALE
 
 
 def _rows(rows: np.ndarray, width: int) -> np.ndarray:

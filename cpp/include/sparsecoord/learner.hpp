@@ -60,9 +60,11 @@ struct LearningConfig {
   // episode left, as the paper does. Learning itself is the same either way.
   double average_last = 0.1;
   // Below which magnitude greedy ties are absolute (qtable.hpp): kLearnedTieScale for tables
-  // learned from zero, kExactTieScale for exact individual values. Each learner sets it from
-  // where its local Q comes from (tie_scale_of in ddl.hpp).
-  double tie_scale = kLearnedTieScale;
+  // learned from zero, kExactTieScale for exact individual values. Each learner sets them
+  // from where its local Q comes from and how new augmented entries start (with_tie_scale in
+  // ddl.hpp).
+  double tie_scale = kLearnedTieScale;            // the local Q
+  double augmented_tie_scale = kLearnedTieScale;  // the augmented entries
 };
 
 // How many of the final learning episodes average_last averages over.
@@ -134,7 +136,8 @@ struct LearningResult {
   double evaluation_seconds = 0.0;
   std::int64_t agent_steps = 0;  // learning phase, summed over acting agents
   std::uint64_t evaluation_root = 0;  // the seed play_greedy got for the evaluation
-  double tie_scale = kLearnedTieScale;  // the config's, which replays of the policy need
+  double tie_scale = kLearnedTieScale;  // the config's two, which replays of the policy need
+  double augmented_tie_scale = kLearnedTieScale;
 };
 
 // Runs learning then greedy evaluation. Episode e of learning uses the game seed
