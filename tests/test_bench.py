@@ -14,6 +14,7 @@ import pytest
 from sparsecoord import plugins
 from sparsecoord.experiments import bench
 from sparsecoord.cli import main
+from sparsecoord.replay import stored_policy
 from sparsecoord.experiments.store import ResultsStore
 from sparsecoord.results import MEASURED_KEYS
 
@@ -352,3 +353,23 @@ def test_two_games_with_one_name_in_a_sweep_are_an_error(tmp_path, capsys):
     other = fake_ttg(tmp_path / "b", source="HG")
     with pytest.raises(ValueError, match="both named 'TTG'"):
         bench.select_games([str(fake), str(other)])
+
+
+def test_bench_game_options_reach_every_run_and_its_stored_identity(tmp_path, capsys):
+    out = tmp_path / "noisy"
+    common = ["bench", "--learners", "ddl,cq", "--games", "ISR", "--runs", "1", "--episodes", "50",
+              "--eval-episodes", "5", "--workers", "1", "--no-report", "--progress", "0", "--out", str(out)]
+    assert main(common + ["--game-option", "reward_noise=2", "--game-option", "reset=start", "--keep-policies"]) == 0
+    records = ResultsStore(out).records()
+    assert len(records) == 2 and all(r["status"] == "ok" for r in records)
+    assert all(r["config"]["game_options"] == {"reset": "start", "reward_noise": 2.0} for r in records)
+    _, replayed = stored_policy(out, "ddl/ISR/stochastic/0")  # replays play the game the run played
+    assert replayed.options["reset"] == "start" and replayed.options["reward_noise"] == 2.0
+    plain = tmp_path / "plain"
+    assert main(common[:-1] + [str(plain)]) == 0
+    assert all("game_options" not in r["config"] for r in ResultsStore(plain).records())
+    capsys.readouterr()
+    assert main(common + ["--game-option", "reset=never"]) == 2  # refused before any run
+    assert "reset" in capsys.readouterr().err
+    assert main(common) == 2  # the noisy directory's runs were made with other options
+    assert "game_options: stored {'reset': 'start', 'reward_noise': 2.0}, now None" in capsys.readouterr().err

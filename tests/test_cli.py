@@ -189,3 +189,36 @@ def test_list_json_shows_parameters_and_disabled_plugins(capsys, monkeypatch, fr
     ddl = next(row for row in listing["learners"] if row["name"] == "ddl")
     assert any(p["name"] == "tau" for p in ddl["parameters"])
     assert listing["disabled"] == ["games"] and listing["games"] == []
+
+
+# -- game options from the command line ------------------------------------------------------
+def test_run_sets_the_games_open_choices_with_game_option(capsys):
+    # the goal reward per attempt (the default) lets a run's reward pass the goal's 20 at rho 0.8;
+    # paid on arrival only, it cannot
+    common = ["run", "ddl", "ISR", "--rho", "0.8", "--episodes", "300", "--eval-episodes", "50", "--json"]
+    assert main(common) == 0
+    per_attempt = json.loads(capsys.readouterr().out)["summary"]
+    assert main(common + ["--game-option", "reward_model=arrival", "--game-option", "swap_collisions=false"]) == 0
+    on_arrival = json.loads(capsys.readouterr().out)["summary"]
+    assert max(per_attempt["reward"]) > 20.0
+    assert max(on_arrival["reward"]) <= 20.0
+
+
+def test_game_option_errors_name_the_option_and_what_it_allows(capsys):
+    base = ["run", "iql", "TTG", "--episodes", "1", "--eval-episodes", "1"]
+    assert main(base + ["--game-option", "reward_model=sometimes"]) == 2
+    one_error(capsys, "reward_model", "arrival", "action", "sometimes")
+    assert main(base + ["--game-option", "standing_collisions=maybe"]) == 2
+    one_error(capsys, "standing_collisions", "true or false", "maybe")
+    assert main(base + ["--game-option", "reward_noise=-1"]) == 2
+    one_error(capsys, "reward_noise", "-1")
+    assert main(base + ["--game-option", "gravity=1"]) == 2
+    one_error(capsys, "gravity", "reward_model", "standing_collisions", "flags of their own")
+    assert main(base + ["--game-option", "max_steps=10"]) == 2
+    one_error(capsys, "max_steps", "flags of their own")
+    assert main(base + ["--game-option", "reward_noise"]) == 2
+    one_error(capsys, "--game-option expects name=value")
+    assert main(["degree", "TTG", "--game-option", "goal_reward=plenty"]) == 2  # degree and replay take them too
+    one_error(capsys, "goal_reward", "a number", "plenty")
+    assert main(["replay", "ddl", "TTG", "--quiet", "--game-option", "collisions=nowhere"]) == 2
+    one_error(capsys, "collisions", "shaded", "nowhere")

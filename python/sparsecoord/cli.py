@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
-from sparsecoord.game import make_game
+from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.plugins import registry
@@ -217,7 +217,7 @@ def build_parser() -> argparse.ArgumentParser:
     from sparsecoord.replay import add_replay_command
     from sparsecoord.experiments.report import add_plot_command, add_report_command
 
-    add_bench_command(commands)  # sweeps, their results directory, tables and figures
+    add_bench_command(commands, add_game_option_argument)  # sweeps, their results directory, tables and figures
     add_report_command(commands)
     add_plot_command(commands)
     add_paper_command(commands)  # the paper's §4: every experiment, one report with verdicts
@@ -233,11 +233,17 @@ def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: f
     parser.add_argument("--sigma", type=float, default=sigma, help=f"collision reward (default {sigma})")
     parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
     parser.add_argument("--max-steps", type=int, default=50_000, help="step limit per episode")
+    add_game_option_argument(parser)
 
 
-def game_from_args(args: argparse.Namespace):
-    return make_game(args.game, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral,
-                     max_steps=args.max_steps)
+def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--game-option", dest="game_options", action="append", default=[], metavar="NAME=VALUE",
+                        help=f"a game option (repeatable): {', '.join(COMMAND_LINE_OPTIONS)}; docs/dynamics.md")
+
+
+def game_from_args(args: argparse.Namespace, source: "str | None" = None):
+    return make_game(args.game if source is None else source, rho=args.rho, sigma=args.sigma,
+                     unilateral=args.unilateral, max_steps=args.max_steps, **parse_game_options(args.game_options))
 
 
 def games_table() -> List[dict]:
@@ -383,8 +389,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
     from sparsecoord.params import parse_assignments
 
     params = parse_assignments(args.variant, ddl_parameters(no_prior=args.variant == "ddl-ni"), args.assignments)
-    games = [make_game(name, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral, max_steps=args.max_steps)
-             for name in degree_game_names(args.game)]
+    games = [game_from_args(args, name) for name in degree_game_names(args.game)]
     for game in games:
         check_degree_agents(args, game.n_agents)
     agent = args.agent - 1

@@ -7,7 +7,7 @@ import math
 import numbers
 from os import PathLike
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Dict, List, Literal, NamedTuple, Optional, Tuple, TypedDict, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Literal, NamedTuple, Optional, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -167,6 +167,44 @@ OPTION_DEFAULTS: Dict[str, Any] = {
     "max_steps": 50_000,
     "reward_noise": 0.0,  # std of normal noise on every reward
 }
+
+
+#: the options a command line sets with ``--game-option NAME=VALUE`` (rho, sigma, unilateral and
+#: max_steps have flags of their own)
+COMMAND_LINE_OPTIONS = ("goal_reward", "reward_model", "collisions", "reset", "swap_collisions",
+                        "standing_collisions", "reward_noise")
+
+
+def parse_game_options(assignments: Iterable[str]) -> Dict[str, Any]:
+    """``["reward_model=arrival", "standing_collisions=true"]`` as ``make_game``'s keyword
+    options; ``make_game`` checks their ranges and choices."""
+    options: Dict[str, Any] = {}
+    for item in assignments:
+        name, sep, text = item.partition("=")
+        name, text = name.strip(), text.strip()
+        if not sep:
+            raise ValueError(f"--game-option expects name=value, got {item!r}")
+        if name not in COMMAND_LINE_OPTIONS:
+            raise ValueError(f"unknown game option {name!r}; allowed: {', '.join(COMMAND_LINE_OPTIONS)} "
+                             "(rho, sigma, unilateral and max_steps have flags of their own)")
+        options[name] = _option_value(name, text)
+    return options
+
+
+def _option_value(name: str, text: str) -> Any:
+    default = OPTION_DEFAULTS[name]
+    if isinstance(default, bool):
+        if text.lower() in ("true", "yes", "on", "1"):
+            return True
+        if text.lower() in ("false", "no", "off", "0"):
+            return False
+        raise ValueError(f"game option {name} must be true or false, got {text!r}")
+    if name in ("goal_reward", "reward_noise"):
+        try:
+            return float(text)
+        except ValueError:
+            raise ValueError(f"game option {name} must be a number, got {text!r}") from None
+    return text
 
 
 def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.0,

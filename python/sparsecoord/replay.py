@@ -19,7 +19,7 @@ from typing import Any, Dict, Iterator, List, Sequence, Tuple
 
 import numpy as np
 
-from sparsecoord.game import Game, make_game
+from sparsecoord.game import Game, make_game, parse_game_options
 from sparsecoord.policy import Episode, Policy
 from sparsecoord.watch import is_terminal
 
@@ -81,7 +81,8 @@ def stored_policy(directory: Path, key: str) -> Tuple[Policy, Game]:
     config = record["config"]
     scenario = config["scenario"]
     game = make_game(config.get("game_source", config["game"]), rho=scenario["rho"], sigma=scenario["sigma"],
-                     unilateral=scenario["unilateral"], max_steps=config["max_steps"])
+                     unilateral=scenario["unilateral"], max_steps=config["max_steps"],
+                     **config.get("game_options", {}))
     return store.load_policy(record), game
 
 
@@ -166,7 +167,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         learner = get_learner(args.source)
         params = parse_assignments(learner.name, learner.parameters, args.assignments)
         game = make_game(args.target, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral,
-                         max_steps=args.max_steps)
+                         max_steps=args.max_steps, **parse_game_options(args.game_options))
         check_int("--episodes", args.episodes, minimum=0, maximum=MAX_COUNT)
         policy = trained_policy(learner.name, game, seed=args.seed, episodes=args.episodes, params=params)
     episodes: List[Episode] = policy.play(game, seed=args.play_seed, episodes=args.play)

@@ -24,7 +24,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, wait
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from datetime import datetime, timezone
-from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -103,6 +103,7 @@ class RunSpec:
     eval_episodes: int
     max_steps: int
     overrides: Tuple[Tuple[str, Any], ...] = ()
+    game_options: Tuple[Tuple[str, Any], ...] = ()  # make_game's, from --game-option
     time_limit: Optional[float] = None  # seconds per run; not part of the run's identity
     progress: float = 0.0  # seconds between the run's progress lines on stderr (0: none); nor this
     keep_policy: bool = False  # store what the run learned (--keep-policies); nor this
@@ -124,6 +125,8 @@ class RunSpec:
                   "overrides": dict(self.overrides)}
         if self.game_source != self.game:
             config["game_source"] = self.game_source
+        if self.game_options:  # absent otherwise, so runs stored before the option still match
+            config["game_options"] = dict(self.game_options)
         return config
 
 
@@ -152,6 +155,7 @@ class Sweep:
     scenarios: List[Scenario]
     protocol: Protocol
     overrides: Dict[str, Dict[str, Any]] = field(default_factory=dict)  # per learner, from --set
+    game_options: Dict[str, Any] = field(default_factory=dict)  # every game's, from --game-option
     time_limit: Optional[float] = None  # seconds per run (--time-limit)
     progress: float = 0.0  # seconds between a run's progress lines (--progress; 0: none)
     keep_policies: bool = False  # store each run's learned policy (--keep-policies)
@@ -167,7 +171,8 @@ class Sweep:
                         overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
                         specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
                                              self.protocol.episodes, self.protocol.eval_episodes,
-                                             self.protocol.max_steps, overrides, self.time_limit,
+                                             self.protocol.max_steps, overrides,
+                                             tuple(sorted(self.game_options.items())), self.time_limit,
                                              self.progress, self.keep_policies))
         return specs
 
@@ -302,7 +307,7 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
         from sparsecoord.learner import train
 
         game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma,
-                         unilateral=spec.scenario.unilateral, max_steps=spec.max_steps)
+                         unilateral=spec.scenario.unilateral, max_steps=spec.max_steps, **dict(spec.game_options))
         with watching(line_writer(spec.label), spec.progress):
             result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
                            eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, **dict(spec.overrides))
@@ -479,12 +484,12 @@ def pending_runs(specs: Sequence[RunSpec], finished: Mapping[str, Mapping[str, A
 
 
 def _difference(stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> str:
-    keys = [k for k in wanted if stored.get(k) != wanted[k]]
-    return "; ".join(f"{k}: stored {stored.get(k)!r}, now {wanted[k]!r}" for k in keys)
+    keys = [k for k in {**stored, **wanted} if stored.get(k) != wanted.get(k)]  # a key may be in one only
+    return "; ".join(f"{k}: stored {stored.get(k)!r}, now {wanted.get(k)!r}" for k in keys)
 
 
 # -- the command ------------------------------------------------------------------------------
-def add_bench_command(commands: Any) -> None:
+def add_bench_command(commands: Any, add_game_option_argument: Callable[[argparse.ArgumentParser], None]) -> None:
     bench = commands.add_parser(
         "bench", help="run learners x games x scenarios x seeds and store the results",
         description="Runs registered learners on games over scenarios and seeds (the paper's protocol "
@@ -512,6 +517,7 @@ def add_bench_command(commands: Any) -> None:
     bench.add_argument("--keep-policies", action="store_true",
                        help="store each run's learned policy beside its record (policies/*.npz; "
                             "sparsecoord replay DIR KEY plays it)")
+    add_game_option_argument(bench)
     bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                        help="a learner parameter, applied to the selected learners that declare it (repeatable)")
     bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
@@ -551,8 +557,19 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
     if args.time_limit is not None and args.dask:
         raise ValueError("--time-limit needs local workers (a timer in each run's process), not --dask")
     time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
-    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments),
+    game_options = checked_game_options(args.game_options, games)
+    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments), game_options,
                  time_limit, check_interval(args.progress), args.keep_policies), missing
+
+
+def checked_game_options(assignments: Sequence[str], games: Sequence[GameChoice]) -> Dict[str, Any]:
+    """--game-option's options, refused before the sweep if a game would refuse them."""
+    from sparsecoord.game import make_game, parse_game_options
+
+    options = parse_game_options(assignments)
+    for game in games:
+        make_game(game.source, **options)
+    return options
 
 
 def _positive_seconds(value: float) -> float:
