@@ -84,7 +84,8 @@ nb::dict trajectory_dict(const Trajectory& t) {
 }
 
 double checked_tie_scale(const char* name, double scale) {
-  if (!(scale > 0.0 && scale <= 1.0)) throw InputError(std::string(name) + " must be in (0, 1], got " + std::to_string(scale));
+  if (!(scale > 0.0 && scale <= 1.0))
+    throw InputError(std::string(name) + " must be in (0, 1], got " + std::to_string(scale));
   return scale;
 }
 

@@ -190,7 +190,8 @@ class EpisodeRunner {
         return epsilon_greedy(entry(agent, v.key).data(), epsilon, config_.augmented_tie_scale, policy);
       const auto it = tables_.augmented[agent].find(v.key);
       if (it != tables_.augmented[agent].end()) return greedy(it->second.data(), config_.augmented_tie_scale, policy);
-      const ActionValues values = initial_values(agent, v.key.own, config_.unvisited);  // all 0: a tie anyway
+      // never entered: the own Q (compared as the local table) or all 0 (a tie whatever the scale)
+      const ActionValues values = initial_values(agent, v.key.own, config_.unvisited);
       return greedy(values.data(), config_.tie_scale, policy);
     }
     const double* local = tables_.local[agent].row(states_before_[agent]).data();
