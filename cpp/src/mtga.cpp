@@ -51,14 +51,16 @@ SoloModel empirical_model(const AgentSamples& samples, const SoloModel& solo, st
   return model;
 }
 
-MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, double gamma) {
+MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, double gamma,
+                            const InterruptCheck& interrupted) {
   const int S = model.n_states, A = model.n_actions;
   if (metric.rows() != S || metric.cols() != S)
     throw InputError("the ground metric must be n_states x n_states (" + std::to_string(S) + ")");
   TransportSolver solver;
   solver.set_checked_cost_bound(check_cost_matrix(metric.data(), S, S, metric.cols(), "metric"));
   MatrixRM d = MatrixRM::Zero(S, S);
-  for (int s = 0; s < S; ++s)
+  for (int s = 0; s < S; ++s) {
+    poll_interrupt(interrupted);
     for (int t = s + 1; t < S; ++t) {
       double value = 0.0;
       for (int a = 0; a < A; ++a) {
@@ -76,12 +78,13 @@ MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, doub
       }
       d(s, t) = d(t, s) = value;
     }
+  }
   return d;
 }
 
 MatrixRM state_distances(const SoloModel& model, const MatrixRM& metric, const MtgaConfig& config,
                          const InterruptCheck& interrupted) {
-  if (config.distance == StateDistance::OneStep) return one_step_distances(model, metric, config.gamma);
+  if (config.distance == StateDistance::OneStep) return one_step_distances(model, metric, config.gamma, interrupted);
   BisimulationOptions options;
   options.c_reward = 1.0;
   options.c_transition = config.gamma;

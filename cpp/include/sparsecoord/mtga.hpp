@@ -52,8 +52,10 @@ void validate(const MtgaConfig& config);
 // The agent's empirical local model from its marginalised samples (see the header comment).
 SoloModel empirical_model(const AgentSamples& samples, const SoloModel& solo, std::int64_t min_samples);
 
-// d(s, t) for all pairs in one step, K under `metric` (n_states x n_states).
-MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, double gamma);
+// d(s, t) for all pairs in one step, K under `metric` (n_states x n_states). Polls
+// `interrupted` once per state: on 10,000 states the pairs take tens of seconds.
+MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, double gamma,
+                            const InterruptCheck& interrupted);
 
 // d(s, t) in the configured form.
 MatrixRM state_distances(const SoloModel& model, const MatrixRM& metric, const MtgaConfig& config,
