@@ -21,6 +21,15 @@ def watched(run, interval=0.01):
     return seen
 
 
+def test_identification_reports_the_agents_it_has_done():
+    # MTGA's state distances take minutes on large maps (about a second here): a watcher sees
+    # identification, not sampling
+    seen = watched(lambda: train("mtga", "rooms-30x30-a4-s0", seed=1, episodes=0, eval_episodes=0,
+                                 sampling_episodes=20))
+    identification = [s for s in seen if s.phase == "identification"]
+    assert identification and all(s.total == 4 and 0 <= s.done <= 4 for s in identification)
+
+
 def test_core_learning_reports_each_phase_with_its_episode_budget():
     game = make_game("CMU", rho=0.8, sigma=-10.0)
     seen = watched(lambda: train("ddl-ni", game, seed=3, episodes=3_000, eval_episodes=400))
@@ -94,7 +103,7 @@ def test_a_python_learner_reports_through_the_same_counter():
 
 
 @pytest.mark.parametrize("phase, done, total, message", [
-    ("training", 1, 2, "phase must be 'sampling', 'learning', 'evaluation' or 'idle'"),
+    ("training", 1, 2, "phase must be 'sampling', 'identification', 'learning', 'evaluation' or 'idle'"),
     ("learning", 3, 2, "done must be in [0, total=2], got 3"),
     ("learning", -1, 2, "done must be in [0, total=2], got -1"),
     ("learning", 0, -5, "total must be >= 0, got -5"),
@@ -121,6 +130,7 @@ def test_interval_zero_watches_nothing():
 def test_snapshots_read_as_a_progress_line():
     assert Snapshot("learning", 4200, 10000, 12.2).describe() == "learning, episode 4,200 of 10,000 (12 s)"
     assert Snapshot("idle", 0, 0, 3.0).describe() == "running (3 s)"
+    assert Snapshot("identification", 3, 8, 40.0).describe() == "identification, agent 3 of 8 (40 s)"
     out = io.StringIO()
     line_writer("ddl on CMU", out)(Snapshot("evaluation", 7, 1000, 1.0))
     assert out.getvalue() == "ddl on CMU: evaluation, episode 7 of 1,000 (1 s)\n"

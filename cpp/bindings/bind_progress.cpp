@@ -15,9 +15,10 @@ using namespace sparsecoord;
 namespace {
 
 Phase phase_from_name(const std::string& name) {
-  for (Phase phase : {Phase::Idle, Phase::Sampling, Phase::Learning, Phase::Evaluation})
+  for (Phase phase : {Phase::Idle, Phase::Sampling, Phase::Identification, Phase::Learning, Phase::Evaluation})
     if (name == phase_name(phase)) return phase;
-  throw InputError("phase must be 'sampling', 'learning', 'evaluation' or 'idle', got '" + name + "'");
+  throw InputError("phase must be 'sampling', 'identification', 'learning', 'evaluation' or 'idle', got '" + name +
+                   "'");
 }
 
 void check_counts(std::int64_t done, std::int64_t total) {

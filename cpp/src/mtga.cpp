@@ -2,6 +2,7 @@
 
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/metric.hpp"
+#include "sparsecoord/progress.hpp"
 #include "sparsecoord/stopwatch.hpp"
 #include "sparsecoord/transport.hpp"
 
@@ -128,6 +129,7 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
                                               ? ground_metrics(game, solo, config.metric, config.metric_options)
                                               : std::vector<GroundCost>(n);
   for (int i = 0; i < n; ++i) {
+    report_progress(Phase::Identification, i, n);
     MatrixRM storage;  // the one-step distance is n x n anyway: a discrete metric is written out here
     const MatrixRM& metric = config.distance == StateDistance::OneStep ? metrics[i].matrix(storage) : storage;
     const MatrixRM sampled = state_distances(empirical_model(samples.agents[i], solo[i], config.min_samples),
@@ -138,6 +140,7 @@ MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t s
   if (config.scope == ThresholdScope::Global)
     std::fill(model.threshold.begin(), model.threshold.end(),
               *std::max_element(model.threshold.begin(), model.threshold.end()));
+  report_progress(Phase::Identification, n, n);
   for (int i = 0; i < n; ++i)
     for (int s = 0; s < game.n_states(); ++s)
       if (model.similarity[i][s] > model.threshold[i]) model.coordination.set_related(i, s);

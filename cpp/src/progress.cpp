@@ -12,6 +12,7 @@ const char* phase_name(Phase phase) {
     case Phase::Sampling: return "sampling";
     case Phase::Learning: return "learning";
     case Phase::Evaluation: return "evaluation";
+    case Phase::Identification: return "identification";
     case Phase::Idle: break;
   }
   return "idle";

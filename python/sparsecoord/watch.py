@@ -1,8 +1,9 @@
 """A run's episode counter, watched from another thread: the progress lines of ``run`` and
 ``bench`` for slow learners.
 
-The core's loops record the episodes they finish (sampling, learning, evaluation) in a slot
-of the thread that runs them, while the GIL is released; a Python learner records its own
+The core's loops record the episodes they finish (sampling, learning, evaluation), and the
+agents whose coordinated states identification has computed, in a slot of the thread that
+runs them, while the GIL is released; a Python learner records its own
 with ``report``. ``watching`` reads the slot every few seconds on a daemon thread and hands
 a ``Snapshot`` to a callback, so a line appears even while the core holds the thread.
 """
@@ -21,7 +22,7 @@ from sparsecoord import _core
 from sparsecoord.limits import MAX_COUNT
 
 #: What a run may be doing; ``idle`` until it reports anything.
-Phase = Literal["idle", "sampling", "learning", "evaluation"]
+Phase = Literal["idle", "sampling", "identification", "learning", "evaluation"]
 
 #: Seconds between progress lines of ``run`` and ``bench`` (``--progress``).
 DEFAULT_INTERVAL = 5.0
@@ -44,12 +45,13 @@ class Snapshot:
     seconds: float  # since the watch began
 
     def describe(self) -> str:
-        """``learning, episode 4,200 of 10,000 (12 s)``, or ``running (12 s)`` before the run
-        has reported anything."""
+        """``learning, episode 4,200 of 10,000 (12 s)``, ``identification, agent 3 of 8 (40 s)``
+        (agents done), or ``running (12 s)`` before the run has reported anything."""
         elapsed = f"({self.seconds:.0f} s)"
         if self.phase == "idle":
             return f"running {elapsed}"
-        return f"{self.phase}, episode {self.done:,} of {self.total:,} {elapsed}"
+        unit = "agent" if self.phase == "identification" else "episode"
+        return f"{self.phase}, {unit} {self.done:,} of {self.total:,} {elapsed}"
 
 
 def check_interval(value: Any, name: str = "--progress") -> float:

@@ -10,7 +10,9 @@
 
 namespace sparsecoord {
 
-enum class Phase : int { Idle = 0, Sampling = 1, Learning = 2, Evaluation = 3 };
+// Sampling, learning and evaluation count episodes; identification counts agents (MTGA's state
+// distances take minutes on large maps).
+enum class Phase : int { Idle = 0, Sampling = 1, Learning = 2, Evaluation = 3, Identification = 4 };
 
 const char* phase_name(Phase phase);
 
