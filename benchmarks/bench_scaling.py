@@ -36,11 +36,15 @@ game = sparsecoord.make_game({game!r}, rho=0.8, sigma=-10.0)
 params = parse_assignments({learner!r}, sparsecoord.registry().learners[{learner!r}].learner.parameters, {params!r})
 start = time.perf_counter()
 try:
-    summary = sparsecoord.train({learner!r}, game, seed={seed}, episodes={episodes}, eval_episodes={eval_episodes},
-                                time_limit={limit}, **params).summary
+    run = sparsecoord.train({learner!r}, game, seed={seed}, episodes={episodes}, eval_episodes={eval_episodes},
+                            time_limit={limit}, **params)
+    summary = run.summary
     out = {{"ok": True, "steps": sum(summary["steps"]) / len(summary["steps"]),
            "collisions": sum(summary["collisions"]) / len(summary["collisions"]),
-           "reached": min(summary["reached"]), "states": summary["augmented_states_total"]}}
+           "reached": min(summary["reached"]), "states": summary["augmented_states_total"],
+           "phases": summary["seconds"]}}
+    if run.degrees is not None:  # the (agent, state, partner, partner state) triples sampling observed
+        out["triples"] = int((run.degrees["partner"] >= 0).sum())
 except TimeLimitExceeded:
     out = {{"ok": False, "why": "time limit"}}
 except EntryLimitExceeded as exc:
@@ -50,6 +54,17 @@ except (MemoryError, ValueError) as exc:
 out.update(seconds=time.perf_counter() - start, cells=game.layout.n_states,
            peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
 print(json.dumps(out))
+"""
+
+IDENTIFY = """
+import json, resource
+import sparsecoord
+game = sparsecoord.make_game({game!r}, rho=0.8, sigma=-10.0)
+table = sparsecoord.degrees(game, seed={seed}, sampling_episodes={episodes})
+print(json.dumps({{"sampling_episodes": {episodes}, "triples": table.triples, "steps": table.sampling_steps,
+                  "groups": table.sampled_groups, "sampling_seconds": table.sampling_seconds,
+                  "identification_seconds": table.identification_seconds,
+                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
 """
 
 BASELINE = "import resource, sparsecoord; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
@@ -64,6 +79,30 @@ def measure(learner: str, game: str, args: argparse.Namespace) -> Dict[str, Any]
         return {"learner": learner, "game": game, "ok": False, "why": f"exit {done.returncode}: "
                 f"{done.stderr.strip().splitlines()[-1][:80] if done.stderr.strip() else ''}"}
     return {"learner": learner, "game": game, **json.loads(done.stdout.strip().splitlines()[-1])}
+
+
+def identify(game: str, episodes: int, args: argparse.Namespace) -> Dict[str, Any]:
+    """Algorithm 1 alone (DDL's sampling and eq. 4) after ``episodes`` sampling episodes."""
+    code = IDENTIFY.format(game=game, seed=args.seed, episodes=episodes)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def identification_table(rows: List[Dict[str, Any]], game: str, baseline: float) -> str:
+    """DDL's identification on one map as sampling grows: what it observed and what it cost,
+    with the growth of identification time and memory in the observed triples."""
+    lines = [f"| sampling episodes | steps | triples | grouped samples | sampling s | identification s | peak MB |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        lines.append(f"| {r['sampling_episodes']} | {r['steps']:,} | {r['triples']:,} | {r['groups']:,} | "
+                     f"{r['sampling_seconds']:.2f} | {r['identification_seconds']:.2f} | {r['peak_mb']:.0f} |")
+    fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
+    x = [r["triples"] for r in rows]
+    growth = [f"On `{game}`: identification time ~ triples^"
+              f"{fmt(slope(x, [r['identification_seconds'] for r in rows]))}, peak memory above the baseline ~ "
+              f"triples^{fmt(slope(x, [max(1.0, r['peak_mb'] - baseline) for r in rows]))}, sampling time ~ "
+              f"steps^{fmt(slope([r['steps'] for r in rows], [r['sampling_seconds'] for r in rows]))}."]
+    return "\n".join(lines) + "\n\n" + "\n".join(growth)
 
 
 def slope(x: Sequence[float], y: Sequence[float]) -> Optional[float]:
@@ -96,6 +135,29 @@ def exponents(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], bas
         fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
         lines.append(f"| {learner} | {fmt(t)} | {fmt(m)} |")
     return "\n".join(lines)
+
+
+def triples_table(rows: List[Dict[str, Any]], learners: Sequence[str]) -> str:
+    """Each finished run's time against the (agent, state, partner, partner state) triples it
+    observed, per phase, and the growth of total and identification time in them."""
+    lines = ["| learner | map | triples | sampling s | identification s | learning s | wall s |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    growth = ["| learner | wall time ~ triples^k | identification time ~ triples^k | runs |", "| --- | --- | --- | --- |"]
+    for learner in learners:
+        done = sorted((r for r in rows if r["learner"] == learner and r.get("ok") and r.get("triples")),
+                      key=lambda r: r["triples"])
+        if not done:
+            continue
+        for r in done:
+            phases = r["phases"]
+            lines.append(f"| {learner} | {r['game']} | {r['triples']:,} | {phases.get('sampling_seconds', 0):.2f} | "
+                         f"{phases.get('identification_seconds', 0):.2f} | {phases.get('learning_seconds', 0):.2f} | "
+                         f"{r['seconds']:.2f} |")
+        x = [r["triples"] for r in done]
+        fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
+        identification = slope(x, [max(1e-4, r["phases"].get("identification_seconds", 0)) for r in done])
+        growth.append(f"| {learner} | {fmt(slope(x, [r['seconds'] for r in done]))} | {fmt(identification)} | {len(done)} |")
+    return "\n".join(lines) + "\n\n" + "\n".join(growth)
 
 
 def plot(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], path: Path, title: str) -> None:
@@ -138,6 +200,10 @@ def main() -> int:
     parser.add_argument("--episodes", type=int, default=1_000)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--triples-map", default="rooms-100x100-a8-s0",
+                        help="the map of the identification sweep ('' to skip it)")
+    parser.add_argument("--triples-sampling", default="25,50,100,200,400,800",
+                        help="sampling episodes of the identification sweep")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--set", dest="params", action="append", default=[], type=_assignment, metavar="KEY=VALUE",
@@ -155,6 +221,8 @@ def main() -> int:
     with ThreadPoolExecutor(args.workers) as pool:
         sizes = list(pool.map(lambda job: {**measure(job[0], job[1], args), "side": job[2]}, by_size))
         agents = list(pool.map(lambda job: {**measure(job[0], job[1], args), "agents": job[2]}, by_agents))
+    sweep = [identify(args.triples_map, n, args) for n in map(int, args.triples_sampling.split(","))] \
+        if args.triples_map else []
     for r in sizes:
         r.setdefault("cells", "-")
     cells_rows = [r for r in sizes if isinstance(r.get("cells"), int)]
@@ -167,7 +235,10 @@ def main() -> int:
         f"### Map size ({args.family}, 2 agents)", table(sizes, "side", "side"),
         exponents([{**r, "cells": r["cells"]} for r in cells_rows], "cells", learners, baseline),
         f"### Agents ({args.family}-{args.agent_side}x{args.agent_side})", table(agents, "agents", "agents"),
-        exponents(agents, "agents", learners, baseline)]) + "\n"
+        exponents(agents, "agents", learners, baseline),
+        "### Time against observed triples (every run above that samples)", triples_table(sizes + agents, learners)]
+        + ([f"### DDL's identification as sampling grows ({args.triples_map}, seed {args.seed})",
+            identification_table(sweep, args.triples_map, baseline)] if sweep else [])) + "\n"
     if args.out:
         Path(args.out).write_text(text)
     print(text)

@@ -106,6 +106,16 @@ def test_global_threshold_scope_uses_the_largest_degree_of_all_agents():
     assert table.threshold[0] == table.threshold[1] == pytest.approx(0.2 * table.degree.max())
 
 
+
+def test_degree_table_reports_what_sampling_observed_and_cost():
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
+    short = sparsecoord.degrees(game, seed=2, sampling_episodes=5)
+    long = sparsecoord.degrees(game, seed=2, sampling_episodes=50)
+    assert short.triples == int((short.partner >= 0).sum()) > 0
+    assert long.triples >= short.triples and long.sampling_steps > short.sampling_steps > 0
+    assert long.sampled_groups >= long.triples  # a group is a triple and an action
+    assert long.sampling_seconds > 0.0 and long.identification_seconds > 0.0
+
 def test_min_samples_drops_sparsely_sampled_groups():
     game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
     loose = sparsecoord.degrees(game, seed=1)

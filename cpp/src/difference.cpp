@@ -56,19 +56,20 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
   for (int i = 0; i < samples.n_agents; ++i) {
-    const auto& grouped = samples.agents[i].grouped;
-    std::vector<std::uint64_t> keys;
-    keys.reserve(grouped.size());
-    for (const auto& entry : grouped) keys.push_back(entry.first);
-    std::sort(keys.begin(), keys.end());  // the actions of one (s_i, j, s_j) become adjacent
+    // Sorted by key, the actions of one (s_i, j, s_j) become adjacent; the statistics travel
+    // with their keys so that no group is looked up in the hash table again.
+    std::vector<std::pair<std::uint64_t, const TransitionStats*>> groups;
+    groups.reserve(samples.agents[i].grouped.size());
+    for (const auto& [packed, stats] : samples.agents[i].grouped) groups.emplace_back(packed, &stats);
+    std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     DegreeTerm term(solo[i], metrics[i], config.gamma);
-    for (std::size_t k = 0; k < keys.size();) {
-      const GroupKey first = GroupKey::unpack(keys[k]);
+    for (std::size_t k = 0; k < groups.size();) {
+      const GroupKey first = GroupKey::unpack(groups[k].first);
       DegreeEntry entry{i, first.state, first.partner, first.partner_state, 0.0, 0, 0};
-      for (; k < keys.size(); ++k) {
-        const GroupKey key = GroupKey::unpack(keys[k]);
+      for (; k < groups.size(); ++k) {
+        const GroupKey key = GroupKey::unpack(groups[k].first);
         if (key.state != first.state || key.partner != first.partner || key.partner_state != first.partner_state) break;
-        const TransitionStats& observed = grouped.at(keys[k]);
+        const TransitionStats& observed = *groups[k].second;
         if (observed.count < config.min_samples) continue;
         entry.degree += term(key.state, key.action, observed);
         entry.samples += observed.count;

@@ -138,6 +138,17 @@ class DegreeTable:
     samples: np.ndarray
     coordinated_states: List[int]
     threshold: List[float]
+    #: what the sampling cost: steps of all agents' episodes, grouped statistics kept, seconds
+    sampling_steps: int = 0
+    sampled_groups: int = 0
+    sampling_seconds: float = 0.0
+    #: seconds of eq. (4) over every group and of the threshold (Algorithm 1, lines 9-18)
+    identification_seconds: float = 0.0
+
+    @property
+    def triples(self) -> int:
+        """How many (agent, state, partner, partner state) groups sampling observed."""
+        return int((self.partner >= 0).sum())
 
     def cell_map(self, agent: int = 0, partner: Optional[int] = None) -> np.ndarray:
         """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls.
@@ -200,4 +211,6 @@ def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", **pa
         tops = [max(tops)] * game.n_agents
     return DegreeTable(game, table["agent"], table["state"], table["partner"], table["partner_state"],
                        table["degree"], table["samples"], list(raw["coordinated_states"]),
-                       [tau * top for top in tops])
+                       [tau * top for top in tops], sampling_steps=int(raw["sampling_steps"]),
+                       sampled_groups=int(raw["sampled_groups"]), sampling_seconds=float(raw["sampling_seconds"]),
+                       identification_seconds=float(raw["identification_seconds"]))
