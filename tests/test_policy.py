@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from sparsecoord import RunResult, make_game, train
+from sparsecoord.policy import Policy
 from sparsecoord.cli import main
 from sparsecoord.experiments.store import ResultsStore
 
@@ -57,6 +58,40 @@ def test_where_learning_never_entered_a_coordinated_state_greedy_play_follows_th
     assert [e.steps for e in alone.play(game, episodes=40)] == list(local.evaluation["length"])
     assert np.mean(zero.evaluation["length"]) > np.mean(local.evaluation["length"])
     assert [e.steps for e in zero.policy.play(game, episodes=40)] == list(zero.evaluation["length"])
+
+
+def hand_made_policy(init: str) -> "Policy":
+    """NJU, agent 1 in its start (state 0) coordinated with agent 2 (state 5) and agent 3 (12):
+    entries with each partner alone, none with both; its own Q says right."""
+    local = [np.zeros((13, 4)) for _ in range(3)]
+    local[0][0] = [0.0, 0.0, 0.0, 9.0]
+    keys = np.array([[0, -1, 5, -1], [0, -1, -1, 12]])
+    values = np.array([[1.0, 5.0, 5.0, 0.0], [5.0, 1.0, 4.0, 0.0]])  # elementwise minimum [1, 1, 4, 0]
+    empty = [np.zeros((0, 4), dtype=np.int64), np.zeros((0, 4))]
+    return Policy(learner="ddl", game="NJU", coordination="pairwise", init=init, local_q=local,
+                  augmented_keys=[keys, empty[0], empty[0]], augmented_values=[values, empty[1], empty[1]],
+                  pairs=np.array([[0, 0, 1, 5], [0, 0, 2, 12]]), related=np.zeros((0, 2), dtype=np.int64),
+                  evaluation_seed=0)
+
+
+@pytest.mark.parametrize("init, first_action", [("local", 3), ("partners", 2)])
+def test_with_both_partners_present_and_no_entry_for_them_greedy_play_takes_the_worst_of_each(init, first_action):
+    # "partners": an action is worth the least of what the agent learned about each partner alone
+    episode = hand_made_policy(init).play(make_game("NJU", rho=1.0, sigma=-10.0, max_steps=3), episodes=1)[0]
+    assert episode.coordinated[0, 0] and list(episode.states[0]) == [0, 5, 12]
+    assert episode.actions[0, 0] == first_action
+
+
+def test_new_entries_with_several_partners_can_start_from_the_partners_entries():
+    game = make_game("rooms-12x20-a5-s3", rho=0.8, sigma=-10.0)
+    copied = train("ddl", game, seed=4, episodes=100, eval_episodes=5)
+    combined = train("ddl", game, seed=4, episodes=100, eval_episodes=5, augmented_init="partners",
+                     unvisited="partners")
+    assert combined.policy.init == "partners"
+    several = [k[(k[:, 1:] >= 0).sum(axis=1) >= 2] for k in combined.policy.augmented_keys]
+    assert sum(len(k) for k in several) > 0  # five agents in 160 cells meet two at a time
+    assert not np.array_equal(np.concatenate(copied.policy.augmented_values),
+                              np.concatenate(combined.policy.augmented_values))
 
 
 @pytest.mark.parametrize("learner", ["cq", "mtga"])

@@ -56,7 +56,8 @@ void bind_learner(nb::module_& m) {
       .value("paper", UpdateRule::Paper)
       .value("cq", UpdateRule::CQ)
       .value("cq_next_state", UpdateRule::CQNextState);
-  nb::enum_<AugmentedInit>(m, "AugmentedInit").value("zero", AugmentedInit::Zero).value("local", AugmentedInit::Local);
+  nb::enum_<AugmentedInit>(m, "AugmentedInit").value("zero", AugmentedInit::Zero).value("local", AugmentedInit::Local)
+      .value("partners", AugmentedInit::Partners);
 
   nb::class_<SamplingConfig>(m, "SamplingConfig")
       .def(nb::init<>())

@@ -97,8 +97,9 @@ nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Dou
   const auto coordination = make_coordination(coordination_kind(kind), game.n_agents(), game.n_states(),
                                               rows_of<4>(pairs, "pairs"), rows_of<2>(related, "related"));
   LearningConfig config;
-  if (init != "zero" && init != "local") throw InputError("init must be 'zero' or 'local', got '" + init + "'");
-  config.unvisited = init == "zero" ? AugmentedInit::Zero : AugmentedInit::Local;
+  if (init != "zero" && init != "local" && init != "partners")
+    throw InputError("init must be 'zero', 'local' or 'partners', got '" + init + "'");
+  config.unvisited = init == "zero" ? AugmentedInit::Zero : init == "local" ? AugmentedInit::Local : AugmentedInit::Partners;
   config.tie_scale = checked_tie_scale("tie_scale", tie_scale);
   config.augmented_tie_scale = checked_tie_scale("augmented_tie_scale", augmented_tie_scale);
   std::vector<Trajectory> trajectories;

@@ -164,7 +164,7 @@ class EpisodeRunner {
     auto [it, inserted] = tables_.augmented[agent].try_emplace(key);
     if (inserted) {
       count_new_entry();
-      it->second = initial_values(agent, key.own, config_.init);
+      it->second = initial_values(agent, key, config_.init);
       if (averaging()) average_->created(it->second, episode_);
     }
     return it->second;
@@ -176,11 +176,32 @@ class EpisodeRunner {
       throw EntryLimitExceeded(entry_limit_message(config_.max_entries, n_, episode_, config_.episodes));
   }
 
-  ActionValues initial_values(int agent, int state, AugmentedInit init) const {
+  ActionValues initial_values(int agent, const AugmentedState& key, AugmentedInit init) const {
     ActionValues values{};
-    if (init == AugmentedInit::Local)
-      for (int a = 0; a < kNumActions; ++a) values[a] = tables_.local[agent](state, a);
+    if (init == AugmentedInit::Partners && worst_of_partners(agent, key, values)) return values;
+    if (init != AugmentedInit::Zero)
+      for (int a = 0; a < kNumActions; ++a) values[a] = tables_.local[agent](key.own, a);
     return values;
+  }
+
+  // The elementwise minimum of the agent's entries with one partner of `key` alone; false
+  // when it has none (or `key` has a single partner: that entry is `key` itself).
+  bool worst_of_partners(int agent, const AugmentedState& key, ActionValues& values) const {
+    const int partners = static_cast<int>(std::count_if(key.partner.begin(), key.partner.end(),
+                                                        [](int s) { return s >= 0; }));
+    if (partners < 2) return false;
+    bool found = false;
+    for (int j = 0; j < kMaxAgents; ++j) {
+      if (key.partner[j] < 0) continue;
+      AugmentedState alone;
+      alone.own = key.own;
+      alone.partner[j] = key.partner[j];
+      const auto it = tables_.augmented[agent].find(alone);
+      if (it == tables_.augmented[agent].end()) continue;
+      for (int a = 0; a < kNumActions; ++a) values[a] = found ? std::min(values[a], it->second[a]) : it->second[a];
+      found = true;
+    }
+    return found;
   }
 
   int choose(int agent, double epsilon, bool learning, Rng& policy) {
@@ -191,7 +212,7 @@ class EpisodeRunner {
       const auto it = tables_.augmented[agent].find(v.key);
       if (it != tables_.augmented[agent].end()) return greedy(it->second.data(), config_.augmented_tie_scale, policy);
       // never entered: the own Q (compared as the local table) or all 0 (a tie whatever the scale)
-      const ActionValues values = initial_values(agent, v.key.own, config_.unvisited);
+      const ActionValues values = initial_values(agent, v.key, config_.unvisited);
       return greedy(values.data(), config_.tie_scale, policy);
     }
     const double* local = tables_.local[agent].row(states_before_[agent]).data();

@@ -56,13 +56,16 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
         Param("augmented_init", "local", "choice",
-              "initial value of a new augmented entry: the agent's own Q(s_i, .) or zero (Algorithm 2, "
-              "line 16; docs/fidelity.md says why 'local')",
-              choices=("local", "zero")),
+              "initial value of a new augmented entry: the agent's own Q(s_i, .), zero (Algorithm 2, "
+              "line 16; docs/fidelity.md says why 'local'), or with several partners the elementwise "
+              "minimum of the agent's entries with each partner alone ('partners', its own Q without any)",
+              choices=("local", "zero", "partners")),
         Param("unvisited", "local", "choice",
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
-              "agent's own Q ('local') or all-zero values, a tie broken at random ('zero')",
-              choices=("local", "zero")),
+              "agent's own Q ('local'), all-zero values, a tie broken at random ('zero'), or with several "
+              "partners the elementwise minimum of its entries with each partner alone ('partners', its "
+              "own Q without any)",
+              choices=("local", "zero", "partners")),
         Param("average_last", 0.1, "float",
               "the evaluated greedy policy acts on the Q-values averaged over the ends of the last this "
               "fraction of learning episodes (Polyak-Ruppert averaging: a constant alpha leaves noise that "

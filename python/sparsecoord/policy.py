@@ -21,6 +21,8 @@ from sparsecoord.game import Game, check_int, check_seed
 #: (s_i -> j, s_j) (DDL, DDL-NI, CQ-learning), related states (MTGA), always joint (jsq)
 CoordinationKind = Literal["none", "pairwise", "joint", "full_joint"]
 COORDINATION_KINDS = ("none", "pairwise", "joint", "full_joint")
+#: what greedy play may act on in a coordinated state learning never entered (``unvisited``)
+UNVISITED = ("zero", "local", "partners")
 #: the most greedy episodes one ``play`` call records
 MAX_REPLAY_EPISODES = 10_000
 #: the tie scale of tables learned from zero, and of policies saved before it was kept
@@ -56,7 +58,7 @@ class Policy:
     learner: str
     game: str
     coordination: CoordinationKind
-    init: Literal["zero", "local"]  # what greedy play acts on where the run never created an entry
+    init: Literal["zero", "local", "partners"]  # what greedy play acts on where the run never created an entry
     local_q: List[npt.NDArray[np.float64]]  # per agent: (states, 4)
     augmented_keys: List[npt.NDArray[np.int64]]  # per agent: (entries, 1 + agents): own state, partners' (-1)
     augmented_values: List[npt.NDArray[np.float64]]  # per agent: (entries, 4)
@@ -122,7 +124,7 @@ class Policy:
             agents = sum(1 for key in arrays if key.startswith("local_q/"))
             coordination = str(arrays["coordination"])
             init = str(arrays["init"])
-            if coordination not in COORDINATION_KINDS or init not in ("zero", "local") or agents < 1:
+            if coordination not in COORDINATION_KINDS or init not in UNVISITED or agents < 1:
                 raise ValueError(f"coordination {coordination!r}, init {init!r}, {agents} agents")
             return cls(learner=str(arrays["learner"]), game=str(arrays["game"]), coordination=coordination,  # type: ignore[arg-type]
                        init=init,  # type: ignore[arg-type]
@@ -150,7 +152,7 @@ def policy_from_core(learner: str, game: Game, raw: Mapping[str, Any], coordinat
         related = np.argwhere(mask).astype(np.int64)
     pairs = np.asarray(raw.get("coordinated", np.zeros((0, 4))), dtype=np.int64).reshape(-1, 4)
     return Policy(learner=learner, game=game.name, coordination=coordination,
-                  init="local" if init == "local" else "zero",
+                  init=init if init in UNVISITED else "zero",  # type: ignore[arg-type]
                   local_q=[np.asarray(q, dtype=np.float64) for q in raw["local_q"]],
                   augmented_keys=[np.asarray(k, dtype=np.int64).reshape(-1, n + 1) for k in raw["augmented_keys"]],
                   augmented_values=[np.asarray(v, dtype=np.float64).reshape(-1, 4) for v in raw["augmented_values"]],

@@ -33,7 +33,7 @@ inline double tie_scale_of(IndividualKnowledge kind) {
 // Augmented entries copying the local Q compare as it does; entries starting at zero are learned.
 inline LearningConfig with_tie_scale(LearningConfig config, IndividualKnowledge kind) {
   config.tie_scale = tie_scale_of(kind);
-  config.augmented_tie_scale = config.init == AugmentedInit::Local ? config.tie_scale : kLearnedTieScale;
+  config.augmented_tie_scale = config.init == AugmentedInit::Zero ? kLearnedTieScale : config.tie_scale;
   return config;
 }
 

@@ -23,8 +23,11 @@ enum class UpdateRule {
 };
 
 enum class AugmentedInit {
-  Zero,   // Algorithm 2, line 16
-  Local,  // copy Q_i(s_i, .) (CQ-learning's choice)
+  Zero,      // Algorithm 2, line 16
+  Local,     // copy Q_i(s_i, .) (CQ-learning's choice)
+  Partners,  // with several partners: the elementwise minimum of the agent's entries with each
+             // partner alone, so an action keeps the worst of what was learned about each
+             // (its own Q where it has none of them)
 };
 
 // Peak memory per augmented entry, measured (docs/limits.md): its node in the hash table and
