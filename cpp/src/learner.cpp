@@ -211,7 +211,8 @@ class EpisodeRunner {
         return epsilon_greedy(entry(agent, v.key).data(), epsilon, config_.augmented_tie_scale, policy);
       const auto it = tables_.augmented[agent].find(v.key);
       if (it != tables_.augmented[agent].end()) return greedy(it->second.data(), config_.augmented_tie_scale, policy);
-      // never entered: the own Q (compared as the local table) or all 0 (a tie whatever the scale)
+      // never entered: the own Q or the worst of the partners' entries (compared as the local
+      // table), or all 0 (a tie whatever the scale)
       const ActionValues values = initial_values(agent, v.key, config_.unvisited);
       return greedy(values.data(), config_.tie_scale, policy);
     }
