@@ -135,6 +135,12 @@ def test_metric_choice_changes_the_transport_term_only():
     assert bisim.degree.max() > 0
 
 
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "mtga"])
+def test_the_bisimulation_metric_is_refused_on_maps_too_large_for_its_all_pairs_fixed_point(learner):
+    with pytest.raises(ValueError, match="metric='bisimulation'.* at most 2000 states, this one has 8641"):
+        sparsecoord.train(learner, "rooms-100x100-a2-s0", seed=0, episodes=1, eval_episodes=1, metric="bisimulation")
+
+
 # -- coordinated learning ---------------------------------------------------------------
 def test_ddl_learns_a_collision_free_policy_in_ttg_without_penalty():
     result = sparsecoord.train("ddl", sparsecoord.make_game("TTG", rho=1.0, sigma=0.0), seed=0,

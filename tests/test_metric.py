@@ -1,4 +1,5 @@
-"""Ground metrics: the discrete metric and the Ferns et al. bisimulation metric."""
+"""Ground metrics: the discrete metric, the Ferns et al. bisimulation metric and the move distances
+as identification searches them."""
 
 import itertools
 import math
@@ -192,3 +193,46 @@ def test_bisimulation_raises_when_the_iteration_cap_is_hit():
 def test_empty_mdp():
     d = sparsecoord.bisimulation_metric(np.zeros((0, 4, 0)), np.zeros((0, 4)))
     assert d.shape == (0, 0)
+
+
+# -- the move-distance ground metric as identification uses it --------------------------------
+MAPS_WITH_WALLS = {name: sparsecoord.make_game(name) for name in ("CIT", "CMU", "rooms-12x20-a5-s3")}
+
+
+@st.composite
+def histograms_on_a_map(draw):
+    game = MAPS_WITH_WALLS[draw(st.sampled_from(sorted(MAPS_WITH_WALLS)))]
+    n = game.layout.n_states
+
+    def histogram():
+        states = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=4, unique=True))
+        weights = draw(st.lists(st.floats(0.05, 1.0), min_size=len(states), max_size=len(states)))
+        h = np.zeros(n)
+        h[states] = np.asarray(weights) / sum(weights)
+        return h
+
+    return game, histogram(), histogram()
+
+
+@settings(max_examples=150, deadline=None)
+@given(histograms_on_a_map())
+def test_identification_moves_mass_over_the_same_distances_as_the_full_move_metric(case):
+    # identification searches the map for the supports' distances only; it must give the
+    # transport the full all-pairs move-distance matrix gives
+    game, p, q = case
+    cost = game.distances().astype(float)
+    cost[cost < 0] = game.layout.n_states
+    expected = sparsecoord.kantorovich(p, q, cost)
+    assert sparsecoord._core.move_distance_kantorovich(game.layout, p, q) == pytest.approx(expected, abs=1e-9)
+
+
+def test_the_move_distance_transport_checks_its_histograms():
+    layout = MAPS_WITH_WALLS["CIT"].layout
+    p = np.zeros(layout.n_states)
+    p[0] = 1.0
+    with pytest.raises(ValueError, match="one entry per state of the layout"):
+        sparsecoord._core.move_distance_kantorovich(layout, p[:-1], p[:-1])
+    with pytest.raises(ValueError, match="same positive total mass"):
+        sparsecoord._core.move_distance_kantorovich(layout, p, 0.5 * p)
+    with pytest.raises(ValueError, match="q must be nonnegative"):
+        sparsecoord._core.move_distance_kantorovich(layout, p, -p)

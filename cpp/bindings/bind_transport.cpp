@@ -1,6 +1,7 @@
 #include "bindings.hpp"
 #include "support.hpp"
 
+#include "sparsecoord/ground_metric.hpp"
 #include "sparsecoord/metric.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/transport.hpp"
@@ -10,6 +11,8 @@
 #include <nanobind/stl/tuple.h>
 
 #include <climits>
+#include <cmath>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -44,6 +47,42 @@ void check_cost_shape(const Array2& cost, std::size_t n, std::size_t m, const ch
 double py_kantorovich(Array1 p, Array1 q, Array2 cost) {
   check_cost_shape(cost, p.shape(0), q.shape(0), "len(p)", "len(q)");
   return kantorovich(p.data(), checked_size(p.shape(0), "p"), q.data(), checked_size(q.shape(0), "q"), cost.data());
+}
+
+// The histogram's nonzero entries, for a solver that takes sparse supports.
+void support_of(const Array1& h, const char* name, std::vector<int>& index, std::vector<double>& mass) {
+  for (std::size_t k = 0; k < h.shape(0); ++k) {
+    if (!(h(k) >= 0.0)) throw InputError(std::string(name) + " must be nonnegative, got " + std::to_string(h(k)));
+    if (h(k) > 0.0) {
+      index.push_back(static_cast<int>(k));
+      mass.push_back(h(k));
+    }
+  }
+}
+
+// Eq. (4)'s transport term under the move-distance metric as identification computes it
+// (GroundCost::shortest_path: distances searched on the map between the supports only).
+double py_move_distance_kantorovich(const Layout& layout, Array1 p, Array1 q) {
+  const std::size_t n = static_cast<std::size_t>(layout.n_states());
+  if (p.shape(0) != n || q.shape(0) != n)
+    throw InputError("p and q must have one entry per state of the layout (" + std::to_string(n) + "), got " +
+                     std::to_string(p.shape(0)) + " and " + std::to_string(q.shape(0)));
+  std::vector<int> p_index, q_index;
+  std::vector<double> p_mass, q_mass;
+  support_of(p, "p", p_index, p_mass);
+  support_of(q, "q", q_index, q_mass);
+  const double p_total = std::accumulate(p_mass.begin(), p_mass.end(), 0.0);
+  const double q_total = std::accumulate(q_mass.begin(), q_mass.end(), 0.0);
+  if (!(p_total > 0.0) || std::abs(p_total - q_total) > 1e-9 * p_total)
+    throw InputError("p and q must have the same positive total mass, got " + std::to_string(p_total) + " and " +
+                     std::to_string(q_total));
+  TransportSolver solver;
+  GroundCost::Scratch scratch;
+  const TransportStatus status = GroundCost::shortest_path(layout).solve_sparse(
+      solver, p_index.data(), p_mass.data(), static_cast<int>(p_index.size()), q_index.data(), q_mass.data(),
+      static_cast<int>(q_index.size()), scratch);
+  if (status != TransportStatus::kOptimal) throw SolverError("move-distance transport hit its pivot limit");
+  return solver.distance();
 }
 
 std::tuple<double, MatrixRM, Vector, Vector, std::int64_t> py_transport(Array1 p, Array1 q, Array2 cost,
@@ -114,4 +153,7 @@ void bind_transport(nb::module_& m) {
         "c_t"_a, "tol"_a, "max_iter"_a,
         "Ferns et al. bisimulation metric of an MDP: (metric, sweeps). Runs without the GIL.");
   m.def("discrete_metric", &discrete_metric, "n"_a, "The 0/1 metric on n states.");
+  m.def("move_distance_kantorovich", &py_move_distance_kantorovich, "layout"_a, "p"_a, "q"_a,
+        "Kantorovich distance of p and q under the move distances of the layout's map, as "
+        "identification computes it (the supports' distances searched on the map).");
 }

@@ -27,6 +27,7 @@ std::vector<SoloModel> solo_models(const Game& game) {
 
 std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloModel>& solo, GroundMetric kind,
                                      const GroundMetricOptions& options) {
+  check_metric_fits(kind, game.layout().n_states());
   std::vector<GroundCost> metrics;
   for (int i = 0; i < game.n_agents(); ++i) {
     // The discrete and shortest-path metrics do not depend on the agent (copies share).
@@ -34,8 +35,12 @@ std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloM
       metrics.push_back(metrics.front());
       continue;
     }
-    metrics.push_back(kind == GroundMetric::Discrete ? GroundCost::discrete(game.layout().n_states())
-                                                     : GroundCost(ground_metric(kind, game.layout(), solo[i], options)));
+    if (kind == GroundMetric::Discrete)
+      metrics.push_back(GroundCost::discrete(game.layout().n_states()));
+    else if (kind == GroundMetric::ShortestPath)
+      metrics.push_back(GroundCost::shortest_path(game.layout()));
+    else
+      metrics.push_back(GroundCost(ground_metric(kind, game.layout(), solo[i], options)));
   }
   return metrics;
 }
@@ -91,6 +96,7 @@ struct Identification {
 
 Identification identify_keeping_samples(Game& game, const DdlConfig& config, std::uint64_t seed,
                                         const InterruptCheck& interrupted) {
+  check_metric_fits(config.metric, game.n_states());  // before sampling, not after it
   Identification out{IdentifiedModel{{}, {}, PairwiseCoordination(game.n_agents(), game.n_states())},
                      sample_with_knowledge(game, config.knowledge, config.solo_episodes, config.sampling, seed,
                                            interrupted),

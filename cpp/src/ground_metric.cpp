@@ -26,6 +26,14 @@ GroundMetric parse_ground_metric(const std::string& name) {
   throw InputError("metric must be 'discrete', 'shortest_path' or 'bisimulation', got '" + name + "'");
 }
 
+void check_metric_fits(GroundMetric kind, int n_states) {
+  if (kind == GroundMetric::Bisimulation && n_states > kMaxBisimulationStates)
+    throw InputError("metric='bisimulation' is a fixed point over every pair of states of each agent (S x S; "
+                     "its time grows about as S^2.2); it serves maps of at most " +
+                     std::to_string(kMaxBisimulationStates) + " states, this one has " + std::to_string(n_states) +
+                     "; use metric='discrete' or 'shortest_path'");
+}
+
 MatrixRM ground_metric(GroundMetric kind, const Layout& layout, const SoloModel& solo,
                        const GroundMetricOptions& options) {
   switch (kind) {
@@ -45,6 +53,13 @@ GroundCost::GroundCost(MatrixRM matrix)
   if (matrix_->rows() != matrix_->cols()) throw InputError("a ground metric must be square");
 }
 
+GroundCost GroundCost::shortest_path(const Layout& layout) {
+  GroundCost cost;
+  cost.n_ = layout.n_states();
+  cost.layout_ = std::make_shared<const Layout>(layout);
+  return cost;
+}
+
 GroundCost GroundCost::discrete(int n_states) {
   if (n_states < 0) throw InputError("n must be >= 0, got " + std::to_string(n_states));
   GroundCost cost;
@@ -54,7 +69,7 @@ GroundCost GroundCost::discrete(int n_states) {
 
 const MatrixRM& GroundCost::matrix(MatrixRM& storage) const {
   if (matrix_) return *matrix_;
-  storage = discrete_metric(n_);
+  storage = layout_ ? move_distances(*layout_) : discrete_metric(n_);
   return storage;
 }
 
@@ -64,8 +79,14 @@ TransportStatus GroundCost::solve_sparse(TransportSolver& solver, const int* p_i
   // The supports' costs as a local n_p x n_q matrix over local indices 0.. (the solver
   // reaches costs only through the indices, so it sees the same values in the same order).
   scratch.cost.resize(static_cast<std::size_t>(n_p) * static_cast<std::size_t>(n_q));
-  for (int k = 0; k < n_p; ++k)
-    for (int l = 0; l < n_q; ++l) scratch.cost[static_cast<std::size_t>(k) * n_q + l] = p_index[k] == q_index[l] ? 0.0 : 1.0;
+  for (int k = 0; k < n_p; ++k) {
+    double* row = scratch.cost.data() + static_cast<std::size_t>(k) * n_q;
+    if (layout_) {
+      distances_from(p_index[k], q_index, n_q, row, scratch);
+      continue;
+    }
+    for (int l = 0; l < n_q; ++l) row[l] = p_index[k] == q_index[l] ? 0.0 : 1.0;
+  }
   const int n = std::max(n_p, n_q);
   if (static_cast<int>(scratch.index.size()) < n) {
     scratch.index.resize(static_cast<std::size_t>(n));
@@ -73,6 +94,40 @@ TransportStatus GroundCost::solve_sparse(TransportSolver& solver, const int* p_i
   }
   return solver.solve_sparse(scratch.index.data(), p_mass, n_p, scratch.index.data(), q_mass, n_q, scratch.cost.data(),
                              n_q);
+}
+
+void GroundCost::distances_from(int from, const int* targets, int n, double* out, Scratch& scratch) const {
+  if (static_cast<int>(scratch.seen.size()) != n_) {
+    scratch.seen.assign(static_cast<std::size_t>(n_), 0);
+    scratch.distance.assign(static_cast<std::size_t>(n_), 0);
+    scratch.stamp = 0;
+  }
+  if (++scratch.stamp == 0) {  // the marks wrapped around: clear them once
+    std::fill(scratch.seen.begin(), scratch.seen.end(), 0);
+    scratch.stamp = 1;
+  }
+  const std::uint32_t stamp = scratch.stamp;
+  auto all_reached = [&] {
+    for (int l = 0; l < n; ++l)
+      if (scratch.seen[targets[l]] != stamp) return false;
+    return true;
+  };
+  scratch.frontier.clear();
+  scratch.frontier.push_back(from);
+  scratch.seen[from] = stamp;
+  scratch.distance[from] = 0;
+  for (std::size_t head = 0; head < scratch.frontier.size() && !all_reached(); ++head) {
+    const int s = scratch.frontier[head];
+    for (int t : layout_->neighbour[s])
+      if (t >= 0 && scratch.seen[t] != stamp) {
+        scratch.seen[t] = stamp;
+        scratch.distance[t] = scratch.distance[s] + 1;
+        scratch.frontier.push_back(t);
+      }
+  }
+  for (int l = 0; l < n; ++l)
+    out[l] = scratch.seen[targets[l]] == stamp ? static_cast<double>(scratch.distance[targets[l]])
+                                               : static_cast<double>(n_);  // unreachable, as move_distances
 }
 
 }  // namespace sparsecoord

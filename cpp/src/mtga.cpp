@@ -113,6 +113,7 @@ Vector state_similarity(const MatrixRM& sampled, const MatrixRM& solo) {
 MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t seed,
                            const InterruptCheck& interrupted) {
   validate(config);
+  if (config.distance == StateDistance::OneStep) check_metric_fits(config.metric, game.n_states());
   const int n = game.n_agents();
   MtgaModel model{{}, {}, {}, JointCoordination(n, game.n_states())};
   KnowledgeAndSamples sampled =

@@ -9,6 +9,7 @@
 
 #include "sparsecoord/transport.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,12 @@ namespace sparsecoord {
 enum class GroundMetric { Discrete, ShortestPath, Bisimulation };
 
 GroundMetric parse_ground_metric(const std::string& name);  // "discrete", "shortest_path", "bisimulation"
+
+// The bisimulation metric is a fixed point over every pair of an agent's states: S x S
+// doubles twice over, and time growing about as S^2.2 (28 s for 808 states and 2 agents).
+inline constexpr int kMaxBisimulationStates = 2000;
+// InputError when `kind` cannot serve a map of `n_states` states (the bisimulation bound).
+void check_metric_fits(GroundMetric kind, int n_states);
 
 struct GroundMetricOptions {
   double c_reward = 1.0;      // bisimulation: weight of the reward difference
@@ -29,31 +36,43 @@ struct GroundMetricOptions {
 MatrixRM ground_metric(GroundMetric kind, const Layout& layout, const SoloModel& solo,
                        const GroundMetricOptions& options = {});
 
-// A ground metric as the degrees use it: a dense n x n matrix (shared by copies), or the
-// discrete metric, kept implicit so that no n x n matrix is ever allocated for it.
+// A ground metric as the degrees use it: a dense n x n matrix (shared by copies), or one
+// kept implicit so that no n x n matrix is ever allocated for it: the discrete metric, and
+// the move distances, searched for the two supports of each solve only.
 class GroundCost {
  public:
   GroundCost() = default;
   explicit GroundCost(MatrixRM matrix);
   static GroundCost discrete(int n_states);
+  // Move distances on the layout's map (n_states where unreachable), as move_distances.
+  static GroundCost shortest_path(const Layout& layout);
 
   int n_states() const { return n_; }
-  bool is_discrete() const { return !matrix_; }
-  // The dense matrix: the stored one, or the discrete metric written into `storage`.
+  bool is_discrete() const { return !matrix_ && !layout_; }
+  // The dense matrix: the stored one, or the implicit metric written into `storage`.
   const MatrixRM& matrix(MatrixRM& storage) const;
   // The exact transport between sparse histograms (solver.solve_sparse's arguments) under
-  // this metric; `scratch` holds the discrete metric's costs between the two supports (the
-  // same cost values in the same order as the dense matrix, so the same result).
+  // this metric; `scratch` holds an implicit metric's costs between the two supports (the
+  // same cost values in the same order as the dense matrix, so the same result) and the
+  // breadth-first search's marks.
   struct Scratch {
     std::vector<double> cost;
     std::vector<int> index;
+    std::vector<int> distance;
+    std::vector<std::uint32_t> seen;  // == stamp: reached by the current search
+    std::vector<int> frontier;
+    std::uint32_t stamp = 0;
   };
   TransportStatus solve_sparse(TransportSolver& solver, const int* p_index, const double* p_mass, int n_p,
                                const int* q_index, const double* q_mass, int n_q, Scratch& scratch) const;
 
  private:
+  // Moves from `from` to each of the n `targets`, searching only until all are reached.
+  void distances_from(int from, const int* targets, int n, double* out, Scratch& scratch) const;
+
   int n_ = 0;
   std::shared_ptr<const MatrixRM> matrix_;
+  std::shared_ptr<const Layout> layout_;  // the shortest-path metric's map
 };
 
 }  // namespace sparsecoord
