@@ -51,12 +51,35 @@ void record_step(SampleSet& set, const Game& game, const std::vector<int>& befor
 void TransitionStats::add(double reward, int next_state) {
   ++count;
   reward_sum += reward;
-  for (auto& entry : next)
-    if (entry.first == next_state) {
-      ++entry.second;
+  next.add(next_state);
+}
+
+NextStates::NextStates(const NextStates& other)
+    : in_place_(other.in_place_),
+      in_place_size_(other.in_place_size_),
+      heap_(other.heap_ ? std::make_unique<std::vector<Entry>>(*other.heap_) : nullptr) {}
+
+NextStates& NextStates::operator=(const NextStates& other) {
+  if (this != &other) *this = NextStates(other);
+  return *this;
+}
+
+void NextStates::add(int state) {
+  Entry* first = heap_ ? heap_->data() : in_place_.data();
+  const std::size_t n = size();
+  for (std::size_t k = 0; k < n; ++k)
+    if (first[k].first == state) {
+      ++first[k].second;
       return;
     }
-  next.emplace_back(next_state, 1);
+  if (heap_) {
+    heap_->emplace_back(state, 1);
+  } else if (in_place_size_ < kInPlace) {
+    in_place_[in_place_size_++] = Entry(state, 1);
+  } else {
+    heap_ = std::make_unique<std::vector<Entry>>(in_place_.begin(), in_place_.end());
+    heap_->emplace_back(state, 1);
+  }
 }
 
 std::uint64_t GroupKey::packed() const {

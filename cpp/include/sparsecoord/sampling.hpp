@@ -7,19 +7,47 @@
 #include "sparsecoord/interrupt.hpp"
 #include "sparsecoord/qtable.hpp"
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 namespace sparsecoord {
 
+// A sparse histogram of next local states, (state, count) in the order first seen. In a grid
+// world one (state, action) leads to two states or a few, so the first two are kept in place
+// and only a longer histogram goes to the heap: a grouped statistic is one allocation, and
+// recording or reading it touches one block of memory.
+class NextStates {
+ public:
+  using Entry = std::pair<int, std::int64_t>;
+
+  NextStates() = default;
+  NextStates(const NextStates& other);
+  NextStates& operator=(const NextStates& other);
+  NextStates(NextStates&&) noexcept = default;
+  NextStates& operator=(NextStates&&) noexcept = default;
+
+  void add(int state);  // one more observation of `state`
+  std::size_t size() const { return heap_ ? heap_->size() : in_place_size_; }
+  const Entry* begin() const { return heap_ ? heap_->data() : in_place_.data(); }
+  const Entry* end() const { return begin() + size(); }
+
+ private:
+  static constexpr std::size_t kInPlace = 2;
+  std::array<Entry, kInPlace> in_place_{};
+  std::size_t in_place_size_ = 0;
+  std::unique_ptr<std::vector<Entry>> heap_;  // every entry, once there are more than kInPlace
+};
+
 // What was observed after one (state, action): a count, a reward sum and a sparse histogram
 // of next local states.
 struct TransitionStats {
   std::int64_t count = 0;
   double reward_sum = 0.0;
-  std::vector<std::pair<int, std::int64_t>> next;  // (next state, count), few entries
+  NextStates next;
 
   void add(double reward, int next_state);
   double mean_reward() const { return count ? reward_sum / static_cast<double>(count) : 0.0; }
