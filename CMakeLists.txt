@@ -83,6 +83,8 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/solo_model.cpp
   cpp/src/rollout.cpp
   cpp/src/individual.cpp
+  cpp/src/transition_stats.cpp
+  cpp/src/grouped_stats.cpp
   cpp/src/sampling.cpp
   cpp/src/difference.cpp
   cpp/src/ground_metric.cpp

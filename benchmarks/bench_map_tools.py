@@ -56,6 +56,7 @@ def degree_drawing(game: sparsecoord.Game) -> Callable[[], object]:
     rng = np.random.default_rng(0)
     table = DegreeTable(game, agent=np.zeros(n, dtype=np.int64), state=np.arange(n), partner=np.ones(n, dtype=np.int64),
                         partner_state=rng.integers(0, n, n), degree=rng.random(n), samples=np.ones(n, dtype=np.int64),
+                        actions=np.ones(n, dtype=np.int64),
                         coordinated_states=[0, 0], threshold=[0.2, 0.2])
 
     def draw() -> object:

@@ -206,7 +206,7 @@ def test_a_run_past_max_groups_is_refused_naming_the_bound(learner):
     message = str(refused.value)
     assert message.startswith(f"{learner} on TTG: sampling would keep more than max_groups=1 grouped statistics "
                               "(s_i, a_i, j, s_j), summed over the 2 agents, after "), message
-    assert "; raise max_groups (about 110 bytes of peak memory each), lower sampling_episodes" in message
+    assert "; raise max_groups (about 105 bytes of peak memory each), lower sampling_episodes" in message
 
 
 @pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "mtga"])

@@ -116,6 +116,17 @@ def test_degree_table_reports_what_sampling_observed_and_cost():
     assert long.sampled_groups >= long.triples  # a group is a triple and an action
     assert long.sampling_seconds > 0.0 and long.identification_seconds > 0.0
 
+
+@pytest.mark.parametrize("game_name, seed", [("TTG", 4), ("NTU", 9), ("rooms-20x20-a5-s2", 17)])
+def test_every_grouped_statistic_is_one_action_of_one_row_and_rows_are_in_key_order(game_name, seed):
+    table = sparsecoord.degrees(game_name, seed=seed, sampling_episodes=30)
+    grouped = table.partner >= 0
+    assert int(table.actions[grouped].sum()) == table.sampled_groups > 0
+    keys = np.stack([table.agent, table.state, table.partner, table.partner_state])[:, grouped]
+    order = np.lexsort(keys[::-1])
+    assert (order == np.arange(keys.shape[1])).all()  # sorted by (agent, state, partner, partner state)
+    assert len({tuple(k) for k in keys.T}) == keys.shape[1]  # each triple once
+
 def test_min_samples_drops_sparsely_sampled_groups():
     game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
     loose = sparsecoord.degrees(game, seed=1)

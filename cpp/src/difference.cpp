@@ -23,6 +23,25 @@ void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, 
   if (!(config.gamma >= 0.0 && config.gamma < 1.0)) throw InputError("gamma must be in [0, 1)");
 }
 
+// Eq. (4) summed over the actions of each (s_i, j, s_j) in `groups` (sorted by key).
+void add_triple_degrees(int agent, const std::vector<std::pair<std::uint64_t, const TransitionStats*>>& groups,
+                        DegreeTerm& term, std::int64_t min_samples, std::vector<DegreeEntry>& out) {
+  for (std::size_t k = 0; k < groups.size();) {
+    const GroupKey first = GroupKey::unpack(groups[k].first);
+    DegreeEntry entry{agent, first.state, first.partner, first.partner_state, 0.0, 0, 0};
+    for (; k < groups.size(); ++k) {
+      const GroupKey key = GroupKey::unpack(groups[k].first);
+      if (key.partner != first.partner || key.partner_state != first.partner_state) break;
+      const TransitionStats& observed = *groups[k].second;
+      if (observed.count < min_samples) continue;
+      entry.degree += term(key.state, key.action, observed);
+      entry.samples += observed.count;
+      ++entry.actions;
+    }
+    if (entry.actions > 0) out.push_back(entry);
+  }
+}
+
 }  // namespace
 
 DegreeTerm::DegreeTerm(const SoloModel& solo, const GroundCost& metric, double gamma)
@@ -55,27 +74,17 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
                                          const std::vector<GroundCost>& metrics, const DegreeConfig& config) {
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
+  std::vector<std::pair<std::uint64_t, const TransitionStats*>> groups;
   for (int i = 0; i < samples.n_agents; ++i) {
-    // Sorted by key, the actions of one (s_i, j, s_j) become adjacent; the statistics travel
-    // with their keys so that no group is looked up in the hash table again.
-    std::vector<std::pair<std::uint64_t, const TransitionStats*>> groups;
-    groups.reserve(samples.agents[i].grouped.size());
-    for (const auto& [packed, stats] : samples.agents[i].grouped) groups.emplace_back(packed, &stats);
-    std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     DegreeTerm term(solo[i], metrics[i], config.gamma);
-    for (std::size_t k = 0; k < groups.size();) {
-      const GroupKey first = GroupKey::unpack(groups[k].first);
-      DegreeEntry entry{i, first.state, first.partner, first.partner_state, 0.0, 0, 0};
-      for (; k < groups.size(); ++k) {
-        const GroupKey key = GroupKey::unpack(groups[k].first);
-        if (key.state != first.state || key.partner != first.partner || key.partner_state != first.partner_state) break;
-        const TransitionStats& observed = *groups[k].second;
-        if (observed.count < config.min_samples) continue;
-        entry.degree += term(key.state, key.action, observed);
-        entry.samples += observed.count;
-        ++entry.actions;
-      }
-      if (entry.actions > 0) out.push_back(entry);
+    for (int s = 0; s < samples.n_states; ++s) {
+      // Sorted by key, the actions of one (s_i, j, s_j) become adjacent. The sort is of one
+      // state's statistics, which are contiguous: it stays in cache however many there are.
+      groups.clear();
+      for (const GroupedStats::Entry& entry : samples.agents[i].grouped.of_state(s))
+        groups.emplace_back(entry.key, &entry.stats);
+      std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      add_triple_degrees(i, groups, term, config.min_samples, out);
     }
   }
   return out;

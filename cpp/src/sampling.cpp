@@ -10,9 +10,6 @@
 namespace sparsecoord {
 namespace {
 
-constexpr int kFieldBits = 16;  // states, agents and actions each fit in 16 bits here
-constexpr std::uint64_t kFieldMask = (1ULL << kFieldBits) - 1;
-
 double learning_target(const MatrixRM& q, double reward, int next, bool terminal, double gamma) {
   return reward + (terminal ? 0.0 : gamma * q.row(next).maxCoeff());
 }
@@ -38,59 +35,16 @@ void record_step(SampleSet& set, const Game& game, const std::vector<int>& befor
     agent.local[before[i] * kNumActions + actions[i]].add(r, next);
     for (int j = 0; j < n; ++j) {
       if (j == i || absorbed_before[j]) continue;  // an absorbed partner influences nothing
-      auto [group, inserted] = agent.grouped.try_emplace(GroupKey{before[i], j, before[j], actions[i]}.packed());
-      if (inserted && ++set.groups > set.max_groups) {
-        agent.grouped.erase(group);
-        throw EntryLimitExceeded(group_limit_message(set));
+      const std::uint64_t key = GroupKey{before[i], j, before[j], actions[i]}.packed();
+      TransitionStats* group = agent.grouped.find(key);
+      if (!group) {
+        if (set.groups >= set.max_groups) throw EntryLimitExceeded(group_limit_message(set));
+        ++set.groups;
+        group = &agent.grouped.insert(key);
       }
-      group->second.add(r, next);
+      group->add(r, next);
     }
   }
-}
-
-void TransitionStats::add(double reward, int next_state) {
-  ++count;
-  reward_sum += reward;
-  next.add(next_state);
-}
-
-NextStates::NextStates(const NextStates& other)
-    : in_place_(other.in_place_),
-      in_place_size_(other.in_place_size_),
-      heap_(other.heap_ ? std::make_unique<std::vector<Entry>>(*other.heap_) : nullptr) {}
-
-NextStates& NextStates::operator=(const NextStates& other) {
-  if (this != &other) *this = NextStates(other);
-  return *this;
-}
-
-void NextStates::add(int state) {
-  Entry* first = heap_ ? heap_->data() : in_place_.data();
-  const std::size_t n = size();
-  for (std::size_t k = 0; k < n; ++k)
-    if (first[k].first == state) {
-      ++first[k].second;
-      return;
-    }
-  if (heap_) {
-    heap_->emplace_back(state, 1);
-  } else if (in_place_size_ < kInPlace) {
-    in_place_[in_place_size_++] = Entry(state, 1);
-  } else {
-    heap_ = std::make_unique<std::vector<Entry>>(in_place_.begin(), in_place_.end());
-    heap_->emplace_back(state, 1);
-  }
-}
-
-std::uint64_t GroupKey::packed() const {
-  return (static_cast<std::uint64_t>(state) << (3 * kFieldBits)) |
-         (static_cast<std::uint64_t>(partner) << (2 * kFieldBits)) |
-         (static_cast<std::uint64_t>(partner_state) << kFieldBits) | static_cast<std::uint64_t>(action);
-}
-
-GroupKey GroupKey::unpack(std::uint64_t p) {
-  return GroupKey{static_cast<int>(p >> (3 * kFieldBits)), static_cast<int>((p >> (2 * kFieldBits)) & kFieldMask),
-                  static_cast<int>((p >> kFieldBits) & kFieldMask), static_cast<int>(p & kFieldMask)};
 }
 
 void validate(const SamplingConfig& c) {
@@ -111,13 +65,17 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
   validate(config);
   const int n = game.n_agents();
   if (static_cast<int>(q.size()) != n) throw InputError("need one individual Q-table per agent");
-  if (game.n_states() > static_cast<int>(kFieldMask)) throw InputError("too many states for sampling (max 65535)");
+  if (game.n_states() > GroupKey::kMaxField)
+    throw InputError("too many states for sampling (max " + std::to_string(GroupKey::kMaxField) + ")");
   SampleSet set;
   set.n_agents = n;
   set.n_states = game.n_states();
   set.max_groups = config.max_groups;
   set.agents.resize(n);
-  for (auto& agent : set.agents) agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);
+  for (auto& agent : set.agents) {
+    agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);
+    agent.grouped = GroupedStats(set.n_states);
+  }
 
   std::vector<int> actions(n), before(n);
   std::vector<std::uint8_t> absorbed_before(n);

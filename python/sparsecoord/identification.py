@@ -139,6 +139,8 @@ class DegreeTable:
     partner_state: np.ndarray
     degree: np.ndarray
     samples: np.ndarray
+    #: per row, the actions sampled at least ``min_samples`` times there, whose eq. (4) terms sum to its degree
+    actions: np.ndarray
     coordinated_states: List[int]
     threshold: List[float]
     #: what the sampling cost: steps of all agents' episodes, grouped statistics kept, seconds
@@ -184,6 +186,7 @@ class DegreeTable:
                         "partner": int(self.partner[k]), "partner_state": t,
                         "partner_row": int(cells[t, 0]), "partner_col": int(cells[t, 1]),
                         "degree": float(self.degree[k]), "samples": int(self.samples[k]),
+                        "actions": int(self.actions[k]),
                         "coordinated": bool(self.degree[k] > self.threshold[int(self.agent[k])])})
         return out
 
@@ -213,7 +216,7 @@ def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", **pa
     if scope == "global":
         tops = [max(tops)] * game.n_agents
     return DegreeTable(game, table["agent"], table["state"], table["partner"], table["partner_state"],
-                       table["degree"], table["samples"], list(raw["coordinated_states"]),
+                       table["degree"], table["samples"], table["actions"], list(raw["coordinated_states"]),
                        [tau * top for top in tops], sampling_steps=int(raw["sampling_steps"]),
                        sampled_groups=int(raw["sampled_groups"]), sampling_seconds=float(raw["sampling_seconds"]),
                        identification_seconds=float(raw["identification_seconds"]))

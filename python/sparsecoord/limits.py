@@ -18,7 +18,7 @@ PEAK_BYTES_PER_ENTRY = 250
 #: agents) a run may create: about 2.5 GB at the peak
 DEFAULT_MAX_ENTRIES = 10_000_000
 #: peak memory of one grouped sample statistic (s_i, a_i, j, s_j), measured (docs/limits.md)
-PEAK_BYTES_PER_GROUP = 110
+PEAK_BYTES_PER_GROUP = 105
 #: the default of ``max_groups`` (DDL, DDL-NI, MTGA): the most grouped statistics, summed over
-#: the agents, that sampling (and continued identification) may keep: about 2.2 GB
+#: the agents, that sampling (and continued identification) may keep: about 2 GB
 DEFAULT_MAX_GROUPS = 20_000_000

@@ -4,77 +4,27 @@
 #pragma once
 
 #include "sparsecoord/game.hpp"
+#include "sparsecoord/grouped_stats.hpp"
 #include "sparsecoord/interrupt.hpp"
 #include "sparsecoord/qtable.hpp"
 
-#include <array>
 #include <cstdint>
-#include <memory>
-#include <unordered_map>
-#include <utility>
 #include <vector>
 
 namespace sparsecoord {
 
-// A sparse histogram of next local states, (state, count) in the order first seen. In a grid
-// world one (state, action) leads to two states or a few, so the first two are kept in place
-// and only a longer histogram goes to the heap: a grouped statistic is one allocation, and
-// recording or reading it touches one block of memory.
-class NextStates {
- public:
-  using Entry = std::pair<int, std::int64_t>;
-
-  NextStates() = default;
-  NextStates(const NextStates& other);
-  NextStates& operator=(const NextStates& other);
-  NextStates(NextStates&&) noexcept = default;
-  NextStates& operator=(NextStates&&) noexcept = default;
-
-  void add(int state);  // one more observation of `state`
-  std::size_t size() const { return heap_ ? heap_->size() : in_place_size_; }
-  const Entry* begin() const { return heap_ ? heap_->data() : in_place_.data(); }
-  const Entry* end() const { return begin() + size(); }
-
- private:
-  static constexpr std::size_t kInPlace = 2;
-  std::array<Entry, kInPlace> in_place_{};
-  std::size_t in_place_size_ = 0;
-  std::unique_ptr<std::vector<Entry>> heap_;  // every entry, once there are more than kInPlace
-};
-
-// What was observed after one (state, action): a count, a reward sum and a sparse histogram
-// of next local states.
-struct TransitionStats {
-  std::int64_t count = 0;
-  double reward_sum = 0.0;
-  NextStates next;
-
-  void add(double reward, int next_state);
-  double mean_reward() const { return count ? reward_sum / static_cast<double>(count) : 0.0; }
-};
-
-// Key of a grouped statistic. Ordered so that all actions of one (s_i, j, s_j) are adjacent.
-struct GroupKey {
-  int state = 0;          // s_i
-  int partner = 0;        // j
-  int partner_state = 0;  // s_j
-  int action = 0;         // a_i
-
-  std::uint64_t packed() const;
-  static GroupKey unpack(std::uint64_t packed);
-};
-
 struct AgentSamples {
-  std::vector<TransitionStats> local;                         // n_states * kNumActions
-  std::unordered_map<std::uint64_t, TransitionStats> grouped;  // by GroupKey::packed()
+  std::vector<TransitionStats> local;  // n_states * kNumActions
+  GroupedStats grouped;                // per (s_i, a_i, j, s_j)
 
   const TransitionStats& at(int state, int action) const { return local[state * kNumActions + action]; }
 };
 
 // Peak memory per grouped statistic, measured (docs/limits.md: DDL-NI on rooms-100x100-a2-s0
-// stopped at 4 and 8 million): its hash-table node and its histogram of next states.
-inline constexpr int kPeakBytesPerGroup = 110;
-// The default bound on grouped statistics: 20 million keep them near 2.2 GB.
+// stopped at 4 and 8 million): its 64-byte entry with the key and the in-place histogram, its
+// share of the hash index and of the slack of growing vectors.
+inline constexpr int kPeakBytesPerGroup = 105;
+// The default bound on grouped statistics: 20 million keep them near 2 GB.
 inline constexpr std::int64_t kDefaultMaxGroups = 20'000'000;
 
 struct SampleSet {
