@@ -99,7 +99,9 @@ def identification_table(rows: List[Dict[str, Any]], game: str, baseline: float)
     fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
     x = [r["triples"] for r in rows]
     growth = [f"On `{game}`: identification time ~ triples^"
-              f"{fmt(slope(x, [r['identification_seconds'] for r in rows]))}, peak memory above the baseline ~ "
+              f"{fmt(slope(x, [r['identification_seconds'] for r in rows]))} (~ grouped samples^"
+              f"{fmt(slope([r['groups'] for r in rows], [r['identification_seconds'] for r in rows]))}), "
+              f"peak memory above the baseline ~ "
               f"triples^{fmt(slope(x, [max(1.0, r['peak_mb'] - baseline) for r in rows]))}, sampling time ~ "
               f"steps^{fmt(slope([r['steps'] for r in rows], [r['sampling_seconds'] for r in rows]))}."]
     return "\n".join(lines) + "\n\n" + "\n".join(growth)
