@@ -127,6 +127,7 @@ def test_every_grouped_statistic_is_one_action_of_one_row_and_rows_are_in_key_or
     assert (order == np.arange(keys.shape[1])).all()  # sorted by (agent, state, partner, partner state)
     assert len({tuple(k) for k in keys.T}) == keys.shape[1]  # each triple once
 
+
 def test_min_samples_drops_sparsely_sampled_groups():
     game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0)
     loose = sparsecoord.degrees(game, seed=1)
