@@ -40,6 +40,14 @@ std::size_t GroupedStats::slot_of(std::uint64_t key, std::uint64_t hash) const {
   }
 }
 
+void GroupedStats::prefetch(std::uint64_t key) const {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(&slots_[mix(key) & (slots_.size() - 1)]);
+#else
+  (void)key;
+#endif
+}
+
 TransitionStats* GroupedStats::find(std::uint64_t key) {
   const Slot& slot = slots_[slot_of(key, mix(key))];
   return slot.tag ? &by_state_[slot.state][slot.position].stats : nullptr;

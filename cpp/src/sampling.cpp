@@ -22,28 +22,34 @@ std::string group_limit_message(const SampleSet& set) {
          " bytes of peak memory each), lower sampling_episodes or use fewer agents or a smaller map";
 }
 
+// The grouped statistic under `key`, new if none was recorded; past set.max_groups, an error.
+TransitionStats& grouped_at(SampleSet& set, AgentSamples& agent, std::uint64_t key) {
+  if (TransitionStats* group = agent.grouped.find(key)) return *group;
+  if (set.groups >= set.max_groups) throw EntryLimitExceeded(group_limit_message(set));
+  ++set.groups;
+  return agent.grouped.insert(key);
+}
+
 }  // namespace
 
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
                  const std::vector<std::uint8_t>& absorbed_before, const std::vector<int>& actions) {
   const int n = set.n_agents;
+  // Calls visit(key) for agent i's grouped statistic beside each other agent still acting
+  // (an absorbed partner influences nothing).
+  auto for_each_group = [&](int i, auto&& visit) {
+    for (int j = 0; j < n; ++j)
+      if (j != i && !absorbed_before[j]) visit(GroupKey{before[i], j, before[j], actions[i]}.packed());
+  };
+  for (int i = 0; i < n; ++i)  // the step's lookups are all under way before the first is read
+    if (!absorbed_before[i]) for_each_group(i, [&](std::uint64_t key) { set.agents[i].grouped.prefetch(key); });
   for (int i = 0; i < n; ++i) {
     if (absorbed_before[i]) continue;
     const double r = game.rewards()[i];
     const int next = game.states()[i];
     AgentSamples& agent = set.agents[i];
     agent.local[before[i] * kNumActions + actions[i]].add(r, next);
-    for (int j = 0; j < n; ++j) {
-      if (j == i || absorbed_before[j]) continue;  // an absorbed partner influences nothing
-      const std::uint64_t key = GroupKey{before[i], j, before[j], actions[i]}.packed();
-      TransitionStats* group = agent.grouped.find(key);
-      if (!group) {
-        if (set.groups >= set.max_groups) throw EntryLimitExceeded(group_limit_message(set));
-        ++set.groups;
-        group = &agent.grouped.insert(key);
-      }
-      group->add(r, next);
-    }
+    for_each_group(i, [&](std::uint64_t key) { grouped_at(set, agent, key).add(r, next); });
   }
 }
 

@@ -25,6 +25,9 @@ class GroupedStats {
   TransitionStats* find(std::uint64_t key);
   // New, empty statistics under `key`, which must be absent. Valid until the next insert.
   TransitionStats& insert(std::uint64_t key);
+  // Asks the processor to load the index slot of `key` ahead of a find: a step's lookups are
+  // independent, so their cache misses can overlap instead of following one another.
+  void prefetch(std::uint64_t key) const;
 
   std::size_t size() const { return size_; }
   int n_states() const { return static_cast<int>(by_state_.size()); }
