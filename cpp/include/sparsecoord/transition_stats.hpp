@@ -12,8 +12,8 @@ namespace sparsecoord {
 
 // A sparse histogram of next local states, (state, count) in the order first seen. In a grid
 // world one (state, action) leads to two states or a few, so the first two are kept in place
-// and only a longer histogram goes to the heap: a grouped statistic is one allocation, and
-// recording or reading it touches one block of memory.
+// and only a longer histogram goes to the heap: recording or reading a statistic touches
+// one block of memory, and most statistics need no allocation of their own.
 class NextStates {
  public:
   using Entry = std::pair<int, std::int64_t>;  // (next state, count)
