@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from sparsecoord.cli import main
-from sparsecoord.experiments.claims import (VERDICTS, ConvergenceClaim, OrderClaim, ValueClaim, number,
+from sparsecoord.experiments.claims import (VERDICTS, BestClaim, ConvergenceClaim, CrossGameClaim, OrderClaim,
+                                            UntestedClaim, ValueClaim, correct_orders, judge_all, number,
                                             paper_claims)
-from sparsecoord.experiments.protocol import TABLE1, TABLE2_SECONDS, TWO_AGENT_GAMES
+from sparsecoord.experiments.protocol import TABLE1, TABLE2_SECONDS, TWO_AGENT_GAMES, implied_bumps
 
 
 class FakeEvidence:
@@ -31,24 +32,50 @@ def value_claim(paper, **kw):
     return ValueClaim("Table 1", "stochastic", "CMU", "ddl", "steps", paper, **kw)
 
 
-@pytest.mark.parametrize("runs, paper, verdict", [
-    ([39.0, 40.0, 41.0], 39.197, "holds"),      # +2%
-    ([45.5, 45.7, 45.3], 39.197, "differs"),    # +16%
-    ([33.0, 32.9, 33.1], 39.197, "differs"),    # -16%
-    ([0.01, 0.0, 0.03], 0.0, "holds"),          # a paper 0: within 0.05
-    ([0.2, 0.1, 0.0], 0.0, "differs"),
-])
-def test_a_value_holds_within_15_percent_of_the_papers(runs, paper, verdict):
-    outcome = value_claim(paper).judge(FakeEvidence({("CMU", "ddl", "steps"): runs}))
-    assert outcome.verdict == verdict
-    assert outcome.paper == f"{paper:g}" and "[" in outcome.ours  # mean [bootstrap interval]
+def judged(claim, values, stand_ins=()):
+    return claim.judge(FakeEvidence({(claim.game, claim.learner, claim.measure): values}, stand_ins))
+
+
+TEN_AROUND_39 = [39.0, 39.3, 39.1, 39.4, 39.2, 39.0, 39.3, 39.2, 39.1, 39.4]
+
+
+def test_a_value_matches_when_equivalent_within_15_percent_and_not_different():
+    outcome = judged(value_claim(39.197, paper_std=0.153), TEN_AROUND_39)
+    assert outcome.verdict == "matches" and "TOST p = " in outcome.detail and "Welch p = " in outcome.detail
+    assert outcome.paper == "39.197 ± 0.153" and "[" in outcome.ours  # mean ± std [bootstrap interval]
+    assert not outcome.trivial and outcome.faithful
+
+
+def test_a_value_within_the_margin_but_significantly_different_is_only_close():
+    """The audit's ISR DDL-NI cell: 6.18 against the paper's 6.462 ± 0.096 is 4% off, but
+    over 10 runs each the difference is far beyond noise."""
+    ours = [6.15, 6.20, 6.18, 6.22, 6.16, 6.19, 6.17, 6.21, 6.18, 6.14]
+    outcome = judged(ValueClaim("Table 1", "stochastic", "ISR", "ddl-ni", "steps", 6.462, paper_std=0.096), ours)
+    assert outcome.verdict == "close" and "significantly different" in outcome.detail
+
+
+def test_a_noisy_value_near_the_paper_is_close_when_equivalence_is_not_shown():
+    outcome = judged(value_claim(39.197, paper_std=0.153), [30.0, 48.0])
+    assert outcome.verdict == "close" and "equivalence not shown" in outcome.detail
+
+
+@pytest.mark.parametrize("runs", [[45.5, 45.7, 45.3], [33.0, 32.9, 33.1]])  # +16%, -16%
+def test_a_value_beyond_15_percent_differs(runs):
+    assert judged(value_claim(39.197, paper_std=0.153), runs).verdict == "differs"
+
+
+def test_a_paper_zero_is_a_trivial_cell_with_an_absolute_margin():
+    claim = ValueClaim("Table 1", "stochastic", "CMU", "ddl", "collisions", 0.0, paper_std=0.0)
+    exact = judged(claim, [0.0, 0.0, 0.0])
+    assert exact.verdict == "matches" and exact.trivial
+    assert judged(claim, [0.2, 0.1, 0.15]).verdict == "differs"
 
 
 def test_values_on_stand_in_maps_or_of_other_code_are_not_comparable():
-    evidence = FakeEvidence({("CMU", "ddl", "steps"): [39.0, 40.0]}, stand_ins={"CMU"})
-    outcome = value_claim(39.197).judge(evidence)
+    outcome = judged(value_claim(39.197), [39.0, 40.0], stand_ins={"CMU"})
     assert outcome.verdict == "not comparable" and "stand-in" in outcome.detail and "+1%" in outcome.detail
-    matlab = value_claim(200.0, incomparable="Matlab").judge(FakeEvidence({("CMU", "ddl", "steps"): [1.0]}))
+    assert not outcome.faithful
+    matlab = judged(value_claim(200.0, incomparable="Matlab"), [1.0])
     assert matlab.verdict == "not comparable" and "Matlab" in matlab.detail
     assert value_claim(39.197).judge(FakeEvidence({})).verdict == "not comparable"  # no runs
 
@@ -60,30 +87,83 @@ def test_convergence_holds_only_when_every_run_agrees():
     assert partly.verdict == "differs" and partly.ours == "1 of 3 runs converge"
 
 
-def test_an_order_holds_only_when_significant():
-    better = {("CMU", "ddl", "arps"): [5.9, 6.0, 5.8, 6.1, 5.95], ("CMU", "mtga", "arps"): [4.0, 4.1, 3.9, 4.2, 4.05]}
+def corrected(claims, evidence):
+    parts, tests = correct_orders([("part", judge_all(claims, evidence))])
+    return [outcome for _, outcome in parts[0][1]], tests
+
+
+BETTER = {("CMU", "ddl", "arps"): [5.9, 6.0, 5.8, 6.1, 5.95], ("CMU", "mtga", "arps"): [4.0, 4.1, 3.9, 4.2, 4.05]}
+
+
+def test_an_order_holds_only_when_significant_after_holms_correction():
     claim = OrderClaim("Figure 6", "stochastic", "CMU", "ddl", "mtga", "arps")
-    outcome = claim.judge(FakeEvidence(better))
-    assert outcome.verdict == "holds" and "Mann-Whitney p = " in outcome.detail and "Welch p = " in outcome.detail
-    reverse = OrderClaim("Figure 6", "stochastic", "CMU", "mtga", "ddl", "arps").judge(FakeEvidence(better))
-    assert reverse.verdict == "differs" and "the reverse is significant" in reverse.detail
-    noisy = {("CMU", "ddl", "arps"): [1.0, 2.0, 3.0], ("CMU", "mtga", "arps"): [1.5, 2.5, 2.0]}
-    assert "no significant difference" in claim.judge(FakeEvidence(noisy)).detail
+    reverse = OrderClaim("Figure 6", "stochastic", "CMU", "mtga", "ddl", "arps")
+    (ahead, behind), tests = corrected([claim, reverse], FakeEvidence(BETTER))
+    assert tests == 2 and ahead.verdict == "holds" and "Holm p = " in ahead.detail and "(2 tests)" in ahead.detail
+    assert behind.verdict == "differs" and "the claimed side is behind" in behind.detail
+    noisy = {("CMU", "ddl", "arps"): [1.0, 2.0, 3.3], ("CMU", "mtga", "arps"): [1.5, 2.5, 2.0]}
+    (outcome,), _ = corrected([claim], FakeEvidence(noisy))
+    assert outcome.verdict == "differs" and "not significant" in outcome.detail
+
+
+def test_holms_correction_can_undo_a_significant_order():
+    """Raw p = 0.008 (5 runs each, fully separated) holds alone, not among ten such tests."""
+    claim = OrderClaim("Figure 6", "stochastic", "CMU", "ddl", "mtga", "arps")
+    (alone,), _ = corrected([claim], FakeEvidence(BETTER))
+    assert alone.verdict == "holds" and alone.p < 0.01
+    many, tests = corrected([claim] * 10, FakeEvidence(BETTER))
+    assert tests == 10 and all(o.verdict == "differs" for o in many)
 
 
 def test_fewer_steps_are_better_and_more_states_can_be_claimed():
-    steps = {("TTG", "cq", "steps"): [13.0, 13.1, 12.9, 13.0], ("TTG", "mtga", "steps"): [15.7, 15.8, 15.9, 15.6]}
-    assert OrderClaim("Table 1", "stochastic", "TTG", "cq", "mtga", "steps").judge(FakeEvidence(steps)).verdict == "holds"
-    states = {("TTG", "mtga", "states"): [500, 510, 490, 505], ("TTG", "ddl", "states"): [20, 22, 25, 21]}
-    most = OrderClaim("Table 1", "stochastic", "TTG", "mtga", "ddl", "states", higher=True)
-    assert most.judge(FakeEvidence(states)).verdict == "holds"
+    steps = {("TTG", "cq", "steps"): [13.0, 13.1, 12.9, 13.0, 13.2],
+             ("TTG", "mtga", "steps"): [15.7, 15.8, 15.9, 15.6, 15.7]}
+    states = {("TTG", "mtga", "states"): [500, 510, 490, 505, 495], ("TTG", "ddl", "states"): [20, 22, 25, 21, 23]}
+    outcomes, _ = corrected([OrderClaim("Table 1", "stochastic", "TTG", "cq", "mtga", "steps"),
+                             OrderClaim("Table 1", "stochastic", "TTG", "mtga", "ddl", "states", higher=True)],
+                            FakeEvidence({**steps, **states}))
+    assert [o.verdict for o in outcomes] == ["holds", "holds"]
+
+
+def test_ours_are_best_only_when_the_best_of_ours_beats_the_best_of_the_others():
+    steps = {("ISR", "ddl", "steps"): [6.5, 6.6, 6.4, 6.5, 6.55], ("ISR", "ddl-ni", "steps"): [7.0, 7.1, 6.9, 7.0, 7.2],
+             ("ISR", "cq", "steps"): [7.7, 7.6, 7.8, 7.7, 7.9], ("ISR", "mtga", "steps"): [7.4, 7.3, 7.5, 7.4, 7.35]}
+    claim = BestClaim("Table 1", "stochastic", "ISR", "steps")
+    (outcome,), _ = corrected([claim], FakeEvidence(steps))
+    assert outcome.verdict == "holds" and outcome.ours.startswith("best ddl; ddl 6.51 vs mtga 7.39")
+    steps[("ISR", "cq", "steps")] = [6.0, 6.1, 5.9, 6.0, 6.05]
+    (outcome,), _ = corrected([claim], FakeEvidence(steps))
+    assert outcome.verdict == "differs" and outcome.ours.startswith("best cq")
+
+
+def test_a_claim_across_games_compares_one_learner_on_two_maps():
+    arps = {("NTU", "mtga", "arps"): [0.3, 0.4, 0.35, 0.3, 0.45], ("NJU", "mtga", "arps"): [2.1, 2.0, 2.2, 2.1, 2.05]}
+    claim = CrossGameClaim("Figure 8", "stochastic", "mtga", "arps", "NTU", "NJU", higher=False)
+    (outcome,), _ = corrected([claim], FakeEvidence(arps, stand_ins={"NTU"}))
+    assert outcome.verdict == "holds" and not outcome.faithful and "NTU is a stand-in map" in outcome.detail
+    assert claim.text == "mtga's final ARPS, mean over agents is lower on NTU than on NJU"
+
+
+def test_an_untested_claim_says_why():
+    outcome = UntestedClaim("Figure 8", "agent 1 ignores agents 3 and 4", "no per-partner counts").judge(FakeEvidence({}))
+    assert outcome.verdict == "not comparable" and outcome.detail == "no per-partner counts"
+
+
+def test_a_table1_reward_implies_its_wall_bumps():
+    """Under the per-attempt reward model: bumps = goal / rho - reward + sigma x collisions."""
+    bumps = implied_bumps("ISR", "ddl-ni")
+    assert bumps.mean == pytest.approx(20 / 0.8 - 23.445) and bumps.std == 0.555
+    assert implied_bumps("CMU", "cq").mean == pytest.approx(200 / 0.8 + 645.73 - 10 * 9.995)
 
 
 def test_every_cell_of_tables_1_and_2_is_a_claim():
     claims = dict(paper_claims())
     cells = {(c.game, c.learner, c.measure) for c in claims["Table 1"] if isinstance(c, ValueClaim)}
     assert cells == {(g, l, m) for g in TWO_AGENT_GAMES for l in TABLE1[g]
-                     for m in ("states", "collisions", "steps", "reward")}
+                     for m in ("states", "collisions", "steps", "reward", "states_plus_cells", "bumps")}
+    stds = {c.measure: c.paper_std for c in claims["Table 1"]
+            if isinstance(c, ValueClaim) and (c.game, c.learner) == ("CIT", "ddl")}
+    assert stds["steps"] == 0.222 and stds["reward"] == 0.575 and stds["bumps"] == 0.575
     runtimes = {(c.game, c.learner) for c in claims["Table 2"] if isinstance(c, ValueClaim)}
     assert runtimes == {(g, l) for g in TABLE2_SECONDS for l in TABLE2_SECONDS[g]}
     quoted = [c for c in claims["Figures 7 and 8"] if isinstance(c, ValueClaim)]
@@ -113,20 +193,34 @@ def test_the_report_has_every_part_and_a_verdict_for_every_claim(tiny_paper):
     for part in PARTS:
         assert any(h.startswith(part) for h in headings), (part, headings)
     total = sum(len(claims) for _, claims in paper_claims())
-    rows = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| part |")
-            and line.rstrip(" |").split(" | ")[-1] in VERDICTS]
-    assert len(rows) == total
-    summary = re.search(r"\*\*(\d+) claims: (\d+) hold, (\d+) differ, (\d+) are not comparable\*\*", text)
-    assert summary and int(summary[1]) == total == sum(int(summary[i]) for i in (2, 3, 4))
+    verdict = re.compile(r"^(" + "|".join(VERDICTS) + r")(: |$)")
+    rows = [cells for cells in (line.strip("| ").split(" | ") for line in text.splitlines() if line.startswith("| "))
+            if len(cells) == 6 and verdict.match(cells[3]) and verdict.match(cells[5])]
+    assert len(rows) == total  # every claim, with a verdict under both presets
+    assert "**Caution: this is not the paper's budget**" in text
+    for preset in ("paper", "default"):
+        assert f"**{preset} preset**: {total} claims; order claims Holm-corrected over" in text
     saved = json.loads((tiny_paper / "report.json").read_text())
-    assert sum(saved["counts"].values()) == total and set(saved["verdicts"].values()) <= set(VERDICTS)
+    for preset in ("paper", "default"):
+        assert sum(saved["counts"][preset].values()) == total
+        assert set(saved["verdicts"][preset].values()) <= set(VERDICTS)
+        assert sum(split["claims"] for split in saved["splits"][preset].values()) == total
+
+
+def test_the_report_names_every_departure_of_the_default_preset(tiny_paper):
+    text = (tiny_paper / "report.md").read_text()
+    departures = text.split("## The default preset's departures from the paper")[1].split("\n## ")[0]
+    for row in ("| mtga | tau | 0.05 | 0.2 |", "| ddl | reidentify_every | 500 | 0 |",
+                "| ddl | coordinate_collisions | True | False |", "| ddl-ni | augmented_init | local | zero |"):
+        assert row in departures
 
 
 def test_the_figures_are_written_linked_and_embedded(tiny_paper):
     figures = sorted((tiny_paper / "report-figures").glob("*.png"))
     names = {f.stem for f in figures}
     assert {"figure3_TTG", "figure4_CMU", "figure5_HG_agent1", "figure6_TR", "figure7_NJU_agent3",
-            "figure8_NTU_agent4"} <= names and len(figures) == 3 + 4 + 4 + 4 + 3 + 4
+            "figure8_NTU_agent4", "figure6_TR_paper", "figure8_NTU_agent4_paper"} <= names
+    assert len(figures) == 3 + 2 * (4 + 4 + 4 + 3 + 4)  # Figure 3 once, the others per preset
     text = (tiny_paper / "report.md").read_text()
     assert all(f"(report-figures/{f.name})" in text for f in figures)
     page = (tiny_paper / "report.html").read_text()
@@ -140,7 +234,7 @@ def test_a_second_call_runs_nothing_and_bench_runs_are_shared(tmp_path, capsys):
                  "--out", str(tmp_path), "--no-report", "--progress", "0"]) == 0
     capsys.readouterr()
     assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
-    assert "128 runs in 3 experiments, 126 to run" in capsys.readouterr().out
+    assert "256 runs in 3 experiments, 254 to run" in capsys.readouterr().out
     assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
     assert "0 to run" in capsys.readouterr().out
 

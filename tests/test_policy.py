@@ -7,6 +7,8 @@ import json
 import numpy as np
 import pytest
 
+import sparsecoord
+
 from sparsecoord import RunResult, make_game, train
 from sparsecoord.policy import Policy
 from sparsecoord.cli import main
@@ -107,6 +109,38 @@ def test_a_greedy_livelock_counts_to_the_step_limit_as_if_played_out(learner):
     assert np.array_equal([e.collided.sum(axis=0) for e in played], run.evaluation["collisions"])
     assert np.array_equal([e.rewards.sum(axis=0) for e in played], run.evaluation["reward"])
     assert np.array_equal([e.reached for e in played], run.evaluation["reached"])
+    # at rho 1 every wall bump costs 1 and the goal pays once: the cycle's bumps are accounted too
+    goal = game.options["goal_reward"]
+    assert np.array_equal(run.evaluation["bumps"], goal * run.evaluation["reached"] - run.evaluation["reward"])
+    assert not run.evaluation["failed_moves"].any()
+
+
+def test_an_accounted_cycle_counts_its_failed_moves():
+    """At rho 0 no move succeeds: the joint state repeats after the first step and the rest of
+    the episode is accounted from the cycle (cycle.hpp). Each agent starts beside its goal and
+    keeps trying to enter it: every step is a failed move paying the per-attempt goal reward."""
+    layout = sparsecoord.parse_layout("name: beside\nmap:\n1a\n2b\n", "beside.txt")
+    game = make_game(layout, rho=0.0, max_steps=1000)
+    e = train("iql", game, seed=1, episodes=0, eval_episodes=3).evaluation
+    assert (e["length"] == 1000).all() and (e["failed_moves"] == 1000).all() and not e["bumps"].any()
+    assert np.allclose(e["reward"], 1000 * game.options["goal_reward"])
+
+
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "cq", "mtga", "iql", "jsq"])
+def test_every_core_learner_counts_wall_bumps_and_failed_moves(learner):
+    """Per greedy episode and agent: under per-attempt rewards at rho 1, reward = goal x reached
+    - bumps + sigma x collisions exactly; at rho 0.8 about a fifth of all moves fail."""
+    exact = make_game("HG", rho=1.0, sigma=-10.0, max_steps=3000)
+    run = train(learner, exact, seed=11, episodes=300, eval_episodes=20)
+    e = run.evaluation
+    goal = exact.options["goal_reward"]
+    assert np.allclose(e["reward"], goal * e["reached"] - e["bumps"] - 10.0 * e["collisions"])
+    assert not e["failed_moves"].any()
+    assert run.summary["bumps"] == list(e["bumps"].mean(axis=0))
+    noisy = make_game("HG", rho=0.8, sigma=-10.0, max_steps=3000)
+    e = train(learner, noisy, seed=11, episodes=300, eval_episodes=200).evaluation
+    assert abs(e["failed_moves"].sum() / e["steps"].sum() - 0.2) < 0.04
+    assert (e["bumps"] <= e["steps"]).all() and (e["failed_moves"] <= e["steps"]).all()
 
 
 def test_with_reward_noise_a_deterministic_game_is_played_out_not_accounted_as_a_cycle():

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats as scipy_stats
 
-from sparsecoord.experiments.stats import bootstrap_ci, compare, interquartile_mean, stratified_iqm
+from sparsecoord.experiments.stats import bootstrap_ci, compare, equivalence, holm, interquartile_mean, stratified_iqm
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 
@@ -80,3 +80,50 @@ def test_bad_samples_are_refused(bad):
 def test_bad_levels_are_refused():
     with pytest.raises(ValueError, match=r"level must be in \(0, 1\), got 1.5"):
         bootstrap_ci([1.0, 2.0], level=1.5)
+
+
+samples = st.lists(st.floats(min_value=-100, max_value=100, allow_nan=False), min_size=2, max_size=15)
+
+
+@given(samples, st.floats(-100, 100), st.one_of(st.none(), st.floats(0.01, 20)), st.floats(0.01, 50))
+@settings(max_examples=200, deadline=None)
+def test_tost_is_equivalent_to_the_90_percent_interval_lying_inside_the_margin(ours, mean, std, margin):
+    """Two one-sided tests at 5% succeed exactly when the 90% Welch interval of the difference
+    lies strictly inside (-margin, margin)."""
+    test = equivalence(ours, mean, std, 10, margin)
+    if test.standard_error == 0:
+        return
+    half = scipy_stats.t.ppf(0.95, test.degrees_of_freedom) * test.standard_error
+    inside = -margin < test.difference - half and test.difference + half < margin
+    if abs(abs(test.difference) + half - margin) > 1e-9 * max(1.0, margin):  # not on the edge itself
+        assert test.equivalent(0.05) == inside
+
+
+def test_equivalence_uses_welchs_degrees_of_freedom_against_summary_statistics():
+    ours = np.array([6.15, 6.20, 6.18, 6.22, 6.16, 6.19, 6.17, 6.21, 6.18, 6.14])
+    test = equivalence(ours, 6.462, 0.096, 10, 0.15 * 6.462)
+    other = np.array([6.462 + 0.096 * z for z in (-1.5, -1, -0.5, 0, 0, 0, 0, 0.5, 1, 1.5)])
+    other = (other - other.mean()) / other.std(ddof=1) * 0.096 + 6.462  # exactly 6.462 ± 0.096
+    welch = scipy_stats.ttest_ind(ours, other, equal_var=False)
+    assert test.difference_p == pytest.approx(welch.pvalue, rel=1e-9)
+    assert test.different(0.05) and test.within_margin and test.equivalent(0.05)
+
+
+def test_equivalence_without_spread_is_exact():
+    assert equivalence([5.0, 5.0], 5.0, 0.0, 10, 0.5).equivalent(0.05)
+    far = equivalence([5.0, 5.0], 6.0, None, 10, 0.5)
+    assert far.different(0.05) and not far.equivalent(0.05)
+
+
+@given(st.lists(st.floats(0, 1), min_size=1, max_size=20))
+def test_holm_adjustment_follows_its_definition(p):
+    """adjusted_(i) = max over j <= i of min(1, (m - j + 1) p_(j)), in sorted order."""
+    adjusted = holm(p)
+    order = np.argsort(p, kind="stable")
+    m = len(p)
+    expected = np.empty(m)
+    running = 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[index]))
+        expected[index] = running
+    assert np.allclose(adjusted, expected) and np.all(adjusted >= np.asarray(p) - 1e-15)

@@ -61,6 +61,8 @@ nb::dict records_dict(const EpisodeRecords& r) {
   out["steps"] = table(std::vector<std::int64_t>(r.steps), r);
   out["reward"] = table(std::vector<double>(r.reward), r);
   out["collisions"] = table(std::vector<std::int64_t>(r.collisions), r);
+  out["bumps"] = table(std::vector<std::int64_t>(r.bumps), r);
+  out["failed_moves"] = table(std::vector<std::int64_t>(r.failed_moves), r);
   out["reached"] = table(std::vector<std::uint8_t>(r.reached), r);
   return out;
 }

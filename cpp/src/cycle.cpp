@@ -11,7 +11,7 @@ void CycleWatch::start(bool enabled, int n_agents) {
 void CycleWatch::forget() {
   seen_.clear();
   rewards_.clear();
-  collided_.clear();
+  events_.clear();
   base_step_ = next_step_ = 0;
 }
 
@@ -29,13 +29,16 @@ std::int64_t CycleWatch::first_seen(const std::vector<int>& states, const std::v
 }
 
 void CycleWatch::record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
-                        const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided) {
+                        const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided,
+                        const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed) {
   if (!enabled_) return;
   if (seen_.empty()) base_step_ = next_step_ = step;
   fill_key(states, absorbed);
   seen_.emplace(key_, step);
   rewards_.insert(rewards_.end(), rewards.begin(), rewards.end());
-  collided_.insert(collided_.end(), collided.begin(), collided.end());
+  for (int i = 0; i < n_; ++i)
+    events_.push_back(static_cast<std::uint8_t>((collided[i] ? kCollided : 0) | (bumped[i] ? kBumped : 0) |
+                                                (failed[i] ? kFailed : 0)));
   next_step_ = step + 1;
 }
 
@@ -47,8 +50,8 @@ double CycleWatch::reward(std::int64_t first, std::int64_t offset, int agent) co
   return rewards_[slot(first, offset, agent)];
 }
 
-std::uint8_t CycleWatch::collided(std::int64_t first, std::int64_t offset, int agent) const {
-  return collided_[slot(first, offset, agent)];
+std::uint8_t CycleWatch::events(std::int64_t first, std::int64_t offset, int agent) const {
+  return events_[slot(first, offset, agent)];
 }
 
 std::size_t CycleWatch::KeyHash::operator()(const std::vector<int>& key) const {

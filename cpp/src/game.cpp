@@ -29,6 +29,8 @@ Game::Game(std::shared_ptr<const Layout> layout, GameOptions options)
   proposed_.resize(n);
   reward_.resize(n);
   collided_.resize(n);
+  bumped_.resize(n);
+  failed_.resize(n);
   absorbed_.resize(n);
   arriving_.resize(n);
   reset(0);
@@ -40,6 +42,8 @@ void Game::reset(std::uint64_t seed) {
   previous_ = position_;
   std::fill(reward_.begin(), reward_.end(), 0.0);
   std::fill(collided_.begin(), collided_.end(), 0);
+  std::fill(bumped_.begin(), bumped_.end(), 0);
+  std::fill(failed_.begin(), failed_.end(), 0);
   n_active_ = 0;
   for (int i = 0; i < n_agents(); ++i) {
     absorbed_[i] = position_[i] == layout_->goals[i];
@@ -67,11 +71,15 @@ void Game::propose_moves(const int* actions) {
   for (int i = 0; i < n_agents(); ++i) {
     reward_[i] = 0.0;
     collided_[i] = 0;
+    bumped_[i] = 0;
+    failed_[i] = 0;
     proposed_[i] = position_[i];
     arriving_[i] = 0;
     if (absorbed_[i]) continue;
     const bool moved = rng_.bernoulli(options_.rho);  // else: a failed move, stay
     const int target = layout_->neighbour[position_[i]][actions[i]];
+    bumped_[i] = target < 0;
+    failed_[i] = !moved;
     reward_[i] = rewards_.paid(target, layout_->goals[i], moved);
     if (!moved || target < 0) continue;
     proposed_[i] = target;

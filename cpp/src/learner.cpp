@@ -56,6 +56,8 @@ class EpisodeRunner {
     records.steps.resize(row + n_, 0);
     records.reward.resize(row + n_, 0.0);
     records.collisions.resize(row + n_, 0);
+    records.bumps.resize(row + n_, 0);
+    records.failed_moves.resize(row + n_, 0);
     records.reached.resize(row + n_, 0);
     observe(view_, learning);
     if (trace) start_trace(*trace);
@@ -76,7 +78,8 @@ class EpisodeRunner {
       const std::int64_t step = game_.steps();
       game_.step(actions_.data());
       if (tied_) cycle_.forget();
-      else cycle_.record(states_before_, absorbed_before_, step, game_.rewards(), game_.collided());
+      else cycle_.record(states_before_, absorbed_before_, step, game_.rewards(), game_.collided(), game_.bumped(),
+                         game_.failed());
       if (learning && observer_ &&
           observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented))
         observe_before_step();
@@ -87,6 +90,8 @@ class EpisodeRunner {
         records.steps[row + i] += 1;
         records.reward[row + i] += game_.rewards()[i];
         records.collisions[row + i] += game_.collided()[i];
+        records.bumps[row + i] += game_.bumped()[i];
+        records.failed_moves[row + i] += game_.failed()[i];
         ++agent_steps;
       }
       if (trace) extend_trace(*trace);
@@ -114,7 +119,10 @@ class EpisodeRunner {
         if (absorbed_before_[i]) continue;
         records.steps[row + i] += 1;
         records.reward[row + i] += cycle_.reward(first, offset, i);
-        records.collisions[row + i] += cycle_.collided(first, offset, i);
+        const std::uint8_t events = cycle_.events(first, offset, i);
+        records.collisions[row + i] += (events & CycleWatch::kCollided) != 0;
+        records.bumps[row + i] += (events & CycleWatch::kBumped) != 0;
+        records.failed_moves[row + i] += (events & CycleWatch::kFailed) != 0;
       }
     }
   }
@@ -291,7 +299,7 @@ void EpisodeRecords::start(int agents, std::int64_t capacity) {
   const auto cells = static_cast<std::size_t>(reserved) * agents;
   length.clear();
   length.reserve(static_cast<std::size_t>(reserved));
-  for (auto* v : {&steps, &collisions}) {
+  for (auto* v : {&steps, &collisions, &bumps, &failed_moves}) {
     v->clear();
     v->reserve(cells);
   }

@@ -53,7 +53,7 @@ class JSQ(_Baseline):
     coordination = "full_joint"
     parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
                   ddl_parameter("epsilon"),
-                  ddl_parameter("augmented_init", default="local",
+                  ddl_parameter("augmented_init", default="local", paper="local",
                                 doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
                   ddl_parameter("unvisited"), ddl_parameter("average_last"), ddl_parameter("max_entries"))
     counts = "joint states entered during learning (entries of the joint-state table), per agent"

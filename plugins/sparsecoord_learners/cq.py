@@ -55,9 +55,11 @@ class CQ(CoreLearner):
         ddl_parameter("alpha"),
         ddl_parameter("gamma"),
         ddl_parameter("epsilon"),
-        ddl_parameter("augmented_init", default="local",
+        ddl_parameter("augmented_init", default="local", paper="local",
                       doc="initial value of a new augmented entry (CQ-learning: the local Q)"),
-        ddl_parameter("unvisited"),
+        ddl_parameter("unvisited", paper="local",
+                      doc="what the greedy policy acts on in an augmented state without an entry (CQ-learning "
+                          "creates entries as it detects: its own Q, 'local')"),
         ddl_parameter("average_last"),
         ddl_parameter("max_entries"),
     )

@@ -32,14 +32,19 @@ PARAMETERS = (
     ddl_parameter("metric", doc="ground metric of K in the one-step distance (unused by fixed_point)"),
     ddl_parameter("min_samples", doc="samples an (s, a) needs to enter the empirical model "
                                      "(fewer: the solo model's values)"),
-    ddl_parameter("tau", default=0.05,
+    ddl_parameter("tau", default=0.05, paper=0.2,
                   doc="threshold as a fraction of the largest similarity (the paper: 0.2; 0.05 fits its "
-                      "Table 1, docs/fidelity.md)"),
+                      "Table 1, docs/fidelity.md)",
+                  why="the paper does not pin down the scale of the largest similarity; at 0.2 MTGA relates far "
+                      "fewer states than its Table 1 counts",
+                  effect="0.2: 175, 70 and 1,421 states per agent on ISR, CIT and CMU against the paper's 797, "
+                         "4,203 and 16,803, and 0.149 collisions per greedy episode on ISR; 0.05: 886, 4,338, "
+                         "16,782 and none (root seed 0, docs/fidelity.md)"),
     ddl_parameter("threshold_scope", doc="largest similarity of the agent itself or of all agents"),
     ddl_parameter("alpha"),
     ddl_parameter("gamma"),
     ddl_parameter("epsilon"),
-    ddl_parameter("augmented_init", default="zero",
+    ddl_parameter("augmented_init", default="zero", paper="zero",
                   doc="initial value of a new joint entry (the paper's Algorithm 2, line 16: zero)"),
     ddl_parameter("unvisited"),
     ddl_parameter("average_last"),

@@ -19,6 +19,7 @@ from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
+from sparsecoord.params import PRESETS
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.plugins import registry
@@ -159,8 +160,10 @@ def build_parser() -> argparse.ArgumentParser:
     listing.add_argument("--json", action="store_true", help="print JSON")
     listing.set_defaults(handler=cmd_list)
 
-    params = commands.add_parser("params", help="a learner's parameters: defaults, allowed values, meaning")
-    params.add_argument("learner", help="a registered learner (sparsecoord list)")
+    params = commands.add_parser("params", help="a learner's parameters, or the game's rules: both presets, "
+                                                "allowed values, meaning, departures from the paper")
+    params.add_argument("learner", nargs="?", default=None,
+                        help="a registered learner (sparsecoord list); without one, the game's rules")
     params.add_argument("--json", action="store_true", help="print JSON")
     params.set_defaults(handler=cmd_params)
 
@@ -234,6 +237,10 @@ def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: f
     parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
     parser.add_argument("--max-steps", type=int, default=50_000, help="step limit per episode")
     add_game_option_argument(parser)
+    parser.add_argument("--preset", choices=PRESETS, default="default",
+                        help="the reading of the paper the learner's parameters and the game options start from: "
+                             "default (our departures, each named in sparsecoord params) or paper (every rule as "
+                             "the paper writes it); --set and --game-option apply on top (default: default)")
 
 
 def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
@@ -242,7 +249,7 @@ def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def game_from_args(args: argparse.Namespace, source: "str | None" = None):
-    return make_game(args.game if source is None else source, rho=args.rho, sigma=args.sigma,
+    return make_game(args.game if source is None else source, rho=args.rho, sigma=args.sigma, preset=args.preset,
                      unilateral=args.unilateral, max_steps=args.max_steps, **parse_game_options(args.game_options))
 
 
@@ -270,8 +277,13 @@ def learners_table() -> List[dict]:
 
 
 def parameter_row(param) -> dict:
-    return {"name": param.name, "kind": param.kind, "default": param.default, "allowed": param.allowed(),
-            "doc": param.doc}
+    """A parameter with both presets' values; a departure from the paper with its reason and
+    measured effect."""
+    row = {"name": param.name, "kind": param.kind, "default": param.default, "paper": param.value("paper"),
+           "allowed": param.allowed(), "doc": param.doc, "departs": param.departs}
+    if param.departs:
+        row.update(why=param.why, effect=param.effect)
+    return row
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -308,15 +320,48 @@ def cmd_list(args: argparse.Namespace) -> int:
 def cmd_params(args: argparse.Namespace) -> int:
     from sparsecoord.learner import get_learner
 
+    if args.learner is None:
+        return print_game_rules(args.json)
     learner = get_learner(args.learner)
     rows = [parameter_row(p) for p in learner.parameters]
     if args.json:
         print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
         return 0
-    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE)")
+    departing = [row for row in rows if row["departs"]]
+    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE), {len(departing)} of them with a "
+          f"default that departs from the paper (--preset paper takes the paper's)")
+    print(f"  {'name':<22} {'default':<16} {'paper':<16} allowed")
     for row in rows:
-        print(f"  {row['name']:<20} {row['default']!s:<16} {row['allowed']}\n  {'':<20} {row['doc']}")
+        mark = "*" if row["departs"] else " "
+        print(f"{mark} {row['name']:<22} {_shown(row['default']):<16} {_shown(row['paper']):<16} {row['allowed']}\n"
+              f"  {'':<22} {row['doc']}")
+        if row["departs"]:
+            print(f"  {'':<22} departs: {row['why']}\n  {'':<22} measured: {row['effect']}")
     return 0
+
+
+def print_game_rules(as_json: bool) -> int:
+    from sparsecoord.presets import GAME_RULES
+
+    rows = [{"option": r.option, "default": r.default, "paper": r.value("paper"), "departs": r.departs,
+             "reading": r.reading, **({"why": r.why, "effect": r.effect} if r.departs else {})} for r in GAME_RULES]
+    if as_json:
+        print(json.dumps({"game_rules": rows}, indent=2))
+        return 0
+    departing = sum(row["departs"] for row in rows)
+    print(f"game rules: {len(rows)} options of make_game as each preset reads the paper, {departing} departing "
+          f"(set with --game-option NAME=VALUE)")
+    print(f"  {'option':<22} {'default':<16} {'paper':<16}")
+    for row in rows:
+        print(f"{'*' if row['departs'] else ' '} {row['option']:<22} {_shown(row['default']):<16} "
+              f"{_shown(row['paper']):<16}\n  {'':<22} {row['reading']}")
+        if row["departs"]:
+            print(f"  {'':<22} departs: {row['why']}\n  {'':<22} measured: {row['effect']}")
+    return 0
+
+
+def _shown(value: object) -> str:
+    return "true" if value is True else "false" if value is False else str(value)
 
 
 def cmd_show(args: argparse.Namespace) -> int:
@@ -351,18 +396,23 @@ def cmd_run(args: argparse.Namespace) -> int:
     game = game_from_args(args)
     with watching(line_writer(f"{learner.name} on {game.name}"), check_interval(args.progress)):
         result = train(learner, game, seed=args.seed, episodes=args.episodes,
-                       eval_episodes=args.eval_episodes, time_limit=args.time_limit, **params)
+                       eval_episodes=args.eval_episodes, time_limit=args.time_limit, preset=args.preset, **params)
     if args.json:
         from sparsecoord.experiments.store import json_default
 
         print(json.dumps({"learner": result.learner, "game": result.game, "seed": result.seed,
-                          "params": result.params, "summary": result.summary}, indent=2, default=json_default))
+                          "preset": args.preset, "params": result.params, "summary": result.summary},
+                         indent=2, default=json_default))
         return 0
     s = result.summary
-    print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {args.eval_episodes} episodes")
+    print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {args.eval_episodes} "
+          f"episodes, preset {args.preset}")
     for i in range(len(s["steps"])):
+        behaviour = "".join(f"  {label} {s[key][i]:.3f}" for key, label in (("bumps", "wall bumps"),
+                                                                              ("failed_moves", "failed moves"))
+                            if key in s)
         print(f"  agent {i + 1}: steps {s['steps'][i]:.3f}  reward {s['reward'][i]:.3f}  collisions "
-              f"{s['collisions'][i]:.3f}  ARPS {s['arps'][i]:.3f}  reached goal {s['reached'][i]:.1%}  "
+              f"{s['collisions'][i]:.3f}{behaviour}  ARPS {s['arps'][i]:.3f}  reached goal {s['reached'][i]:.1%}  "
               f"augmented states {s['augmented_states'][i]}")
     seconds = ", ".join(f"{k.replace('_seconds', '')} {v:.3f} s" for k, v in s["seconds"].items())
     print(f"  time: {seconds}")
@@ -404,7 +454,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
     whose = f"agent {args.agent}" + ("" if partner is None else f" grouped by agent {args.partner}")
     panels = []
     for game in games:
-        table = degrees(game, seed=args.seed, variant=args.variant, **params)
+        table = degrees(game, seed=args.seed, variant=args.variant, preset=args.preset, **params)
         grid = table.cell_map(agent, partner)
         print(f"largest model difference degree per cell, {whose} ({game.name}, rho {args.rho}, "
               f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")

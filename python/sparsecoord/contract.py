@@ -7,7 +7,9 @@ A ``run`` returns a :class:`RunResult` whose ``curves`` (the learning episodes) 
 * ``length``: (episodes,) integers, the episode's steps;
 * ``steps``, ``collisions``: (episodes, agents) integers; ``reward``: (episodes, agents)
   numbers; ``reached``: (episodes, agents) booleans (the agent reached its goal);
-* ``arps`` (reward / steps) is computed when missing.
+* ``arps`` (reward / steps) is computed when missing;
+* ``bumps`` and ``failed_moves`` (optional): (episodes, agents) counts of attempted moves into
+  a wall and of moves that failed; the summary gets their means when they are there.
 
 ``summary`` may hold anything learner-specific; ``augmented_states`` (one count per agent,
 what ``Learner.counts`` says) defaults to zeros. The framework then writes the common keys
@@ -22,7 +24,7 @@ from typing import Any, Dict, Mapping
 
 import numpy as np
 
-from sparsecoord.results import RunResult, evaluation_summary, process_peak_rss_mb
+from sparsecoord.results import BEHAVIOUR_FIELDS, RunResult, evaluation_summary, process_peak_rss_mb
 
 INTEGER_FIELDS = ("steps", "collisions")
 TABLE_FIELDS = ("length", "steps", "reward", "collisions", "reached")
@@ -65,7 +67,11 @@ def checked_table(table: Any, where: str, learner: str, episodes: int, agents: i
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] must hold numbers, got dtype {out[key].dtype}")
         if not np.all(np.isfinite(out[key].astype(np.float64))):
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] holds NaN or infinite values")
-    for key in (*INTEGER_FIELDS, "length"):
+    for key in BEHAVIOUR_FIELDS:
+        if key in out and out[key].shape != (episodes, agents):
+            raise ContractError(f"learner {learner!r}: {where}[{key!r}] must have shape {(episodes, agents)} "
+                                f"(episodes, agents), got {out[key].shape}")
+    for key in (*INTEGER_FIELDS, "length", *(k for k in BEHAVIOUR_FIELDS if k in out)):
         if np.any(out[key] != np.round(out[key])) or np.any(out[key] < 0):
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] must hold counts (integers >= 0)")
         out[key] = out[key].astype(np.int64)

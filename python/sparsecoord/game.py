@@ -207,7 +207,7 @@ def _option_value(name: str, text: str) -> Any:
     return text
 
 
-def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.0,
+def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.0, preset: str = "default",
               **options: Unpack[GameOptions]) -> Game:
     """A game from a registered name (``sparsecoord list``) or a layout file's path.
 
@@ -221,12 +221,15 @@ def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.
     collisions), ``max_steps`` (1..10**9, ``limits.MAX_COUNT``), ``reward_noise`` (a finite
     number >= 0: the standard deviation of normal noise added to every reward an acting agent
     receives, drawn from the episode's seed; 0, the default, pays the nominal rewards).
+    ``preset`` ('default' or 'paper', ``sparsecoord.presets``) sets the options not given.
     """
+    from sparsecoord.presets import game_options
+
     unknown = sorted(set(options) - set(OPTION_DEFAULTS))
     if unknown:
         raise ValueError(f"unknown game option(s) {', '.join(unknown)}; allowed: rho, sigma, "
                          f"{', '.join(OPTION_DEFAULTS)}")
-    opts = {**OPTION_DEFAULTS, **options}
+    opts = {**OPTION_DEFAULTS, **game_options(preset), **options}
     goal_reward = opts["goal_reward"]
     name, layout = resolve_layout(name_or_path)
     core = _core.Game(

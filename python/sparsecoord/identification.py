@@ -43,15 +43,27 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
         Param("threshold_scope", "agent", "choice", "largest degree of the agent itself or of all agents",
               choices=("agent", "global")),
         Param("reidentify_every", 500, "int", "run Algorithm 1 again every this many learning episodes, on all "
-              "samples so far including the learning steps (0: once, before learning, as the paper)", low=0),
+              "samples so far including the learning steps (0: once, before learning, as the paper)", low=0,
+              paper=0, why="identified once, the greedy agents collide in state pairs that sampling never visited",
+              effect="once only: DDL collides 0.10 times per greedy episode on CIT and 0.018 on CMU, DDL-NI 0.04 "
+                     "and 0.03; continued: none in these cells (root seed 0, 10 runs; docs/fidelity.md)"),
         Param("local_target", "augmented" if no_prior else "local", "choice",
               "what rule (7) bootstraps an agent's local Q from when it acts alone and its next state is "
               "coordinated: that augmented entry (the paper) or its own local Q, as rule (8); DDL's default "
               "is 'local', DDL-NI's the paper's 'augmented' (docs/scaling.md, docs/fidelity.md)",
-              choices=("augmented", "local")),
+              choices=("augmented", "local"), paper="augmented",
+              why="rule (7) lets a wall bump whose next state is coordinated bootstrap from an augmented entry of "
+                  "the same cell, which can lift it above the move into the goal; needed with "
+                  "coordinate_collisions on large maps",
+              effect="DDL on CIT 13.79 -> 14.34-14.37 steps, TR 12.71-12.78 -> 13.33-13.41 (60 seeds x 3 blocks); "
+                     "with coordinate_collisions it brings every agent to its goal on 100x100 rooms maps with "
+                     "8 agents (docs/scaling.md)"),
         Param("coordinate_collisions", True, "bool", "make (s_i, j, s_j) coordinated for both agents as soon as "
               "they collide there while learning, so that the local Q never pays for a collision (not in the "
-              "paper; docs/scaling.md, docs/fidelity.md)"),
+              "paper; docs/scaling.md, docs/fidelity.md)", paper=False,
+              why="with Algorithm 1 alone, agents that meet where sampling never saw them learn nothing joint",
+              effect="without it DDL deadlocks at the doors of large maps with 4 or more agents "
+                     "(docs/scaling.md); on the paper's maps it changes DDL's cells by under 5%"),
         Param("alpha", 0.05, "float", "learning rate", low=0.0, high=1.0, low_open=True),
         Param("gamma", 0.9, "float", "discount factor", low=0.0, high=1.0, high_open=True),
         Param("epsilon", 0.1, "float", "exploration while learning", low=0.0, high=1.0),
@@ -59,18 +71,29 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
               "initial value of a new augmented entry: the agent's own Q(s_i, .), zero (Algorithm 2, "
               "line 16; docs/fidelity.md says why 'local'), or with several partners the elementwise "
               "minimum of the agent's entries with each partner alone ('partners', its own Q without any)",
-              choices=("local", "zero", "partners")),
+              choices=("local", "zero", "partners"), paper="zero",
+              why="a new entry at 0 beside the goal lets a wall bump there and the joint state next to it lift "
+                  "each other above the move into the goal",
+              effect="DDL over 60 seeds on each 2-agent game: zero gives TR 17.97 steps (+41%), CIT 21.37 (+33%), "
+                     "CMU 47.40 (+21%) and 3 runs short of 99% reach; local none (docs/fidelity.md)"),
         Param("unvisited", "local", "choice",
               "what the greedy policy acts on in a coordinated state that learning never entered: the "
               "agent's own Q ('local'), all-zero values, a tie broken at random ('zero'), or with several "
               "partners the elementwise minimum of its entries with each partner alone ('partners', its "
               "own Q without any)",
-              choices=("local", "zero", "partners")),
+              choices=("local", "zero", "partners"), paper="zero",
+              why="Algorithm 2 creates a missing entry at 0 (line 16), so greedy play there is a random tie",
+              effect="zero: 4 of 240 DDL runs collided 0.06-0.14 times per greedy episode, every collision in "
+                     "such a state; local: none of the 4 (seeds 5000-5039, docs/fidelity.md)"),
         Param("average_last", 0.1, "float",
               "the evaluated greedy policy acts on the Q-values averaged over the ends of the last this "
               "fraction of learning episodes (Polyak-Ruppert averaging: a constant alpha leaves noise that "
               "can make the last episode's greedy policy push against a wall for ever, docs/fidelity.md); "
-              "0: the values the last episode left, as the paper", low=0.0, high=1.0),
+              "0: the values the last episode left, as the paper", low=0.0, high=1.0, paper=0.0,
+              why="a constant alpha leaves the last episode's values noisy: now and then the move into the goal "
+                  "has just dipped below a wall bump, and the greedy policy pushes against the wall for good",
+              effect="last episode's values: about 1 run in 450 is stuck although the policies 50 episodes "
+                     "before and after reach the goal; averaged: 1 in 5,760 (docs/fidelity.md)"),
         Param("max_entries", DEFAULT_MAX_ENTRIES, "int",
               "the most augmented entries, summed over the agents, learning may create; past it the run "
               f"stops with EntryLimitExceeded (each entry costs about {PEAK_BYTES_PER_ENTRY} bytes of peak "
@@ -198,17 +221,19 @@ class DegreeTable:
             writer.writerows(rows)
 
 
-def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", **params: Any) -> DegreeTable:
+def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", preset: str = "default",
+            **params: Any) -> DegreeTable:
     """Runs Algorithm 1 (sampling and eq. 4) and returns the degree table for inspection.
 
-    ``variant`` is 'ddl' or 'ddl-ni'; ``params`` are that learner's parameters.
+    ``variant`` is 'ddl' or 'ddl-ni'; ``params`` are that learner's parameters, the others
+    ``preset``'s.
     """
     if variant not in ("ddl", "ddl-ni"):
         raise ValueError(f"variant must be 'ddl' or 'ddl-ni', got {variant!r}")
     no_prior = variant == "ddl-ni"
     if not isinstance(game, Game):
-        game = make_game(game)
-    resolved = resolve(variant, ddl_parameters(no_prior=no_prior), params)
+        game = make_game(game, preset=preset)
+    resolved = resolve(variant, ddl_parameters(no_prior=no_prior), params, preset)
     raw = _core.identify(game._core, ddl_config(resolved, no_prior=no_prior), check_seed(seed))
     table = {k: np.asarray(v) for k, v in raw["degrees"].items()}
     tau, scope = resolved["tau"], resolved["threshold_scope"]

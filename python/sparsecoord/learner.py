@@ -13,7 +13,7 @@ from sparsecoord.budget import time_limit as budget_of
 from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT
-from sparsecoord.params import Param, resolve
+from sparsecoord.params import Param, check_preset, resolve
 from sparsecoord.policy import CoordinationKind, policy_from_core
 from sparsecoord.results import RunResult, episode_table, evaluation_summary
 
@@ -90,16 +90,20 @@ def get_learner(name: str) -> Type[Learner]:
 
 
 def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, seed: int = 0, episodes: int = 10_000,
-          eval_episodes: int = 1_000, time_limit: Optional[float] = None, **params: Any) -> RunResult:
+          eval_episodes: int = 1_000, time_limit: Optional[float] = None, preset: str = "default",
+          **params: Any) -> RunResult:
     """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
     episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad
     values raise ValueError listing the learner's parameters; ``episodes`` and ``eval_episodes``
     are integers in [0, limits.MAX_COUNT]. With ``time_limit`` (seconds) a run that takes
-    longer raises ``budget.TimeLimitExceeded``."""
+    longer raises ``budget.TimeLimitExceeded``. ``preset`` ('default' or 'paper') gives the
+    parameters not in ``params`` (and the options of a game given by name); the summary names
+    it."""
     instance = learner_instance(learner)
+    check_preset(preset)
     if not isinstance(game, Game):
-        game = make_game(game)
-    resolved = resolve(instance.name, instance.parameters, params)
+        game = make_game(game, preset=preset)
+    resolved = resolve(instance.name, instance.parameters, params, preset)
     # counts are bounded (limits.MAX_COUNT): a huge budget is refused before the core sees it
     seed = check_seed(seed)
     episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT)
@@ -107,8 +111,10 @@ def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, s
     limit = check_time_limit(time_limit)
     with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"):
         result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved)
-    return conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
-                   eval_episodes=eval_episodes, wall_seconds=clock.seconds)
+    result = conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
+                     eval_episodes=eval_episodes, wall_seconds=clock.seconds)
+    result.summary["preset"] = preset
+    return result
 
 
 def learner_instance(learner: LearnerSpec) -> Learner:

@@ -13,11 +13,35 @@ from sparsecoord.limits import MAX_COUNT
 ParamKind = Literal["int", "float", "bool", "choice"]
 KINDS: Tuple[ParamKind, ...] = ("int", "float", "bool", "choice")
 
+#: the presets every learner and game option has: ``default``, our choices (each departure
+#: from the paper named, with its reason and measured effect), and ``paper``, every rule as
+#: the paper writes it (where it is silent, the documented decision, the same in both)
+PRESETS: Tuple[str, ...] = ("default", "paper")
+
+
+class _Same:
+    """``Param.paper`` when the paper's value is the default."""
+
+    def __repr__(self) -> str:
+        return "SAME"
+
+
+SAME: Any = _Same()
+
+
+def check_preset(preset: Any) -> str:
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(map(repr, PRESETS))}, got {preset!r}")
+    return preset
+
 
 @dataclass(frozen=True)
 class Param:
     """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'. An 'int' without
-    an upper bound gets ``limits.MAX_COUNT``: every count the core receives is bounded."""
+    an upper bound gets ``limits.MAX_COUNT``: every count the core receives is bounded.
+
+    ``paper`` is the value of the ``paper`` preset when the default departs from the paper;
+    such a departure must say ``why`` and what it was measured to change (``effect``)."""
 
     name: str
     default: Any
@@ -28,6 +52,18 @@ class Param:
     low_open: bool = False  # (low, ...] instead of [low, ...]
     high_open: bool = False
     choices: Tuple[str, ...] = ()
+    paper: Any = SAME
+    why: str = ""  # why the default departs from the paper
+    effect: str = ""  # what the departure was measured to change
+
+    @property
+    def departs(self) -> bool:
+        """The default is not the paper's value."""
+        return self.paper is not SAME and self.paper != self.default
+
+    def value(self, preset: str = "default") -> Any:
+        """This parameter's value in ``preset`` (``PRESETS``)."""
+        return self.paper if check_preset(preset) == "paper" and self.paper is not SAME else self.default
 
     def __post_init__(self) -> None:
         if self.kind == "int" and self.high is None:
@@ -50,6 +86,13 @@ class Param:
             self.check(self.default)
         except (TypeError, ValueError) as exc:
             return f"its default is not allowed: {exc}"
+        if self.paper is not SAME:
+            try:
+                self.check(self.paper)
+            except (TypeError, ValueError) as exc:
+                return f"its paper value is not allowed: {exc}"
+        if self.departs and not (self.why.strip() and self.effect.strip()):
+            return "a default that departs from the paper's value needs why= and effect= (its measured effect)"
         return ""
 
     def allowed(self) -> str:
@@ -125,15 +168,18 @@ def declaration_problem(learner: str, declared: Any) -> str:
     return ""
 
 
-def resolve(learner: str, declared: Iterable[Param], given: Mapping[str, Any]) -> Dict[str, Any]:
-    """Defaults overridden by ``given``, every value checked; unknown names are an error."""
+def resolve(learner: str, declared: Iterable[Param], given: Mapping[str, Any],
+            preset: str = "default") -> Dict[str, Any]:
+    """The values of ``preset`` overridden by ``given``, every value checked; unknown names are
+    an error."""
+    check_preset(preset)
     params = {p.name: p for p in declared}
     unknown = sorted(set(given) - set(params))
     if unknown:
         listing = ", ".join(f"{p.name} ({p.allowed()})" for p in params.values()) or "none"
         raise ValueError(f"unknown parameter(s) {', '.join(unknown)} for learner {learner!r}; "
                          f"its parameters: {listing}")
-    return {name: p.check(given[name]) if name in given else p.default for name, p in params.items()}
+    return {name: p.check(given[name]) if name in given else p.value(preset) for name, p in params.items()}
 
 
 def parse_assignments(learner: str, declared: Iterable[Param], assignments: Iterable[str]) -> Dict[str, Any]:

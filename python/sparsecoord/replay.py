@@ -57,10 +57,11 @@ def describe(episode: Episode, index: int) -> str:
 
 
 # -- where the policy comes from --------------------------------------------------------------
-def trained_policy(learner: str, game: Game, *, seed: int, episodes: int, params: Dict[str, Any]) -> Policy:
+def trained_policy(learner: str, game: Game, *, seed: int, episodes: int, params: Dict[str, Any],
+                   preset: str = "default") -> Policy:
     from sparsecoord.learner import train
 
-    result = train(learner, game, seed=seed, episodes=episodes, eval_episodes=0, **params)
+    result = train(learner, game, seed=seed, episodes=episodes, eval_episodes=0, preset=preset, **params)
     if result.policy is None:
         raise ValueError(f"learner {learner!r} keeps no policy to replay (only core learners do)")
     return result.policy
@@ -82,6 +83,7 @@ def stored_policy(directory: Path, key: str) -> Tuple[Policy, Game]:
     scenario = config["scenario"]
     game = make_game(config.get("game_source", config["game"]), rho=scenario["rho"], sigma=scenario["sigma"],
                      unilateral=scenario["unilateral"], max_steps=config["max_steps"],
+                     preset=config.get("preset", "default"),
                      **config.get("game_options", {}))
     return store.load_policy(record), game
 
@@ -166,10 +168,11 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
         learner = get_learner(args.source)
         params = parse_assignments(learner.name, learner.parameters, args.assignments)
-        game = make_game(args.target, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral,
+        game = make_game(args.target, rho=args.rho, sigma=args.sigma, unilateral=args.unilateral, preset=args.preset,
                          max_steps=args.max_steps, **parse_game_options(args.game_options))
         check_int("--episodes", args.episodes, minimum=0, maximum=MAX_COUNT)
-        policy = trained_policy(learner.name, game, seed=args.seed, episodes=args.episodes, params=params)
+        policy = trained_policy(learner.name, game, seed=args.seed, episodes=args.episodes, params=params,
+                                preset=args.preset)
     episodes: List[Episode] = policy.play(game, seed=args.play_seed, episodes=args.play)
     if args.quiet:
         for index, episode in enumerate(episodes):

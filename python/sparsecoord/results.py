@@ -105,9 +105,16 @@ def episode_table(records: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
     reward = np.asarray(records["reward"], dtype=np.float64)
     with np.errstate(divide="ignore", invalid="ignore"):
         arps = np.where(steps > 0, reward / np.maximum(steps, 1), 0.0)
-    return {"length": np.asarray(records["length"], dtype=np.int64), "steps": steps, "reward": reward,
-            "collisions": np.asarray(records["collisions"], dtype=np.int64),
-            "reached": np.asarray(records["reached"], dtype=bool), "arps": arps}
+    table = {"length": np.asarray(records["length"], dtype=np.int64), "steps": steps, "reward": reward,
+             "collisions": np.asarray(records["collisions"], dtype=np.int64),
+             "reached": np.asarray(records["reached"], dtype=bool), "arps": arps}
+    table.update({name: np.asarray(records[name], dtype=np.int64) for name in BEHAVIOUR_FIELDS if name in records})
+    return table
+
+
+#: per-episode counts of what the agents did besides colliding, kept where a learner reports
+#: them (every core learner does): attempted moves into a wall, and moves that failed (1 - rho)
+BEHAVIOUR_FIELDS = ("bumps", "failed_moves")
 
 
 def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[float]]:
@@ -117,9 +124,11 @@ def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[f
     steps = evaluation["steps"].mean(axis=0)
     reward = evaluation["reward"].mean(axis=0)
     arps = np.where(steps > 0, reward / np.maximum(steps, 1e-300), 0.0)
-    return {"steps": steps.tolist(), "reward": reward.tolist(),
-            "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps.tolist(),
-            "reached": evaluation["reached"].mean(axis=0).tolist()}
+    summary = {"steps": steps.tolist(), "reward": reward.tolist(),
+               "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps.tolist(),
+               "reached": evaluation["reached"].mean(axis=0).tolist()}
+    summary.update({name: evaluation[name].mean(axis=0).tolist() for name in BEHAVIOUR_FIELDS if name in evaluation})
+    return summary
 
 
 # -- saved runs -------------------------------------------------------------------------------

@@ -14,6 +14,9 @@ namespace sparsecoord {
 
 class CycleWatch {
  public:
+  // What happened to an agent in a recorded step, as bits of events().
+  static constexpr std::uint8_t kCollided = 1, kBumped = 2, kFailed = 4;
+
   // A new episode of `n_agents`; watches only when `enabled`.
   void start(bool enabled, int n_agents);
   bool enabled() const { return enabled_; }
@@ -21,16 +24,17 @@ class CycleWatch {
   // The step at which the joint state (states, absorbed) was left by a tie-free choice, with
   // no tie since; -1 if none.
   std::int64_t first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
-  // A tie-free step taken at `step` from (states, absorbed), and what it paid.
+  // A tie-free step taken at `step` from (states, absorbed), what it paid and what happened.
   void record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
-              const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided);
+              const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided,
+              const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed);
   // A tie was broken: what was played so far says nothing about what follows.
   void forget();
 
   // Steps from `first` to the last recorded one: the cycle, `period()` steps long.
   std::int64_t period(std::int64_t first) const { return next_step_ - first; }
   double reward(std::int64_t first, std::int64_t offset, int agent) const;
-  std::uint8_t collided(std::int64_t first, std::int64_t offset, int agent) const;
+  std::uint8_t events(std::int64_t first, std::int64_t offset, int agent) const;
 
  private:
   struct KeyHash {
@@ -45,7 +49,7 @@ class CycleWatch {
   std::int64_t next_step_ = 0;  // one past the last recorded step
   std::unordered_map<std::vector<int>, std::int64_t, KeyHash> seen_;
   std::vector<double> rewards_;           // per recorded step, per agent
-  std::vector<std::uint8_t> collided_;    // per recorded step, per agent
+  std::vector<std::uint8_t> events_;      // per recorded step, per agent: kCollided | kBumped | kFailed
   mutable std::vector<int> key_;          // scratch: the joint state as a key
 };
 

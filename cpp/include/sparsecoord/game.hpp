@@ -71,6 +71,11 @@ class Game {
   const std::vector<int>& previous_states() const { return previous_; }
   const std::vector<double>& rewards() const { return reward_; }
   const std::vector<std::uint8_t>& collided() const { return collided_; }
+  // Per agent, this step: it tried to move into a wall, a thin wall or off the map (whether
+  // or not the move succeeded: a bump costs the wall reward under the per-attempt model)...
+  const std::vector<std::uint8_t>& bumped() const { return bumped_; }
+  // ...and its move failed (probability 1 - rho): it stayed where it was.
+  const std::vector<std::uint8_t>& failed() const { return failed_; }
   const std::vector<std::uint8_t>& absorbed() const { return absorbed_; }
   bool done() const { return n_active_ == 0; }
   bool truncated() const { return !done() && steps_ >= options_.max_steps; }
@@ -94,7 +99,7 @@ class Game {
   Rng rng_;
   std::vector<int> position_, previous_, proposed_;
   std::vector<double> reward_;
-  std::vector<std::uint8_t> collided_, absorbed_, arriving_;
+  std::vector<std::uint8_t> collided_, bumped_, failed_, absorbed_, arriving_;
   int n_active_ = 0;
   std::int64_t steps_ = 0;
 };

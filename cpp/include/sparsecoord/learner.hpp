@@ -83,6 +83,8 @@ struct EpisodeRecords {
   std::vector<std::int64_t> steps;       // per agent: steps until it reached its goal (or the end)
   std::vector<double> reward;            // per agent: summed reward
   std::vector<std::int64_t> collisions;  // per agent: collisions
+  std::vector<std::int64_t> bumps;       // per agent: attempted moves into a wall (Game::bumped)
+  std::vector<std::int64_t> failed_moves;  // per agent: moves that failed (Game::failed)
   std::vector<std::uint8_t> reached;     // per agent: 1 if it reached its goal
 
   void start(int agents, std::int64_t capacity);

@@ -107,14 +107,15 @@ class RunSpec:
     time_limit: Optional[float] = None  # seconds per run; not part of the run's identity
     progress: float = 0.0  # seconds between the run's progress lines on stderr (0: none); nor this
     keep_policy: bool = False  # store what the run learned (--keep-policies); nor this
+    preset: str = "default"  # the reading of the paper its parameters and game options start from
 
     @property
     def key(self) -> str:
-        return f"{self.learner}/{self.game}/{self.scenario.name}/{self.run}"
+        return f"{preset_label(self.learner, self.preset)}/{self.game}/{self.scenario.name}/{self.run}"
 
     @property
     def label(self) -> str:
-        return f"{self.learner} {self.game} {self.scenario.name} #{self.run}"
+        return f"{preset_label(self.learner, self.preset)} {self.game} {self.scenario.name} #{self.run}"
 
     def config(self) -> Dict[str, Any]:
         """What a stored run must match to count as this one (JSON-native values); a layout
@@ -127,7 +128,14 @@ class RunSpec:
             config["game_source"] = self.game_source
         if self.game_options:  # absent otherwise, so runs stored before the option still match
             config["game_options"] = dict(self.game_options)
+        if self.preset != "default":  # the same: absent for the default preset
+            config["preset"] = self.preset
         return config
+
+
+def preset_label(learner: str, preset: str) -> str:
+    """How keys, labels and tables name a learner run under a preset: ``ddl``, ``ddl@paper``."""
+    return learner if preset == "default" else f"{learner}@{preset}"
 
 
 @dataclass(frozen=True)
@@ -159,21 +167,24 @@ class Sweep:
     time_limit: Optional[float] = None  # seconds per run (--time-limit)
     progress: float = 0.0  # seconds between a run's progress lines (--progress; 0: none)
     keep_policies: bool = False  # store each run's learned policy (--keep-policies)
+    presets: Tuple[str, ...] = ("default",)  # each run is made under every one of them (--preset)
 
     def runs(self) -> List[RunSpec]:
-        """Every run, largest games first; learners of one (game, scenario, run) share a seed."""
+        """Every run, largest games first; learners of one (game, scenario, run) share a seed,
+        under every preset."""
         specs = []
         for game in sorted(self.games, key=lambda g: -g.size):
             for run in range(self.protocol.runs):
                 for scenario in self.scenarios:
                     seed = derive_seed(self.protocol.seed, game.name, scenario.name, run)
-                    for learner in self.learners:
-                        overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
-                        specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
-                                             self.protocol.episodes, self.protocol.eval_episodes,
-                                             self.protocol.max_steps, overrides,
-                                             tuple(sorted(self.game_options.items())), self.time_limit,
-                                             self.progress, self.keep_policies))
+                    for preset in self.presets:
+                        for learner in self.learners:
+                            overrides = tuple(sorted(self.overrides.get(learner, {}).items()))
+                            specs.append(RunSpec(learner, game.name, game.source, scenario, run, seed,
+                                                 self.protocol.episodes, self.protocol.eval_episodes,
+                                                 self.protocol.max_steps, overrides,
+                                                 tuple(sorted(self.game_options.items())), self.time_limit,
+                                                 self.progress, self.keep_policies, preset))
         return specs
 
 
@@ -274,16 +285,19 @@ def split_overrides(learners: Sequence[str], assignments: Sequence[str]) -> Dict
     return {name: parse_assignments(name, declared[name], items) for name, items in per_learner.items() if items}
 
 
-def resolved_parameters(learners: Sequence[str],
-                        overrides: Mapping[str, Mapping[str, Any]]) -> Dict[str, Dict[str, Any]]:
-    """Every parameter of every learner as its runs will see it (defaults plus --set)."""
+def resolved_parameters(learners: Sequence[str], overrides: Mapping[str, Mapping[str, Any]],
+                        presets: Sequence[str] = ("default",)) -> Dict[str, Dict[str, Any]]:
+    """Every parameter of every learner as its runs will see it (the preset's values plus
+    --set), by learner label (``ddl``, ``ddl@paper``)."""
     from sparsecoord.learner import get_learner
     from sparsecoord.params import resolve
 
     out = {}
-    for name in learners:
-        cls = get_learner(name)
-        out[name] = resolve(name, getattr(cls, "parameters", ()), overrides.get(name, {}))
+    for preset in presets:
+        for name in learners:
+            cls = get_learner(name)
+            out[preset_label(name, preset)] = resolve(name, getattr(cls, "parameters", ()),
+                                                      overrides.get(name, {}), preset)
     return out
 
 
@@ -306,11 +320,12 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
         from sparsecoord.game import make_game
         from sparsecoord.learner import train
 
-        game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma,
+        game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma, preset=spec.preset,
                          unilateral=spec.scenario.unilateral, max_steps=spec.max_steps, **dict(spec.game_options))
         with watching(line_writer(spec.label), spec.progress):
             result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
-                           eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, **dict(spec.overrides))
+                           eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, preset=spec.preset,
+                           **dict(spec.overrides))
     except Exception as exc:  # recorded; the sweep goes on
         record = failure_record(spec, exc, started, time.perf_counter() - clock)
         return {"record": record, "curves": None}
@@ -322,8 +337,8 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
 
 
 def base_record(spec: RunSpec, started: str, seconds: float) -> Dict[str, Any]:
-    return {"key": spec.key, "learner": spec.learner, "game": spec.game, "scenario": spec.scenario.name,
-            "run": spec.run, "seed": spec.seed, "config": spec.config(), "started": started,
+    return {"key": spec.key, "learner": spec.learner, "preset": spec.preset, "game": spec.game,
+            "scenario": spec.scenario.name, "run": spec.run, "seed": spec.seed, "config": spec.config(), "started": started,
             "finished": _now(), "wall_seconds": seconds, "host": socket.gethostname(),
             "python": platform.python_version()}
 
@@ -518,6 +533,10 @@ def add_bench_command(commands: Any, add_game_option_argument: Callable[[argpars
                        help="store each run's learned policy beside its record (policies/*.npz; "
                             "sparsecoord replay DIR KEY plays it)")
     add_game_option_argument(bench)
+    bench.add_argument("--preset", type=_names, default=["default"],
+                       help="the reading of the paper runs start from, comma-separated for several: default "
+                            "(our departures, each named in sparsecoord params) or paper (every rule as the paper "
+                            "writes it); --set and --game-option apply on top (default: default)")
     bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                        help="a learner parameter, applied to the selected learners that declare it (repeatable)")
     bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
@@ -559,7 +578,18 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
     time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
     game_options = checked_game_options(args.game_options, games)
     return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments), game_options,
-                 time_limit, check_interval(args.progress), args.keep_policies), missing
+                 time_limit, check_interval(args.progress), args.keep_policies,
+                 checked_presets(args.preset)), missing
+
+
+def checked_presets(names: Sequence[str]) -> Tuple[str, ...]:
+    """--preset's names, each once, in the order given."""
+    from sparsecoord.params import PRESETS
+
+    unknown = [n for n in names if n not in PRESETS]
+    if unknown:
+        raise ValueError(f"--preset must be among {', '.join(PRESETS)}, got {', '.join(unknown)}")
+    return tuple(_unique(names))
 
 
 def checked_game_options(assignments: Sequence[str], games: Sequence[GameChoice]) -> Dict[str, Any]:
@@ -632,7 +662,7 @@ def _execute(sweep: Sweep, todo: List[RunSpec], store: "ResultsStore", args: arg
 def _announce(sweep: Sweep, missing: List[str], total: int, todo: int, out: Any) -> None:
     skipped = f" (not registered, skipped: {', '.join(missing)})" if missing else ""
     p = sweep.protocol
-    print(f"learners: {', '.join(sweep.learners)}{skipped}")
+    print(f"learners: {', '.join(sweep.learners)}{skipped}; presets: {', '.join(sweep.presets)}")
     print(f"games: {', '.join(g.name for g in sweep.games)}; scenarios: "
           f"{'; '.join(s.describe() for s in sweep.scenarios)}")
     print(f"protocol: {p.runs} runs, {p.episodes} learning + {p.eval_episodes} greedy evaluation episodes, "
@@ -668,7 +698,8 @@ def build_manifest(sweep: Sweep) -> Dict[str, Any]:
         "games": [{"name": g.name, "source": g.source} for g in sweep.games],
         "scenarios": [asdict(s) for s in sweep.scenarios],
         "overrides": sweep.overrides,
-        "params": resolved_parameters(sweep.learners, sweep.overrides),
+        "presets": list(sweep.presets),
+        "params": resolved_parameters(sweep.learners, sweep.overrides, sweep.presets),
     }
 
 

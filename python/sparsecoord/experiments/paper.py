@@ -27,12 +27,13 @@ import numpy as np
 
 from sparsecoord.experiments.bench import (Sweep, Tally, build_manifest, derive_seed, pending_runs, run_sweep,
                                            select_games, select_learners)
-from sparsecoord.experiments.claims import (MEASURES, VERDICTS, Claim, ConvergenceClaim, Outcome,
-                                            ValueClaim, describe, judge_all, number, paper_claims)
+from sparsecoord.experiments.claims import (MEASURES, VERDICTS, Claim, ConvergenceClaim, Outcome, ValueClaim,
+                                            correct_orders, describe, judge_all, kind, number, paper_claims, tally)
 from sparsecoord.experiments.document import Document
 from sparsecoord.experiments.protocol import (ALPHA, CONVERGED, DEGREE_GAMES, FIGURE3_TTG_PEAK, FIGURE_GAMES,
                                               PAPER_GAMES, SCENARIOS, TABLE1, TABLE2_SECONDS,
                                               TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, Protocol)
+from sparsecoord.params import PRESETS
 from sparsecoord.experiments.stats import LEVEL, RESAMPLES, interquartile_mean, stratified_iqm
 from sparsecoord.limits import MAX_COUNT
 
@@ -71,9 +72,9 @@ class Timing:
 
 # -- running ----------------------------------------------------------------------------------
 def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = None, dask: Optional[str] = None,
-                    progress: float = 0.0, timing: Timing) -> bool:
-    """Runs what the results directory ``out`` lacks; False when interrupted (what finished
-    is kept)."""
+                    progress: float = 0.0, timing: Timing, presets: Sequence[str] = PRESETS) -> bool:
+    """Runs what the results directory ``out`` lacks under each preset; False when
+    interrupted (what finished is kept)."""
     from sparsecoord.experiments.executors import open_pool
     from sparsecoord.experiments.progress import Progress
     from sparsecoord.experiments.store import ResultsStore, prepare_directory
@@ -81,8 +82,8 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
     learners, missing = select_learners(None)
     if missing:
         print(f"paper: learners not registered, skipped: {', '.join(missing)}", file=sys.stderr)
-    sweeps = [Sweep(learners, select_games(list(e.games)), [SCENARIOS[e.scenario]], protocol, progress=progress)
-              for e in EXPERIMENTS]
+    sweeps = [Sweep(learners, select_games(list(e.games)), [SCENARIOS[e.scenario]], protocol, progress=progress,
+                    presets=tuple(presets)) for e in EXPERIMENTS]
     prepare_directory(out, "--out")
     with ResultsStore(out).writing() as store:
         store.check_protocol(protocol.identity())
@@ -111,17 +112,22 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
 
 # -- the evidence: per-run values from the results directory ----------------------------------
 class RunEvidence:
-    """Per-run values of the successful runs in a results directory, by (scenario, game,
-    learner, measure), and Figure 3's peaks."""
+    """Per-run values of one preset's successful runs in a results directory, by (scenario,
+    game, learner, measure), and the identification peaks (Figure 3, MTGA's similarities),
+    which the presets share."""
 
-    def __init__(self, store: Any, degree_peaks: Mapping[str, Sequence[float]], stand_ins: Mapping[str, bool]):
+    def __init__(self, store: Any, peaks: Mapping[str, Mapping[str, Sequence[float]]], stand_ins: Mapping[str, bool],
+                 preset: str = "default"):
         from sparsecoord.experiments.report import group_runs
 
         self.store = store
-        self.groups = group_runs(store.records())
-        self.degree_peaks = {g: np.asarray(v, dtype=float) for g, v in degree_peaks.items()}
+        self.preset = preset
+        self.groups = group_runs(store.records(), preset)
+        self.peaks = {measure: {g: np.asarray(v, dtype=float) for g, v in by_game.items()}
+                      for measure, by_game in peaks.items()}
         self.stand_ins = dict(stand_ins)
-        self._curves: Dict[str, Optional[np.ndarray]] = {}
+        self._curves: Dict[Tuple[str, str], Optional[np.ndarray]] = {}
+        self._maps: Dict[str, Tuple[int, np.ndarray]] = {}
 
     def stand_in(self, game: str) -> bool:
         return self.stand_ins.get(game, True)
@@ -130,13 +136,13 @@ class RunEvidence:
         return list(self.groups.get((scenario, game, learner), []))
 
     def values(self, scenario: str, game: str, learner: str, measure: str) -> np.ndarray:
-        if measure == "degree_peak":
-            return self.degree_peaks.get(game, np.zeros(0))
+        if measure in self.peaks:
+            return self.peaks[measure].get(game, np.zeros(0))
         values = [self._measure(record, measure) for record in self.runs(scenario, game, learner)]
         return np.asarray([v for v in values if v is not None], dtype=float)
 
     def arps_curves(self, scenario: str, game: str, learner: str) -> List[np.ndarray]:
-        curves = [self._arps(record) for record in self.runs(scenario, game, learner)]
+        curves = [self._curve(record, "arps") for record in self.runs(scenario, game, learner)]
         return [c for c in curves if c is not None]
 
     def _measure(self, record: Mapping[str, Any], measure: str) -> Optional[float]:
@@ -144,32 +150,79 @@ class RunEvidence:
         if measure.startswith("arps:"):
             agent = int(measure.split(":")[1]) - 1
             return float(summary["arps"][agent]) if agent < len(summary["arps"]) else None
-        if measure in ("arps", "steps", "reward", "collisions"):
-            return float(np.mean(summary[measure]))
+        if measure in ("arps", "steps", "reward", "collisions", "bumps"):
+            return float(np.mean(summary[measure])) if measure in summary else None  # bumps: since presets
         if measure == "states":
             return float(np.mean(summary["augmented_states"]))
+        if measure == "states_plus_cells":
+            return float(np.mean(summary["augmented_states"])) + self._map(record)[0]
+        if measure == "optimality":
+            return float(np.mean(np.asarray(summary["steps"]) / self._map(record)[1]))
+        if measure == "arps_spread":
+            return float(np.std(summary["arps"]))
         if measure == "seconds":
             return float(record["wall_seconds"])
         if measure == "converged":
             return 1.0 if min(summary["reached"]) >= CONVERGED else 0.0
-        if measure == "early_arps":
-            arps = self._arps(record)
-            if arps is None:
-                return None
-            return float(arps[: max(1, int(len(arps) * EARLY))].mean())
+        if measure in CURVE_MEASURES:
+            curve = self._curve(record, CURVE_MEASURES[measure])
+            return None if curve is None else curve_statistic(measure, curve)
         raise ValueError(f"unknown measure {measure!r}; known: {', '.join(MEASURES)}")
 
-    def _arps(self, record: Mapping[str, Any]) -> Optional[np.ndarray]:
-        key = record["key"]
+    def _map(self, record: Mapping[str, Any]) -> Tuple[int, np.ndarray]:
+        """(local cells, shortest path of each agent) of the record's game."""
+        from sparsecoord.game import make_game
+
+        game = record["game"]
+        if game not in self._maps:
+            made = make_game(record["config"].get("game_source", game))
+            self._maps[game] = (made.n_states[0], np.asarray([made.shortest_path(i) for i in range(made.n_agents)],
+                                                             dtype=float))
+        return self._maps[game]
+
+    def _curve(self, record: Mapping[str, Any], name: str) -> Optional[np.ndarray]:
+        key = (record["key"], name)
         if key not in self._curves:
-            arps = None
+            values = None
             if record.get("curves"):
                 try:
-                    arps = np.asarray(self.store.load_curves(record)["arps"], dtype=float)
+                    values = np.asarray(self.store.load_curves(record)[name], dtype=float)
                 except (ValueError, KeyError) as exc:
-                    self.store.warn(f"run {key}: no readable ARPS curve ({exc})")
-            self._curves[key] = arps if arps is not None and arps.ndim == 2 and len(arps) else None
+                    self.store.warn(f"run {record['key']}: no readable {name} curve ({exc})")
+            self._curves[key] = values if values is not None and values.ndim == 2 and len(values) else None
         return self._curves[key]
+
+
+#: measures of the learning curves, and the curve each is read from
+CURVE_MEASURES = {"early_arps": "arps", "curve_spread": "arps", "learning_collisions": "collisions"}
+
+
+def curve_statistic(measure: str, curve: np.ndarray) -> float:
+    """A learning curve (episodes x agents) summed up as ``measure`` says (claims.MEASURES)."""
+    if measure == "early_arps":
+        return float(curve[: max(1, int(len(curve) * EARLY))].mean())
+    if measure == "curve_spread":
+        return float(curve[len(curve) // 2:].std(axis=0).mean())
+    return float(curve.sum(axis=1).mean())  # learning_collisions
+
+
+def similarity_peaks(protocol: Protocol, games: Sequence[str] = FIGURE_GAMES) -> Dict[str, List[float]]:
+    """MTGA's largest state similarity over agents and states per game (rho 1, sigma 0), one
+    per run seed (§4.2.1: 'all 0' without a collision penalty); empty without MTGA."""
+    from sparsecoord.game import make_game
+    from sparsecoord.plugins import registry
+
+    if "mtga" not in registry().learners:
+        return {}
+    from sparsecoord_learners.mtga import similarities
+
+    scenario = SCENARIOS["no-penalty"]
+    peaks: Dict[str, List[float]] = {}
+    for name in games:
+        game = make_game(name, rho=scenario.rho, sigma=scenario.sigma)
+        peaks[name] = [float(np.max(similarities(game, seed=derive_seed(protocol.seed, name, "figure3", run))
+                                    ["similarity"], initial=0.0)) for run in range(protocol.runs)]
+    return peaks
 
 
 def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES) -> Tuple[Dict[str, List[float]], Dict[str, Any]]:
@@ -194,8 +247,10 @@ def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES) -> Tu
 
 
 # -- figures ----------------------------------------------------------------------------------
-def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path, window: int) -> Dict[str, List[Tuple[Path, str]]]:
-    """Every figure of §4 as PNG files in ``figures``, by part: (path, caption)."""
+def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path, window: int,
+                 suffix: str = "") -> Dict[str, List[Tuple[Path, str]]]:
+    """Every figure of §4 as PNG files in ``figures`` (names ending in ``suffix``), by part:
+    (path, caption). Figure 3 only with ``tables``."""
     from sparsecoord.experiments.plot import arps_learning_curves, degree_heatmap
     from sparsecoord.experiments.store import prepare_directory
 
@@ -218,21 +273,59 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
                 continue
             for agent in agents:
                 who = "mean over agents" if agent is None else f"agent {agent + 1}"
-                suffix = "" if agent is None else f"_agent{agent + 1}"
-                path = figures / f"{part.lower().replace(' ', '')}_{game}{suffix}.png"
-                caption = f"{part} ({game}, {SCENARIOS[scenario].describe()}): ARPS, {who}"
+                tail = ("" if agent is None else f"_agent{agent + 1}") + suffix
+                path = figures / f"{part.lower().replace(' ', '')}_{game}{tail}.png"
+                caption = (f"{part} ({game}, {SCENARIOS[scenario].describe()}): ARPS, {who}, "
+                           f"{evidence.preset} preset")
                 arps_learning_curves(series, path, title=caption, window=window, agent=agent)
                 drawn.setdefault(part, []).append((path, caption))
     return drawn
 
 
 # -- the report -------------------------------------------------------------------------------
-MARK = {"holds": "✓", "differs": "✗", "not comparable": "n/c"}
+MARK = {"matches": "=", "close": "~", "holds": "✓", "differs": "✗", "not comparable": "n/c"}
+#: the presets in the order the report shows them: the paper's literal rules first
+SHOWN: Tuple[str, ...] = ("paper", "default")
+Judged = List[Tuple[str, List[Tuple[Claim, Outcome]]]]
 
 
-def build_report(evidence: RunEvidence, judged: Sequence[Tuple[str, List[Tuple[Claim, Outcome]]]],
-                 figures: Mapping[str, List[Tuple[Path, str]]], protocol: Protocol, timing: Timing,
-                 references: Mapping[str, float], command: str) -> Document:
+@dataclass
+class PresetJudgement:
+    """One preset's evidence and verdicts, and how many order tests Holm's correction covered."""
+
+    evidence: RunEvidence
+    parts: Judged
+    order_tests: int
+
+    def outcomes(self) -> List[Tuple[Claim, Outcome]]:
+        return [pair for _, pairs in self.parts for pair in pairs]
+
+
+def judge_preset(evidence: RunEvidence) -> PresetJudgement:
+    raw = [(part, judge_all(claims, evidence)) for part, claims in paper_claims()]
+    parts, tests = correct_orders(raw)
+    return PresetJudgement(evidence, parts, tests)
+
+
+def headline_rows(judgement: PresetJudgement) -> List[List[str]]:
+    """Verdict counts split by map (faithful, stand-in) and by kind (non-trivial values,
+    trivial zeros, orders and convergence, untested)."""
+    groups = (("faithful maps: values", lambda c, o: o.faithful and kind(c) == "value" and not o.trivial),
+              ("faithful maps: trivial zeros", lambda c, o: o.faithful and kind(c) == "value" and o.trivial),
+              ("faithful maps: orders", lambda c, o: o.faithful and kind(c) == "order"),
+              ("faithful maps: convergence", lambda c, o: o.faithful and kind(c) == "convergence"),
+              ("stand-in maps (any kind)", lambda c, o: not o.faithful and kind(c) != "untested"),
+              ("not testable here", lambda c, o: kind(c) == "untested"))
+    rows = []
+    for label, selected in groups:
+        pairs = [(c, o) for c, o in judgement.outcomes() if selected(c, o)]
+        counts = tally(pairs)
+        rows.append([label, str(len(pairs))] + [str(counts[v]) for v in VERDICTS])
+    return rows
+
+
+def build_report(judgements: Mapping[str, PresetJudgement], figures: Mapping[str, List[Tuple[Path, str]]],
+                 protocol: Protocol, timing: Timing, references: Mapping[str, float], command: str) -> Document:
     import platform
 
     import sparsecoord
@@ -240,76 +333,115 @@ def build_report(evidence: RunEvidence, judged: Sequence[Tuple[str, List[Tuple[C
     doc = Document("The paper's §4, reproduced: \"Coordinated Learning by Model Difference Identification\"")
     doc.paragraph(f"Generated by `{command}` (sparsecoord {sparsecoord.__version__}, Python "
                   f"{platform.python_version()}, numpy {np.__version__}); rerun it to regenerate this report.")
-    every = [outcome for _, pairs in judged for _, outcome in pairs]
-    counts = {v: sum(o.verdict == v for o in every) for v in VERDICTS}
-    doc.paragraph(f"**{len(every)} claims: {counts['holds']} hold, {counts['differs']} differ, "
-                  f"{counts['not comparable']} are not comparable** (a value on a stand-in map, or the paper's "
-                  f"Matlab runtimes). Protocol: {protocol.runs} runs per cell, {protocol.episodes:,} learning then "
-                  f"{protocol.eval_episodes:,} greedy episodes, at most {protocol.max_steps:,} steps per episode, "
-                  f"root seed {protocol.seed}; every parameter and game option at its default.")
-    doc.table(["part", "claims", "holds", "differs", "not comparable"],
-              [[part, str(len(pairs))] + [str(sum(o.verdict == v for _, o in pairs)) for v in VERDICTS]
-               for part, pairs in judged])
-    _method(doc, [g for g in PAPER_GAMES if evidence.stand_in(g)])
-    parts = dict(judged)
-    _section(doc, "Figure 3: model difference degrees (rho 1, sigma 0)", parts["Figure 3"], figures, ("Figure 3",),
-             f"The paper: in TTG the largest degree of agent 1 is {FIGURE3_TTG_PEAK}, at the tunnel's entrance. "
-             f"Ours: the largest degree of agent 1 over {protocol.runs} sampling seeds (heatmaps: the seed of run 1).")
-    _section(doc, "Figure 4: no collision penalty (rho 1, sigma 0)", parts["Figure 4"], figures, ("Figure 4",))
-    _section(doc, "Figure 5: unilateral influence (rho 1, agent 1 penalised -10)", parts["Figure 5"], figures,
-             ("Figure 5",))
-    _section(doc, "Figure 6: rho 0.8, sigma -10", parts["Figure 6"], figures, ("Figure 6",))
-    _table1(doc, parts["Table 1"])
-    _section(doc, "Table 1: the claims, one by one", parts["Table 1"], figures, ())
-    _aggregate(doc, evidence, references)
-    _section(doc, "Figures 7 and 8: NJU (3 agents) and NTU (4 agents), rho 0.8, sigma -10",
-             parts["Figures 7 and 8"], figures, ("Figure 7", "Figure 8"))
-    _table2(doc, evidence)
-    _section(doc, "Table 2: the claims", parts["Table 2"], figures, ())
-    _timing(doc, timing, evidence)
+    doc.paragraph(f"Every run is made twice, with the same seeds: under the **paper** preset (every rule as the "
+                  f"paper writes it; where it is silent, the documented decision) and under the **default** "
+                  f"preset (our departures, listed below with their reasons and measured effects). Protocol: "
+                  f"{protocol.runs} runs per cell, {protocol.episodes:,} learning then {protocol.eval_episodes:,} "
+                  f"greedy episodes, at most {protocol.max_steps:,} steps per episode, root seed {protocol.seed}.")
+    if protocol.runs < 10 or protocol.episodes < 10_000:
+        doc.paragraph(f"**Caution: this is not the paper's budget** ({protocol.runs} runs of {protocol.episodes:,} "
+                      f"episodes against 10 of 10,000): the learners have not converged as in the paper and the "
+                      f"tests have little power, so the verdicts below say little about the paper.")
+    for preset, judgement in judgements.items():
+        doc.paragraph(f"**{preset} preset**: {len(judgement.outcomes())} claims; order claims Holm-corrected over "
+                      f"{judgement.order_tests} tests.")
+        doc.table(["claims", "number"] + list(VERDICTS), headline_rows(judgement))
+    first = next(iter(judgements.values()))
+    _method(doc, [g for g in PAPER_GAMES if first.evidence.stand_in(g)])
+    _departures(doc)
+    section_parts = (("Figure 3: model difference degrees (rho 1, sigma 0)", "Figure 3", ("Figure 3",),
+                      f"The paper: in TTG the largest degree of agent 1 is {FIGURE3_TTG_PEAK}, at the tunnel's "
+                      f"entrance. Ours: the largest degree of agent 1 over {protocol.runs} sampling seeds (heatmaps: "
+                      f"the seed of run 1), and MTGA's largest state similarity."),
+                     ("Figure 4: no collision penalty (rho 1, sigma 0)", "Figure 4", ("Figure 4",), ""),
+                     ("Figure 5: unilateral influence (rho 1, agent 1 penalised -10)", "Figure 5", ("Figure 5",), ""),
+                     ("Figure 6: rho 0.8, sigma -10", "Figure 6", ("Figure 6",), ""))
+    for title, part, shown, intro in section_parts:
+        _section(doc, title, part, judgements, figures, shown, intro)
+    for judgement in judgements.values():
+        _table1(doc, judgement)
+    _section(doc, "Table 1: the claims, one by one", "Table 1", judgements, figures, ())
+    _aggregate(doc, judgements, references)
+    _section(doc, "Figures 7 and 8: NJU (3 agents) and NTU (4 agents), rho 0.8, sigma -10", "Figures 7 and 8",
+             judgements, figures, ("Figure 7", "Figure 8"))
+    _table2(doc, judgements.get("default", first).evidence)
+    _section(doc, "Table 2: the claims", "Table 2", judgements, figures, ())
+    _timing(doc, timing, first.evidence)
     return doc
 
 
 def _method(doc: Document, stand_ins: Sequence[str]) -> None:
     doc.heading(1, "How to read this report")
     doc.paragraph(
-        f"Each claim of §4 gets a verdict. A **value** (a Table 1 cell, a final ARPS the text quotes) holds when "
-        f"our mean over runs is within {TOLERANCE:.0%} of the paper's (within 0.05 of a 0, such as collisions); "
-        f"on a stand-in map ({', '.join(stand_ins) or 'none'}: docs/layouts.md) it is not comparable. A **convergence** "
-        f"claim holds when every run agrees (converged: every agent reaches its goal in at least {CONVERGED:.0%} "
-        f"of the greedy episodes). An **order** (\"A does better than B\") holds when a two-sided Mann-Whitney U "
-        f"test finds A better at p < {ALPHA}; Welch's t-test is given beside it. Order and convergence claims "
-        f"are judged on stand-in maps too, and marked. Our values are `mean ± std [low, high]`: the mean and "
-        f"sample standard deviation over runs and the {LEVEL:.0%} percentile bootstrap interval of the mean "
-        f"({RESAMPLES:,} resamples, seeded). Final ARPS is "
-        f"the greedy evaluation's mean reward over its mean steps, per agent, then averaged over agents "
-        f"(Figures 4 and 6) or of agent 1 (Figure 5); \"early\" ARPS is the mean over the first {EARLY:.0%} of "
-        f"the learning episodes. States are augmented states per agent (the paper's counts fit a per-agent mean).")
+        f"Each claim of §4 gets a verdict under each preset. A **value** (a Table 1 cell, a final ARPS the text "
+        f"quotes, the wall bumps a Table 1 reward implies) is compared with the paper's mean ± std over its 10 "
+        f"runs (a value quoted without one is taken as exact): **matches** when two one-sided t-tests (TOST, "
+        f"Welch) show our mean within {TOLERANCE:.0%} of the paper's at p < {ALPHA} and Welch's test finds no "
+        f"difference; **close** when our mean is within {TOLERANCE:.0%} but the two differ significantly or "
+        f"equivalence is not shown; **differs** otherwise. A paper value of 0 (collisions) uses an absolute "
+        f"margin of 0.05 and is a **trivial zero** in the counts. On a stand-in map ({', '.join(stand_ins) or 'none'}: "
+        f"docs/layouts.md) a value is not comparable. A **convergence** claim holds when every run agrees "
+        f"(converged: every agent reaches its goal in at least {CONVERGED:.0%} of the greedy episodes). An "
+        f"**order** (\"A does better than B\", \"ours are the best\", \"A does better on X than on Y\") holds "
+        f"when a two-sided Mann-Whitney U test, Holm-corrected over every order test of the report, finds the "
+        f"claimed side ahead at p < {ALPHA}. Our values are `mean ± std [low, high]` (sample std over runs, "
+        f"{LEVEL:.0%} bootstrap interval of the mean, {RESAMPLES:,} seeded resamples). Final ARPS is the greedy "
+        f"evaluation's mean reward over its mean steps, per agent, then averaged over agents (Figures 4 and 6) "
+        f"or of agent 1 (Figure 5); \"early\" ARPS is the mean over the first {EARLY:.0%} of the learning "
+        f"episodes. Under the per-attempt reward model an agent earns goal/rho on average from its attempts into "
+        f"the goal, so a Table 1 reward R with c collisions implies goal/rho - R - 10c wall bumps per episode: "
+        f"the `bumps` claims set that beside the bumps our greedy agents make.")
 
 
-def _section(doc: Document, title: str, pairs: Sequence[Tuple[Claim, Outcome]],
-             figures: Mapping[str, List[Tuple[Path, str]]], parts: Sequence[str], intro: str = "") -> None:
-    """A part of §4: its heading, figures and claims."""
+def _departures(doc: Document) -> None:
+    from sparsecoord.learner import get_learner
+    from sparsecoord.presets import departures
+
+    learners = [(name, get_learner(name).parameters) for name in TABLE_ORDER if _registered(name)]
+    doc.heading(1, "The default preset's departures from the paper")
+    doc.table(["learner / game", "parameter", "default", "paper", "why", "measured effect"],
+              [[d.owner, d.name, str(d.default), str(d.paper), d.why, d.effect] for d in departures(learners)])
+
+
+def _registered(name: str) -> bool:
+    from sparsecoord.plugins import registry
+
+    return name in registry().learners
+
+
+def _section(doc: Document, title: str, part: str, judgements: Mapping[str, PresetJudgement],
+             figures: Mapping[str, List[Tuple[Path, str]]], shown: Sequence[str], intro: str = "") -> None:
+    """A part of §4: its heading, figures and claims, each with both presets' values."""
     doc.heading(1, title)
     if intro:
         doc.paragraph(intro)
-    for part in parts:
-        for path, caption in figures.get(part, []):
+    for figure_part in shown:
+        for path, caption in figures.get(figure_part, []):
             doc.figure(path, caption)
-    doc.table(["claim", "paper", "ours", "difference / test", "verdict"],
-              [[claim.text, o.paper, o.ours, o.detail, o.verdict] for claim, o in pairs])
+    by_preset = {preset: dict(j.parts)[part] for preset, j in judgements.items()}
+    first = next(iter(by_preset.values()))
+    rows = []
+    for k, (claim, outcome) in enumerate(first):
+        row = [claim.text, outcome.paper]
+        for preset in by_preset:
+            outcome = by_preset[preset][k][1]
+            row += [outcome.ours, f"{outcome.verdict}: {outcome.detail}" if outcome.detail else outcome.verdict]
+        rows.append(row)
+    doc.table(["claim", "paper"] + [f"{label}, {preset} preset" for preset in by_preset for label in ("ours", "verdict")],
+              rows)
 
 
-def _table1(doc: Document, pairs: Sequence[Tuple[Claim, Outcome]]) -> None:
-    """Table 1 in the paper's shape: ours, the paper's value and the verdict in each cell."""
+def _table1(doc: Document, judgement: PresetJudgement) -> None:
+    """Table 1 in the paper's shape for one preset: ours, the paper's value and the verdict."""
     cells: Dict[Tuple[str, str, str], Outcome] = {}
-    for claim, outcome in pairs:
+    for claim, outcome in dict(judgement.parts)["Table 1"]:
         if isinstance(claim, ValueClaim):
             cells[(claim.game, claim.learner, claim.measure)] = outcome
         elif isinstance(claim, ConvergenceClaim):
             cells[(claim.game, claim.learner, "converged")] = outcome
-    doc.heading(1, "Table 1: final greedy policy, rho 0.8, sigma -10 (ours / the paper's, verdict)")
-    measures = [("states", "# state/agent"), ("collisions", "# coll"), ("steps", "# step"), ("reward", "# reward"),
+    doc.heading(1, f"Table 1, {judgement.evidence.preset} preset: final greedy policy, rho 0.8, sigma -10")
+    measures = [("states", "# state/agent"), ("states_plus_cells", "cells + # state"), ("collisions", "# coll"),
+                ("steps", "# step"), ("reward", "# reward"), ("bumps", "wall bumps (paper: implied)"),
                 ("converged", "converged")]
     rows = []
     for game in TWO_AGENT_GAMES:
@@ -317,14 +449,18 @@ def _table1(doc: Document, pairs: Sequence[Tuple[Claim, Outcome]]) -> None:
             row = [game, learner]
             for measure, _ in measures:
                 o = cells.get((game, learner, measure))
-                row.append("-" if o is None else f"{o.ours} / {o.paper} {MARK[o.verdict]}")
+                row.append("-" if o is None else f"{_mean_only(o.ours)} / {_mean_only(o.paper)} {MARK[o.verdict]}")
             rows.append(row)
     doc.table(["Env", "Alg"] + [label for _, label in measures], rows)
-    doc.paragraph("✓ holds, ✗ differs, n/c not comparable (a stand-in map). Each cell: our mean ± std [95% "
-                  "bootstrap interval of the mean] over runs / the paper's mean.")
+    doc.paragraph("Each cell: our mean / the paper's mean, and the verdict: = matches, ~ close, ✗ differs, "
+                  "✓ holds, n/c not comparable (a stand-in map). The claims below give the std, intervals and tests.")
 
 
-def _aggregate(doc: Document, evidence: RunEvidence, references: Mapping[str, float]) -> None:
+def _mean_only(text: str) -> str:
+    return text.split(" ± ")[0].split(" (")[0]
+
+
+def _aggregate(doc: Document, judgements: Mapping[str, PresetJudgement], references: Mapping[str, float]) -> None:
     doc.heading(1, "Aggregate over the six 2-agent games (rho 0.8, sigma -10)")
     doc.paragraph("Normalised score of a run: its final ARPS (mean over agents) divided by the game's reference "
                   "ARPS, the goal reward over the shortest path, averaged over the agents: what an agent alone "
@@ -334,22 +470,26 @@ def _aggregate(doc: Document, evidence: RunEvidence, references: Mapping[str, fl
                   "few runs; the paper's IQM is of its Table 1 means (reward / steps), one value per game.")
     rows = []
     for learner in TABLE_ORDER:
-        scores = {game: evidence.values("stochastic", game, learner, "arps") / references[game]
-                  for game in TWO_AGENT_GAMES if game in references}
-        scores = {g: v for g, v in scores.items() if v.size}
         paper = [TABLE1[g][learner]["reward"].mean / TABLE1[g][learner]["steps"].mean / references[g]
                  for g in TWO_AGENT_GAMES if g in references]
-        paper_iqm = f"{interquartile_mean(paper):.3f}"
-        if not scores:
-            rows.append([learner, "no runs", paper_iqm, "0"])
-            continue
-        point, low, high = stratified_iqm(scores)
-        rows.append([learner, f"{point:.3f} [{low:.3f}, {high:.3f}]", paper_iqm, str(len(scores))])
-    doc.table(["learner", "IQM of normalised final ARPS, ours [95% CI]", "the paper's (Table 1)", "games"], rows)
+        row = [learner, f"{interquartile_mean(paper):.3f}"]
+        for judgement in judgements.values():
+            evidence = judgement.evidence
+            scores = {game: evidence.values("stochastic", game, learner, "arps") / references[game]
+                      for game in TWO_AGENT_GAMES if game in references}
+            scores = {g: v for g, v in scores.items() if v.size}
+            if not scores:
+                row.append("no runs")
+                continue
+            point, low, high = stratified_iqm(scores)
+            row.append(f"{point:.3f} [{low:.3f}, {high:.3f}] ({len(scores)} games)")
+        rows.append(row)
+    doc.table(["learner", "the paper's (Table 1)"] + [f"ours, {preset} preset [95% CI]" for preset in judgements],
+              rows)
 
 
 def _table2(doc: Document, evidence: RunEvidence) -> None:
-    doc.heading(1, "Table 2: runtime per run (seconds), rho 0.8, sigma -10")
+    doc.heading(1, "Table 2: runtime per run (seconds), rho 0.8, sigma -10, default preset")
     games = list(TABLE2_SECONDS)
     rows = []
     for learner in TABLE_ORDER:
@@ -369,11 +509,11 @@ def _timing(doc: Document, timing: Timing, evidence: RunEvidence) -> None:
     doc.heading(1, "Wall time")
     summed = []
     for experiment in EXPERIMENTS:
-        seconds = [float(r["wall_seconds"]) for (scenario, _, _), runs in evidence.groups.items()
-                   if scenario == experiment.scenario for r in runs]
+        seconds = [float(record["wall_seconds"]) for record in evidence.store.records()
+                   if record.get("status") == "ok" and record["scenario"] == experiment.scenario]
         summed.append([experiment.serves, str(len(seconds)), f"{sum(seconds):.1f}"])
-    doc.paragraph("The stored runs, per part: how many and their summed wall time (one worker's time; with "
-                  "N workers the part takes about 1/N of it).")
+    doc.paragraph("The stored runs of both presets, per part: how many and their summed wall time (one worker's "
+                  "time; with N workers the part takes about 1/N of it).")
     doc.table(["part", "runs", "summed wall seconds"], summed)
     if not timing.parts:
         doc.paragraph("This invocation: every run was already in the results directory.")
@@ -411,32 +551,43 @@ def stand_ins() -> Dict[str, bool]:
 
 
 def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timing,
-                       command: str = "sparsecoord paper") -> Dict[str, Any]:
-    """Judges every claim against the runs in ``out`` and writes ``report`` (Markdown), the
-    HTML beside it and the figures in ``<report stem>-figures``; returns the verdict counts."""
+                       command: str = "sparsecoord paper", presets: Sequence[str] = SHOWN) -> Dict[str, Any]:
+    """Judges every claim under both presets against the runs in ``out`` and writes ``report``
+    (Markdown), the HTML beside it and the figures in ``<report stem>-figures``; returns the
+    verdict counts per preset."""
     from sparsecoord.experiments.report import write_text
     from sparsecoord.experiments.store import ResultsStore
 
     start = time.perf_counter()
-    peaks, tables = figure3_peaks(protocol)
-    timing.add("Figure 3 (degrees)", time.perf_counter() - start)
+    degree_peaks, tables = figure3_peaks(protocol)
+    peaks = {"degree_peak": degree_peaks, "similarity_peak": similarity_peaks(protocol)}
+    timing.add("Figure 3 (degrees and similarities)", time.perf_counter() - start)
     start = time.perf_counter()
-    evidence = RunEvidence(ResultsStore(out), peaks, stand_ins())
-    judged = [(part, judge_all(claims, evidence)) for part, claims in paper_claims()]
+    store, maps = ResultsStore(out), stand_ins()
+    judgements = {preset: judge_preset(RunEvidence(store, peaks, maps, preset)) for preset in presets}
     figures_dir = report.parent / f"{report.stem}-figures"
     window = max(1, min(100, protocol.episodes // 20))
-    figures = draw_figures(evidence, tables, figures_dir, window)
+    figures: Dict[str, List[Tuple[Path, str]]] = {}
+    for preset in presets:
+        drawn = draw_figures(judgements[preset].evidence, tables if preset == presets[0] else {}, figures_dir, window,
+                             "" if preset == "default" else f"_{preset}")
+        for part, items in drawn.items():
+            figures.setdefault(part, []).extend(items)
     timing.add("claims and figures", time.perf_counter() - start)
-    doc = build_report(evidence, judged, figures, protocol, timing, reference_arps(), command)
+    doc = build_report(judgements, figures, protocol, timing, reference_arps(), command)
     html_path = report.with_suffix(".html")
     for path, text in ((report, doc.markdown(report.parent)), (html_path, doc.html())):
         write_text(path, text)
-    counts = {v: sum(o.verdict == v for _, pairs in judged for _, o in pairs) for v in VERDICTS}
-    verdicts = {f"{part}: {claim.text}": outcome.verdict for part, pairs in judged for claim, outcome in pairs}
-    summary = {"counts": counts, "timing": timing.parts, "runs_made": timing.runs, "verdicts": verdicts}
+    counts = {preset: tally(j.outcomes()) for preset, j in judgements.items()}
+    verdicts = {preset: {f"{part}: {claim.text}": outcome.verdict for part, pairs in j.parts for claim, outcome in pairs}
+                for preset, j in judgements.items()}
+    splits = {preset: {row[0]: dict(zip(["claims", *VERDICTS], map(int, row[1:]))) for row in headline_rows(j)}
+              for preset, j in judgements.items()}
+    summary = {"counts": counts, "splits": splits, "order_tests": {p: j.order_tests for p, j in judgements.items()},
+               "timing": timing.parts, "runs_made": timing.runs, "verdicts": verdicts}
     json_path = report.parent / f"{report.stem}.json"
     write_text(json_path, json.dumps(summary, indent=1) + "\n")
-    return {"counts": counts, "paths": [report, html_path, json_path, figures_dir]}
+    return {"counts": counts, "splits": splits, "paths": [report, html_path, json_path, figures_dir]}
 
 
 def add_paper_command(commands: Any) -> None:
@@ -457,12 +608,24 @@ def add_paper_command(commands: Any) -> None:
     paper.add_argument("--eval-episodes", type=int, default=None, help="greedy episodes per run (default 1,000)")
     paper.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
     paper.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
+    paper.add_argument("--preset", type=_preset_names, default=SHOWN, metavar="PRESETS",
+                       help="the readings to run and judge, comma-separated: paper (every rule as the paper writes "
+                            "it) and default (our departures, each named); default: paper,default")
     paper.add_argument("--workers", type=int, default=None, help="parallel runs (default: the CPU count)")
     paper.add_argument("--dask", default=None, metavar="ADDRESS",
                        help="run on a Dask cluster (an address, or 'local'; extra 'dask')")
     paper.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
                        help=f"seconds between a slow run's progress lines on stderr (default {DEFAULT_INTERVAL:g}; 0: none)")
     paper.set_defaults(handler=cmd_paper)
+
+
+def _preset_names(text: str) -> Tuple[str, ...]:
+    from sparsecoord.experiments.bench import checked_presets
+
+    try:
+        return checked_presets([part.strip() for part in text.split(",") if part.strip()] or [text])
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def protocol_from_args(args: argparse.Namespace) -> Protocol:
@@ -480,10 +643,12 @@ def protocol_from_args(args: argparse.Namespace) -> Protocol:
     return chosen
 
 
-def command_line(out: Path, report: Optional[str], protocol: Protocol) -> str:
+def command_line(out: Path, report: Optional[str], protocol: Protocol, presets: Sequence[str] = SHOWN) -> str:
     """The command that makes this protocol's report again (executor options left out: they
     do not change the numbers)."""
     parts = ["sparsecoord paper", f"--out {out}"] + ([f"--report {report}"] if report else [])
+    if tuple(presets) != SHOWN:
+        parts.append(f"--preset {','.join(presets)}")
     defaults = Protocol()
     for option, name in (("--runs", "runs"), ("--episodes", "episodes"), ("--eval-episodes", "eval_episodes"),
                          ("--max-steps", "max_steps"), ("--seed", "seed")):
@@ -503,11 +668,21 @@ def cmd_paper(args: argparse.Namespace) -> int:
     out = Path(args.out)
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
-    if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing):
+    presets = args.preset
+    if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
+                           presets=presets):
         print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
         return 130
-    written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol))
-    counts = written["counts"]
-    print(f"claims: {counts['holds']} hold, {counts['differs']} differ, {counts['not comparable']} not comparable")
+    written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
+                                 presets)
+    for preset in presets:
+        faithful = written["splits"][preset]["faithful maps: values"]
+        counts = written["counts"][preset]
+        print(f"{preset} preset: {sum(counts.values())} claims; values on faithful maps (trivial zeros aside): "
+              f"{faithful['matches']} match, {faithful['close']} close, {faithful['differs']} differ; "
+              f"orders and convergence: {counts['holds']} hold; in all {counts['differs']} differ, "
+              f"{counts['not comparable']} not comparable")
+    if protocol.runs < 10 or protocol.episodes < 10_000:
+        print("caution: a smaller budget than the paper's; the verdicts say little about the paper")
     print("wrote " + ", ".join(str(p) for p in written["paths"]))
     return 0

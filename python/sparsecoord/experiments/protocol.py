@@ -113,6 +113,25 @@ TABLE1: Mapping[str, Mapping[str, Mapping[str, Reported]]] = {
             "ddl-ni": _row((296, 15.973), (0, 0), (43.732, 0.209), (245.101, 7.568))},
 }
 
+#: the runs each of the paper's means and stds is over (§4.1)
+PAPER_RUNS = 10
+#: the goal reward of each 2-agent game (§4.1: +20, +200 on CMU), and rho in Table 1
+GOAL_REWARD: Mapping[str, float] = {game: 200.0 if game == "CMU" else 20.0 for game in
+                                    ("TTG", "TR", "HG", "ISR", "CIT", "CMU")}
+TABLE1_RHO = 0.8
+TABLE1_SIGMA = -10.0
+
+
+def implied_bumps(game: str, learner: str) -> Reported:
+    """The wall bumps per episode a Table 1 cell implies under the per-attempt reward model:
+    an agent pays the goal reward at each of its 1/rho expected attempts into the goal, -1 for
+    each bump and sigma for each collision, so bumps = G/rho - reward + sigma x collisions.
+    The std is the reward's (the collisions' std is 0 except on CMU for CQ)."""
+    cell = TABLE1[game][learner]
+    bumps = GOAL_REWARD[game] / TABLE1_RHO - cell["reward"].mean + TABLE1_SIGMA * cell["collisions"].mean
+    return Reported(bumps, cell["reward"].std)
+
+
 #: Table 1's one non-convergent cell (§4.2.2): CQ-learning on CMU
 NON_CONVERGENT: Tuple[Tuple[str, str], ...] = (("CMU", "cq"),)
 

@@ -59,12 +59,22 @@ def mean_std(values: Sequence[float]) -> Tuple[float, float]:
     return float(array.mean()), float(array.std(ddof=1)) if array.size > 1 else 0.0
 
 
-def group_runs(records: Iterable[Mapping[str, Any]]) -> Dict[Tuple[str, str, str], List[Mapping[str, Any]]]:
-    """Successful records by (scenario, game, learner), in report order, runs sorted."""
+def group_runs(records: Iterable[Mapping[str, Any]],
+               preset: Optional[str] = None) -> Dict[Tuple[str, str, str], List[Mapping[str, Any]]]:
+    """Successful records by (scenario, game, learner), in report order, runs sorted. With
+    ``preset``, only that preset's runs, by learner name; otherwise every run, a learner under
+    another preset than the default named ``learner@preset``."""
+    from sparsecoord.experiments.bench import preset_label
+
     groups: Dict[Tuple[str, str, str], List[Mapping[str, Any]]] = defaultdict(list)
     for record in records:
-        if record.get("status") == "ok":
-            groups[(record["scenario"], record["game"], record["learner"])].append(record)
+        if record.get("status") != "ok":
+            continue
+        made_under = record.get("preset", "default")  # runs stored before presets are the default's
+        if preset is not None and made_under != preset:
+            continue
+        learner = record["learner"] if preset is not None else preset_label(record["learner"], made_under)
+        groups[(record["scenario"], record["game"], learner)].append(record)
     ordered = sorted(groups, key=lambda k: (_rank(k[0], SCENARIOS), _rank(k[1], PAPER_GAMES),
                                             _rank(k[2], TABLE_ORDER)))
     return {key: sorted(groups[key], key=lambda r: r["run"]) for key in ordered}

@@ -1,6 +1,8 @@
 """Statistics that can carry a claim: bootstrap confidence intervals, two-sided tests of
-"A does better than B", and the interquartile mean of normalised scores over games with a
-stratified bootstrap interval (the aggregate rliable recommends for few runs per task).
+"A does better than B" with Holm's correction over a report's tests, the equivalence of our
+runs with a value the paper reports as mean ± std over its runs (two one-sided tests), and the
+interquartile mean of normalised scores over games with a stratified bootstrap interval (the
+aggregate rliable recommends for few runs per task).
 
 Every resampling draws from ``numpy.random.default_rng(seed)``: the same seed gives the same
 intervals. The tests come from scipy (extra ``paper``).
@@ -110,6 +112,69 @@ def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
         welch = scipy_stats.ttest_ind(x, y, equal_var=False).pvalue
         mann_whitney = scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue
     return Comparison(float(x.mean()), float(y.mean()), _p(welch), _p(mann_whitney))
+
+
+@dataclass(frozen=True)
+class Equivalence:
+    """Our runs against a reported mean ± std over ``paper_runs`` runs (std None: a number
+    read off a figure or quoted, taken as exact): the difference of means, its standard
+    error and Welch degrees of freedom, the two-sided p-value of "the means differ" and the
+    p-value of the two one-sided tests (TOST) of "they are within ``margin`` of each other"."""
+
+    difference: float
+    margin: float
+    standard_error: float
+    degrees_of_freedom: float
+    difference_p: float
+    equivalence_p: float
+
+    @property
+    def within_margin(self) -> bool:
+        return abs(self.difference) <= self.margin
+
+    def equivalent(self, alpha: float) -> bool:
+        return self.equivalence_p < alpha
+
+    def different(self, alpha: float) -> bool:
+        return self.difference_p < alpha
+
+
+def equivalence(ours: Sequence[float], paper_mean: float, paper_std: Any, paper_runs: int,
+                margin: float) -> Equivalence:
+    """Welch's two-sample comparison of ``ours`` with the paper's summary statistics (one
+    sample against a fixed value when ``paper_std`` is None), and TOST at +-``margin``."""
+    x = _values(ours, "ours")
+    if not margin >= 0:
+        raise ValueError(f"margin must be >= 0, got {margin}")
+    n = x.size
+    variance = float(np.var(x, ddof=1)) / n if n > 1 else 0.0
+    paper_variance = 0.0 if paper_std is None else float(paper_std) ** 2 / paper_runs
+    se = float(np.sqrt(variance + paper_variance))
+    difference = float(x.mean() - paper_mean)
+    if se == 0.0:  # no spread on either side: the difference is exact
+        p_diff = 1.0 if difference == 0 else 0.0
+        p_equiv = 0.0 if abs(difference) < margin else 1.0
+        return Equivalence(difference, margin, 0.0, float("inf"), p_diff, p_equiv)
+    terms = [(variance, n - 1)] + ([] if paper_std is None else [(paper_variance, paper_runs - 1)])
+    denominator = sum(v ** 2 / dof for v, dof in terms if dof > 0 and v > 0)
+    dof = (se ** 4 / denominator) if denominator > 0 else float("inf")
+    t = _scipy_stats().t
+    p_diff = float(2 * t.sf(abs(difference) / se, dof))
+    p_lower = float(t.sf((difference + margin) / se, dof))  # H0: difference <= -margin
+    p_upper = float(t.cdf((difference - margin) / se, dof))  # H0: difference >= +margin
+    return Equivalence(difference, margin, se, dof, _p(p_diff), _p(max(p_lower, p_upper)))
+
+
+def holm(p_values: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjustment of ``p_values`` (family-wise error rate), in their order."""
+    p = np.asarray(p_values, dtype=float)
+    if p.size == 0:
+        return p
+    order = np.argsort(p, kind="stable")
+    scaled = (p.size - np.arange(p.size)) * p[order]
+    adjusted = np.empty_like(p)
+    adjusted[order] = np.minimum(1.0, np.maximum.accumulate(scaled))
+    return adjusted
 
 
 def _p(value: Any) -> float:
