@@ -169,3 +169,42 @@ def test_degree_partner_is_one_based_and_checked(tmp_path, capsys):
     assert main(["degree", "TTG", "--partner", "2", "--out", str(tmp_path), "--set", "sampling_episodes=20"]) == 0
     assert (tmp_path / "degree_TTG_agent1_partner2.png").is_file()
     assert (tmp_path / "degree_TTG_agent1_partner2.csv").is_file()
+
+
+# -- the two statistics of Figure 3 -----------------------------------------------------------
+@pytest.mark.parametrize("name", ["TTG", "ISR", "NJU"])
+def test_the_ungrouped_degree_pools_every_sample_of_a_state(name):
+    """Each of agent i's samples falls in at most one group (j, s_j) per partner j (none once
+    j is at its goal: an absorbed partner influences nothing), so the grouped samples of one
+    partner, summed over its states, are at most the pooled samples of s_i, and all of them
+    while no agent has arrived."""
+    table = sparsecoord.degrees(sparsecoord.make_game(name, rho=0.8), seed=4, sampling_episodes=60)
+    pooled = table.ungrouped
+    assert len(pooled["degree"]) > 0 and np.all(pooled["degree"] >= 0)
+    for agent, state, samples in zip(pooled["agent"], pooled["state"], pooled["samples"]):
+        partner = (agent + 1) % table.game.n_agents
+        rows = (table.agent == agent) & (table.state == state) & (table.partner == partner)
+        assert table.samples[rows].sum() <= samples
+    totals = [table.samples[(table.agent == a) & (table.partner == (a + 1) % table.game.n_agents)].sum()
+              for a in range(table.game.n_agents)]
+    pooled_totals = [pooled["samples"][pooled["agent"] == a].sum() for a in range(table.game.n_agents)]
+    assert 0.5 * sum(pooled_totals) < sum(totals) <= sum(pooled_totals)
+    peak = table.peak(0, "ungrouped")
+    assert peak == np.nanmax(table.cell_map(0, statistic="ungrouped")) and peak == pooled["degree"][pooled["agent"] == 0].max()
+    assert table.peak(0) == np.nanmax(table.cell_map(0))
+
+
+def test_the_statistic_is_checked_and_reaches_the_command_line(tmp_path, capsys):
+    table = sparsecoord.degrees("TTG", seed=1, sampling_episodes=20)
+    with pytest.raises(ValueError, match="statistic must be one of 'grouped', 'ungrouped'"):
+        table.cell_map(0, statistic="pooled")
+    with pytest.raises(ValueError, match="partner applies to the grouped statistic only"):
+        table.cell_map(0, partner=1, statistic="ungrouped")
+    out = tmp_path / "pooled.png"
+    assert main(["degree", "TTG", "--rho", "1", "--sigma", "0", "--statistic", "ungrouped", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "every sample pooled (ungrouped)" in printed and out.exists()
+    header = (tmp_path / "pooled.csv").read_text().splitlines()[0]
+    assert header == "agent,state,row,col,degree,samples,actions"
+    assert main(["degree", "NJU", "--statistic", "ungrouped", "--partner", "2"]) == 2
+    assert "--partner needs --statistic grouped" in capsys.readouterr().err

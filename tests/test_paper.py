@@ -65,9 +65,12 @@ def test_a_value_beyond_15_percent_differs(runs):
 
 
 def test_a_paper_zero_is_a_trivial_cell_with_an_absolute_margin():
-    claim = ValueClaim("Table 1", "stochastic", "CMU", "ddl", "collisions", 0.0, paper_std=0.0)
+    claim = next(c for c in dict(paper_claims())["Table 1"]
+                 if (c.game, c.learner, getattr(c, "measure", "")) == ("CMU", "ddl", "collisions"))
     exact = judged(claim, [0.0, 0.0, 0.0])
     assert exact.verdict == "matches" and exact.trivial
+    similarity = next(c for c in dict(paper_claims())["Figure 3"] if getattr(c, "measure", "") == "similarity_peak")
+    assert not judged(similarity, [0.0]).trivial  # "all 0" is a claim of its own, not a free zero
     assert judged(claim, [0.2, 0.1, 0.15]).verdict == "differs"
 
 
@@ -177,7 +180,9 @@ def test_numbers_read_without_exponents():
 # -- the command, end to end on a tiny budget -------------------------------------------------
 TINY = ["--runs", "2", "--episodes", "60", "--eval-episodes", "5", "--max-steps", "300", "--workers", "1",
         "--progress", "0"]
-PARTS = ("Figure 3", "Figure 4", "Figure 5", "Figure 6", "Table 1", "Aggregate", "Figures 7 and 8", "Table 2")
+PARTS = ("Figure 3", "Figure 4", "Figure 5", "Figure 6", "Table 1", "Aggregate", "Figures 7 and 8", "Table 2",
+         "CQ-learning in its own setting", "CQ and DDL from imperfect priors")
+STUDIES = ("CQ-learning's own results", "CQ and DDL from imperfect priors")  # run under the paper preset only
 
 
 @pytest.fixture(scope="module")
@@ -195,8 +200,10 @@ def test_the_report_has_every_part_and_a_verdict_for_every_claim(tiny_paper):
     total = sum(len(claims) for _, claims in paper_claims())
     verdict = re.compile(r"^(" + "|".join(VERDICTS) + r")(: |$)")
     rows = [cells for cells in (line.strip("| ").split(" | ") for line in text.splitlines() if line.startswith("| "))
-            if len(cells) == 6 and verdict.match(cells[3]) and verdict.match(cells[5])]
-    assert len(rows) == total  # every claim, with a verdict under both presets
+            if len(cells) in (4, 6) and all(verdict.match(cells[k]) for k in range(3, len(cells), 2))]
+    studies = sum(len(claims) for part, claims in paper_claims() if part in STUDIES)
+    assert len(rows) == total  # every claim with a verdict: under both presets, a study's under the paper's
+    assert sum(len(cells) == 4 for cells in rows) == studies
     assert "**Caution: this is not the paper's budget**" in text
     for preset in ("paper", "default"):
         assert f"**{preset} preset**: {total} claims; order claims Holm-corrected over" in text
@@ -234,7 +241,7 @@ def test_a_second_call_runs_nothing_and_bench_runs_are_shared(tmp_path, capsys):
                  "--out", str(tmp_path), "--no-report", "--progress", "0"]) == 0
     capsys.readouterr()
     assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
-    assert "256 runs in 3 experiments, 254 to run" in capsys.readouterr().out
+    assert "326 runs in 9 experiments, 324 to run" in capsys.readouterr().out
     assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
     assert "0 to run" in capsys.readouterr().out
 

@@ -50,7 +50,7 @@ def test_markdown_tables_have_the_papers_shape():
     lines = text.splitlines()
     assert lines[0] == "### Table 1: final greedy policy, scenario stochastic"
     assert lines[2].startswith("| Env | Alg | runs | # state | # state/agent | # actions | # coll | # step | "
-                               "# reward | ARPS |")
+                               "# reward | # bumps | ARPS |")
     assert lines[4].startswith("| TTG | cq | 1 | 10.0 ± 0.0 | 5.0 ± 0.0 | 4 | 1.000 ± 0.000 | 25.000 ± 0.000 |")
     assert lines[5].startswith("|  | ddl | 2 | 35.0 ± 7.1 |")  # the game is named once per group
     table2 = report.markdown_table2(report.table2(RECORDS)).splitlines()

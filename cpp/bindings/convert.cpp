@@ -97,6 +97,7 @@ NumpyArray<std::int64_t> coordinated_rows(const PairwiseCoordination& c) {
 nb::dict identified_dict(const IdentifiedModel& model, int n_agents) {
   nb::dict out;
   out["degrees"] = degrees_dict(model.degrees);
+  out["ungrouped_degrees"] = degrees_dict(model.ungrouped);
   out["coordinated_states"] = identified_counts(model.coordination, n_agents);
   out["coordinated"] = coordinated_rows(model.coordination);
   out["sampling_steps"] = model.sampling_steps;

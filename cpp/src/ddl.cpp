@@ -120,7 +120,10 @@ Identification identify_keeping_samples(Game& game, const DdlConfig& config, std
 }  // namespace
 
 IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
-  return identify_keeping_samples(game, config, seed, interrupted).model;
+  Identification identified = identify_keeping_samples(game, config, seed, interrupted);
+  identified.model.ungrouped =
+      ungrouped_degrees(identified.sampled.samples, identified.sampled.solo, identified.metrics, config.degree);
+  return std::move(identified.model);
 }
 
 DdlResult run_ddl(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {

@@ -205,6 +205,9 @@ def build_parser() -> argparse.ArgumentParser:
     degree.add_argument("--partner", type=int, default=None, metavar="K",
                         help="only the degrees grouped by agent K's states (1-based; default: every other agent)")
     degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl")
+    degree.add_argument("--statistic", choices=("grouped", "ungrouped"), default="grouped",
+                        help="grouped: D(s_i | j, s_j), the largest over the partner's states (Algorithm 1, the "
+                             "default); ungrouped: eq. (4) with every sample of (s_i, a_i) pooled")
     degree.add_argument("--seed", type=int, default=0)
     add_game_options(degree, rho=1.0, sigma=0.0)
     degree.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE")
@@ -444,6 +447,8 @@ def cmd_degree(args: argparse.Namespace) -> int:
         check_degree_agents(args, game.n_agents)
     agent = args.agent - 1
     partner = None if args.partner is None else args.partner - 1
+    if partner is not None and args.statistic == "ungrouped":
+        raise ValueError("--partner needs --statistic grouped (the ungrouped degree pools every partner's samples)")
     if args.out:  # before the work: a path that cannot be written fails at once
         from sparsecoord.experiments.store import prepare_directory
 
@@ -452,10 +457,11 @@ def cmd_degree(args: argparse.Namespace) -> int:
         csv_paths = [csv_path] if len(games) == 1 else [
             image.with_name(f"{image.stem}_{file_part(g.name)}.csv") for g in games]
     whose = f"agent {args.agent}" + ("" if partner is None else f" grouped by agent {args.partner}")
+    whose += ", every sample pooled (ungrouped)" if args.statistic == "ungrouped" else ""
     panels = []
     for game in games:
         table = degrees(game, seed=args.seed, variant=args.variant, preset=args.preset, **params)
-        grid = table.cell_map(agent, partner)
+        grid = table.cell_map(agent, partner, args.statistic)
         print(f"largest model difference degree per cell, {whose} ({game.name}, rho {args.rho}, "
               f"sigma {args.sigma}); coordinated states per agent: {table.coordinated_states}")
         for row in grid:
@@ -467,7 +473,7 @@ def cmd_degree(args: argparse.Namespace) -> int:
 
         for (_, table, _), path in zip(panels, csv_paths):
             try:
-                table.to_csv(path)
+                table.to_csv(path, args.statistic)
             except OSError as exc:
                 raise write_error(path, exc) from exc
         written = ", ".join(map(str, csv_paths))

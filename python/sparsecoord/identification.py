@@ -5,18 +5,21 @@ parameters shared by DDL and DDL-NI, the core configuration built from them, and
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from os import PathLike
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
 from sparsecoord import _core
-from sparsecoord.game import Game, check_int, check_seed, make_game
+from sparsecoord.game import Game, check_choice, check_int, check_seed, make_game
 from sparsecoord.limits import DEFAULT_MAX_ENTRIES, DEFAULT_MAX_GROUPS, PEAK_BYTES_PER_ENTRY, PEAK_BYTES_PER_GROUP
 from sparsecoord.params import Param, resolve
 
 METRICS = ("discrete", "shortest_path", "bisimulation")
+#: the two readings of Figure 3's degree: grouped by the partner's state (Algorithm 1), or
+#: eq. (4) over every sample of (s_i, a_i) pooled
+STATISTICS = ("grouped", "ungrouped")
 
 
 def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
@@ -172,33 +175,53 @@ class DegreeTable:
     sampling_seconds: float = 0.0
     #: seconds of eq. (4) over every group and of the threshold (Algorithm 1, lines 9-18)
     identification_seconds: float = 0.0
+    #: D(s_i) per (agent, state) with the samples of every partner state pooled (partner -1):
+    #: columns agent, state, degree, samples, actions; empty when not computed
+    ungrouped: Dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def triples(self) -> int:
         """How many (agent, state, partner, partner state) groups sampling observed."""
         return int((self.partner >= 0).sum())
 
-    def cell_map(self, agent: int = 0, partner: Optional[int] = None) -> np.ndarray:
+    def cell_map(self, agent: int = 0, partner: Optional[int] = None, statistic: str = "grouped") -> np.ndarray:
         """Largest degree per cell of the map for ``agent`` (paper Figure 3); NaN on walls.
 
-        With ``partner`` (0-based, another agent), only the degrees of the groups of that
-        partner: D(s_i | partner, s_partner) maximised over the partner's states."""
+        ``statistic`` 'grouped' (Algorithm 1): D(s_i | j, s_j) maximised over the partners'
+        states; 'ungrouped': D(s_i) of eq. (4) with every sample of (s_i, a_i) pooled. With
+        ``partner`` (0-based, another agent; grouped only), only the groups of that partner."""
         n = self.game.n_agents
         check_int("agent", agent, minimum=0, maximum=n - 1)
+        check_choice("statistic", statistic, STATISTICS)
         if partner is not None:
             check_int("partner", partner, minimum=0, maximum=n - 1)
             if partner == agent:
                 raise ValueError(f"partner must be an agent in [0, {n - 1}] other than agent {agent}, got {partner}")
+            if statistic == "ungrouped":
+                raise ValueError("partner applies to the grouped statistic only (the ungrouped degree pools every "
+                                 "partner's samples)")
         layout = self.game.layout
         grid = np.full((layout.rows, layout.cols), np.nan)
         cells = layout.cells
         grid[cells[:, 0], cells[:, 1]] = 0.0
+        if statistic == "ungrouped":
+            agents, states, values = (self.ungrouped.get(k, np.zeros(0, dtype=int)) for k in ("agent", "state", "degree"))
+            mine = agents == agent
+            np.maximum.at(grid, (cells[states[mine], 0], cells[states[mine], 1]), values[mine])
+            return grid
         mine = self.agent == agent
         if partner is not None:
             mine &= self.partner == partner
         states = self.state[mine]
         np.maximum.at(grid, (cells[states, 0], cells[states, 1]), self.degree[mine])
         return grid
+
+    def peak(self, agent: int = 0, statistic: str = "grouped") -> float:
+        """The agent's largest degree under ``statistic`` (Figure 3's 0.657 for TTG's agent 1)."""
+        check_choice("statistic", statistic, STATISTICS)
+        table = self.ungrouped if statistic == "ungrouped" else {"agent": self.agent, "degree": self.degree}
+        mine = np.asarray(table.get("degree", np.zeros(0)))[np.asarray(table.get("agent", np.zeros(0))) == agent]
+        return float(mine.max(initial=0.0))
 
     def rows(self) -> List[Dict[str, Any]]:
         cells = self.game.layout.cells
@@ -213,8 +236,18 @@ class DegreeTable:
                         "coordinated": bool(self.degree[k] > self.threshold[int(self.agent[k])])})
         return out
 
-    def to_csv(self, path: Union[str, PathLike]) -> None:
-        rows = self.rows()
+    def ungrouped_rows(self) -> List[Dict[str, Any]]:
+        cells = self.game.layout.cells
+        table = self.ungrouped
+        return [{"agent": int(table["agent"][k]), "state": int(table["state"][k]),
+                 "row": int(cells[table["state"][k], 0]), "col": int(cells[table["state"][k], 1]),
+                 "degree": float(table["degree"][k]), "samples": int(table["samples"][k]),
+                 "actions": int(table["actions"][k])} for k in range(len(table.get("degree", ())))]
+
+    def to_csv(self, path: Union[str, PathLike], statistic: str = "grouped") -> None:
+        """One row per grouped degree (or, ``statistic='ungrouped'``, per pooled state)."""
+        check_choice("statistic", statistic, STATISTICS)
+        rows = self.rows() if statistic == "grouped" else self.ungrouped_rows()
         with open(path, "w", newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else ["agent", "state", "degree"])
             writer.writeheader()
@@ -244,4 +277,6 @@ def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", pres
                        table["degree"], table["samples"], table["actions"], list(raw["coordinated_states"]),
                        [tau * top for top in tops], sampling_steps=int(raw["sampling_steps"]),
                        sampled_groups=int(raw["sampled_groups"]), sampling_seconds=float(raw["sampling_seconds"]),
-                       identification_seconds=float(raw["identification_seconds"]))
+                       identification_seconds=float(raw["identification_seconds"]),
+                       ungrouped={k: np.asarray(raw["ungrouped_degrees"][k])
+                                  for k in ("agent", "state", "degree", "samples", "actions")})

@@ -71,6 +71,9 @@ struct IdentifiedModel {
   double sampling_seconds = 0.0;
   double identification_seconds = 0.0;
   std::int64_t identifications = 1;  // 1 + the times Algorithm 1 ran again while learning
+  // D(s_i) with every sample of (s_i, a_i) pooled, whoever was where (identify() only: what a
+  // reader of Figure 3 may take the paper's degree to be; identification does not use it)
+  std::vector<DegreeEntry> ungrouped;
 };
 
 struct DdlResult {
@@ -78,7 +81,8 @@ struct DdlResult {
   LearningResult learning;
 };
 
-// Algorithm 1: sampling and identification only. Sampling runs on derive_seed(seed, 0).
+// Algorithm 1: sampling and identification only, with the ungrouped degrees too. Sampling
+// runs on derive_seed(seed, 0).
 IdentifiedModel identify(Game& game, const DdlConfig& config, std::uint64_t seed, const InterruptCheck& interrupted = {});
 
 // Algorithm 2 after Algorithm 1. Learning runs on derive_seed(seed, 1).

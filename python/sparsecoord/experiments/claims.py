@@ -9,8 +9,9 @@ Kinds of claim and their verdicts:
   *matches* when two one-sided tests (TOST) show our mean within ``TOLERANCE`` (15%) of the
   paper's and a Welch test finds no difference; *close* when our mean is within the margin
   but the two differ significantly, or equivalence is not shown; *differs* outside the
-  margin. A value of 0 (collisions) uses the absolute margin ``ZERO_TOLERANCE`` and counts
-  as *trivial*. On a stand-in map it is *not comparable*.
+  margin. A value of 0 uses the absolute margin ``ZERO_TOLERANCE``; Table 1's zero
+  collisions, which any converged policy reaches, count apart as *trivial*. On a stand-in
+  map a value is *not comparable*.
 - ``ConvergenceClaim``: a learner reaches its goals (every agent in at least ``CONVERGED``
   of the greedy episodes) or does not: *holds* when every run agrees.
 - ``OrderClaim``, ``BestClaim``, ``CrossGameClaim``: "A does better than B", "ours are the
@@ -31,8 +32,8 @@ from typing import Dict, List, Literal, Optional, Protocol, Sequence, Tuple, Uni
 import numpy as np
 
 from sparsecoord.experiments.protocol import (
-    ALPHA, FIGURE3_TTG_PEAK, FIGURE_GAMES, NON_CONVERGENT, PAPER_RUNS, QUOTED_ARPS, TABLE1, TABLE1_MEASURES,
-    TABLE2_SECONDS, TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, implied_bumps)
+    ALPHA, CQ_PAPER_TABLE1, FIGURE3_TTG_PEAK, FIGURE_GAMES, NON_CONVERGENT, PAPER_RUNS, QUOTED_ARPS, TABLE1,
+    TABLE1_MEASURES, TABLE2_SECONDS, TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, implied_bumps)
 from sparsecoord.experiments.stats import bootstrap_ci, compare, equivalence, holm
 
 Verdict = Literal["matches", "close", "holds", "differs", "not comparable"]
@@ -62,7 +63,8 @@ MEASURES = {
     "arps_spread": "std of the final ARPS across agents",
     "optimality": "greedy steps over the shortest path, mean over agents",
     "converged": "runs in which every agent reached its goal in >= 99% of greedy episodes",
-    "degree_peak": "largest model difference degree of agent 1",
+    "degree_peak": "largest model difference degree of agent 1, grouped by the partner's state",
+    "ungrouped_degree_peak": "largest model difference degree of agent 1, every sample pooled",
     "similarity_peak": "MTGA's largest state similarity, over agents and states",
 }
 #: measures where less is better
@@ -131,6 +133,7 @@ class ValueClaim:
     incomparable: str = ""  # why the paper's number cannot be compared with ours, if it cannot
     paper_std: Optional[float] = None  # std over the paper's runs (None: quoted or read off a figure)
     source: str = ""  # how the paper's number was obtained when it is not printed (e.g. implied)
+    trivial: bool = False  # a zero any converged policy reaches (Table 1's zero collisions): counted apart
 
     @property
     def text(self) -> str:
@@ -144,7 +147,7 @@ class ValueClaim:
         values = evidence.values(self.scenario, self.game, self.learner, measure)
         paper = f"{self.paper:g}" if self.paper_std is None else f"{self.paper:g} ± {self.paper_std:g}"
         faithful = not evidence.stand_in(self.game)
-        trivial = self.paper == 0 and not self.paper_std
+        trivial = self.trivial
         if values.size == 0:
             return _no_runs(paper, faithful)
         verdict, detail = self._verdict(values)
@@ -361,17 +364,26 @@ def correct_orders(parts: Sequence[Tuple[str, List[Tuple[Claim, Outcome]]]]
 
 # -- the claims of §4 -------------------------------------------------------------------------
 def paper_claims() -> List[Tuple[str, List[Claim]]]:
-    """Every claim of §4, grouped by the part of the paper that makes it."""
+    """Every claim of §4, grouped by the part of the paper that makes it, then CQ-learning's
+    own published results and what imperfect priors do to CQ and DDL."""
     return [("Figure 3", figure3_claims()), ("Figure 4", figure4_claims()), ("Figure 5", figure5_claims()),
             ("Figure 6", figure6_claims()), ("Table 1", table1_claims()), ("Figures 7 and 8", figures78_claims()),
-            ("Table 2", table2_claims())]
+            ("Table 2", table2_claims()), ("CQ-learning's own results", cq_original_claims()),
+            ("CQ and DDL from imperfect priors", prior_claims())]
+
+
+#: the scenario of CQ-learning's own experiments and of the prior-quality sweep (paper.py runs them)
+CQ_ORIGINAL_SCENARIO = "cq-original"
+PRIOR_SCENARIO = "solo-prior-{}"
+PRIOR_LEVELS = (5, 10, 50, 100, 1000)
 
 
 def figure3_claims() -> List[Claim]:
     """§4.2.1: TTG's largest degree of agent 1 is 0.657, at the cell where the agents collide
     most under their individual optimal policies; MTGA's similarities are all 0 without a
     collision penalty."""
-    claims: List[Claim] = [ValueClaim("Figure 3", "no-penalty", "TTG", "ddl", "degree_peak", FIGURE3_TTG_PEAK)]
+    claims: List[Claim] = [ValueClaim("Figure 3", "no-penalty", "TTG", "ddl", measure, FIGURE3_TTG_PEAK)
+                           for measure in ("degree_peak", "ungrouped_degree_peak")]
     claims += [ValueClaim("Figure 3", "no-penalty", game, "mtga", "similarity_peak", 0.0) for game in FIGURE_GAMES]
     claims.append(UntestedClaim(
         "Figure 3", "TTG's largest degree lies where agent 1 collides most with agent 2; the cells walled on both "
@@ -445,7 +457,8 @@ def table1_claims() -> List[Claim]:
 def table1_cell_claims(game: str, learner: str) -> List[Claim]:
     cell = TABLE1[game][learner]
     claims: List[Claim] = [ValueClaim("Table 1", "stochastic", game, learner, _table1_measure(field),
-                                      cell[field].mean, paper_std=cell[field].std)
+                                      cell[field].mean, paper_std=cell[field].std,
+                                      trivial=field == "collisions" and cell[field].mean == 0)
                            for _, field in TABLE1_MEASURES]
     states = cell["augmented_states"]
     claims.append(ValueClaim("Table 1", "stochastic", game, learner, "states_plus_cells", states.mean,
@@ -505,6 +518,35 @@ def table2_claims() -> List[Claim]:
         claims += [OrderClaim("Table 2", "stochastic", game, "ddl", other, "seconds") for other in ("mtga", "ddl-ni")]
     claims += [OrderClaim("Table 2", "stochastic", "ISR", "mtga", ours, "seconds") for ours in OURS]
     claims.append(ConvergenceClaim("Table 2", "stochastic", "NTU", "cq", False))
+    return claims
+
+
+def cq_original_claims() -> List[Claim]:
+    """CQ-learning's own Table 1 (deterministic moves, noisy rewards): steps, and states as
+    local cells + augmented states; no collisions."""
+    claims: List[Claim] = []
+    for game, cell in CQ_PAPER_TABLE1.items():
+        claims += [ValueClaim("CQ-learning's own results", CQ_ORIGINAL_SCENARIO, game, "cq", measure, value.mean,
+                              paper_std=value.std, source="CQ-learning's Table 1")
+                   for measure, value in cell.items()]
+        claims.append(ValueClaim("CQ-learning's own results", CQ_ORIGINAL_SCENARIO, game, "cq", "collisions", 0.0,
+                                 source="CQ-learning's Table 1", trivial=True))
+    return claims
+
+
+def prior_claims() -> List[Claim]:
+    """Priors from short solo Q-learning (rho 0.8, sigma -10): does a reading reproduce the
+    DDL paper's CQ (not convergent on CMU, ISR 7.683 and CIT 19.997 steps)? And DDL, which
+    keeps learning its local Q, does better than CQ from the same prior (implied by §3.2)."""
+    claims: List[Claim] = []
+    for n in PRIOR_LEVELS:
+        scenario = PRIOR_SCENARIO.format(n)
+        part = "CQ and DDL from imperfect priors"
+        claims.append(ConvergenceClaim(part, scenario, "CMU", "cq", False))
+        claims += [ValueClaim(part, scenario, game, "cq", "steps", TABLE1[game]["cq"]["steps"].mean,
+                              paper_std=TABLE1[game]["cq"]["steps"].std, source=f"DDL paper, {n} solo episodes")
+                   for game in ("ISR", "CIT")]
+        claims += [OrderClaim(part, scenario, game, "ddl", "cq", "steps") for game in ("ISR", "CIT", "CMU")]
     return claims
 
 

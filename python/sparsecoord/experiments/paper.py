@@ -27,12 +27,13 @@ import numpy as np
 
 from sparsecoord.experiments.bench import (Sweep, Tally, build_manifest, derive_seed, pending_runs, run_sweep,
                                            select_games, select_learners)
-from sparsecoord.experiments.claims import (MEASURES, VERDICTS, Claim, ConvergenceClaim, Outcome, ValueClaim,
-                                            correct_orders, describe, judge_all, kind, number, paper_claims, tally)
+from sparsecoord.experiments.claims import (CQ_ORIGINAL_SCENARIO, MEASURES, PRIOR_LEVELS, PRIOR_SCENARIO, VERDICTS,
+                                            Claim, ConvergenceClaim, Outcome, ValueClaim, correct_orders, describe,
+                                            judge_all, kind, number, paper_claims, tally)
 from sparsecoord.experiments.document import Document
 from sparsecoord.experiments.protocol import (ALPHA, CONVERGED, DEGREE_GAMES, FIGURE3_TTG_PEAK, FIGURE_GAMES,
                                               PAPER_GAMES, SCENARIOS, TABLE1, TABLE2_SECONDS,
-                                              TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, Protocol)
+                                              TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, Protocol, Scenario)
 from sparsecoord.params import PRESETS
 from sparsecoord.experiments.stats import LEVEL, RESAMPLES, interquartile_mean, stratified_iqm
 from sparsecoord.limits import MAX_COUNT
@@ -40,17 +41,48 @@ from sparsecoord.limits import MAX_COUNT
 
 @dataclass(frozen=True)
 class Experiment:
-    """One sweep of the paper: a scenario on some games, for the parts of §4 it serves."""
+    """One sweep: a scenario on some games, for the parts of the report it serves. By default
+    the paper's four learners under every preset asked for; ``only_one_preset``: under the
+    paper preset alone (a study of the literal rules)."""
 
-    scenario: str
+    scenario: Scenario
     games: Tuple[str, ...]
     serves: str
+    learners: Optional[Tuple[str, ...]] = None
+    overrides: Tuple[Tuple[str, Any], ...] = ()  # for every learner of the sweep
+    game_options: Tuple[Tuple[str, Any], ...] = ()
+    only_one_preset: bool = False
+
+    def presets(self, asked: Sequence[str]) -> Tuple[str, ...]:
+        if not self.only_one_preset:
+            return tuple(asked)
+        return ("paper",) if "paper" in asked else tuple(asked[:1])
+
+
+#: CQ-learning's own published setting (De Hauwere et al. 2010): deterministic moves, rewards
+#: drawn from a normal distribution around their nominal values (spread 1 here: the paper's is
+#: not recorded), collisions penalised
+CQ_ORIGINAL = Scenario(CQ_ORIGINAL_SCENARIO, rho=1.0, sigma=-10.0)
+CQ_ORIGINAL_NOISE = 1.0
+CQ_ORIGINAL_GAMES: Tuple[str, ...] = ("TTG", "TR", "ISR", "CIT", "CMU")
+#: the games of the prior-quality sweep; its priors come from PRIOR_LEVELS episodes of solo
+#: Q-learning (CQ never repairs its prior, DDL keeps learning its local Q)
+PRIOR_GAMES: Tuple[str, ...] = ("ISR", "CIT", "CMU")
+
+
+def prior_scenario(episodes: int) -> Scenario:
+    return Scenario(PRIOR_SCENARIO.format(episodes), rho=0.8, sigma=-10.0)
 
 
 EXPERIMENTS: Tuple[Experiment, ...] = (
-    Experiment("no-penalty", FIGURE_GAMES, "Figure 4"),
-    Experiment("unilateral", FIGURE_GAMES, "Figure 5"),
-    Experiment("stochastic", PAPER_GAMES, "Figure 6, Table 1, Figures 7 and 8, Table 2"),
+    Experiment(SCENARIOS["no-penalty"], FIGURE_GAMES, "Figure 4"),
+    Experiment(SCENARIOS["unilateral"], FIGURE_GAMES, "Figure 5"),
+    Experiment(SCENARIOS["stochastic"], PAPER_GAMES, "Figure 6, Table 1, Figures 7 and 8, Table 2"),
+    Experiment(CQ_ORIGINAL, CQ_ORIGINAL_GAMES, "CQ-learning in its own setting", learners=("cq",),
+               game_options=(("reward_noise", CQ_ORIGINAL_NOISE),), only_one_preset=True),
+    *(Experiment(prior_scenario(n), PRIOR_GAMES, "CQ and DDL from imperfect priors", learners=("cq", "ddl"),
+                 overrides=(("knowledge", "solo_q_learning"), ("solo_episodes", n)), only_one_preset=True)
+      for n in PRIOR_LEVELS),
 )
 
 #: ``--quick``: two runs of a tenth of the budget (about a minute on 2 cores)
@@ -82,8 +114,7 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
     learners, missing = select_learners(None)
     if missing:
         print(f"paper: learners not registered, skipped: {', '.join(missing)}", file=sys.stderr)
-    sweeps = [Sweep(learners, select_games(list(e.games)), [SCENARIOS[e.scenario]], protocol, progress=progress,
-                    presets=tuple(presets)) for e in EXPERIMENTS]
+    sweeps = [experiment_sweep(e, learners, protocol, progress, presets) for e in EXPERIMENTS]
     prepare_directory(out, "--out")
     with ResultsStore(out).writing() as store:
         store.check_protocol(protocol.identity())
@@ -100,14 +131,21 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
             for experiment, specs in zip(EXPERIMENTS, todo):
                 if not specs:
                     continue
-                print(f"-- {experiment.serves}: {SCENARIOS[experiment.scenario].describe()}, {len(specs)} runs",
-                      flush=True)
+                print(f"-- {experiment.serves}: {experiment.scenario.describe()}, {len(specs)} runs", flush=True)
                 start = time.perf_counter()
                 tally: Tally = run_sweep(specs, store, pool, Progress(len(specs)))
                 timing.add(experiment.serves, time.perf_counter() - start, tally.finished + tally.failed)
                 if tally.interrupted:
                     return False
     return True
+
+
+def experiment_sweep(experiment: Experiment, registered: Sequence[str], protocol: Protocol, progress: float,
+                     presets: Sequence[str]) -> Sweep:
+    learners = [n for n in (experiment.learners or registered) if n in registered]
+    overrides = {learner: dict(experiment.overrides) for learner in learners} if experiment.overrides else {}
+    return Sweep(learners, select_games(list(experiment.games)), [experiment.scenario], protocol, overrides,
+                 dict(experiment.game_options), progress=progress, presets=experiment.presets(presets))
 
 
 # -- the evidence: per-run values from the results directory ----------------------------------
@@ -225,22 +263,26 @@ def similarity_peaks(protocol: Protocol, games: Sequence[str] = FIGURE_GAMES) ->
     return peaks
 
 
-def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES) -> Tuple[Dict[str, List[float]], Dict[str, Any]]:
-    """Agent 1's largest model difference degree per game (rho 1, sigma 0), one per run seed;
-    and run 0's degree table per game (for the heatmaps)."""
+def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES
+                  ) -> Tuple[Dict[str, Dict[str, List[float]]], Dict[str, Any]]:
+    """Agent 1's largest model difference degree per game (rho 1, sigma 0), one per run seed,
+    under both statistics (``degree_peak``: grouped by the partner's state, as Algorithm 1;
+    ``ungrouped_degree_peak``: every sample pooled); and run 0's degree table per game (for
+    the heatmaps)."""
     from sparsecoord.game import make_game
     from sparsecoord.identification import degrees
 
-    peaks: Dict[str, List[float]] = {}
+    peaks: Dict[str, Dict[str, List[float]]] = {"degree_peak": {}, "ungrouped_degree_peak": {}}
     tables: Dict[str, Any] = {}
     scenario = SCENARIOS["no-penalty"]
     for name in games:
         game = make_game(name, rho=scenario.rho, sigma=scenario.sigma)
-        peaks[name] = []
+        for measure in peaks:
+            peaks[measure][name] = []
         for run in range(protocol.runs):
             table = degrees(game, seed=derive_seed(protocol.seed, name, "figure3", run))
-            mine = table.degree[table.agent == 0]
-            peaks[name].append(float(mine.max(initial=0.0)))
+            peaks["degree_peak"][name].append(table.peak(0, "grouped"))
+            peaks["ungrouped_degree_peak"][name].append(table.peak(0, "ungrouped"))
             if run == 0:
                 tables[name] = table
     return peaks, tables
@@ -350,9 +392,7 @@ def build_report(judgements: Mapping[str, PresetJudgement], figures: Mapping[str
     _method(doc, [g for g in PAPER_GAMES if first.evidence.stand_in(g)])
     _departures(doc)
     section_parts = (("Figure 3: model difference degrees (rho 1, sigma 0)", "Figure 3", ("Figure 3",),
-                      f"The paper: in TTG the largest degree of agent 1 is {FIGURE3_TTG_PEAK}, at the tunnel's "
-                      f"entrance. Ours: the largest degree of agent 1 over {protocol.runs} sampling seeds (heatmaps: "
-                      f"the seed of run 1), and MTGA's largest state similarity."),
+                      _figure3_intro(first.evidence, protocol)),
                      ("Figure 4: no collision penalty (rho 1, sigma 0)", "Figure 4", ("Figure 4",), ""),
                      ("Figure 5: unilateral influence (rho 1, agent 1 penalised -10)", "Figure 5", ("Figure 5",), ""),
                      ("Figure 6: rho 0.8, sigma -10", "Figure 6", ("Figure 6",), ""))
@@ -366,8 +406,85 @@ def build_report(judgements: Mapping[str, PresetJudgement], figures: Mapping[str
              judgements, figures, ("Figure 7", "Figure 8"))
     _table2(doc, judgements.get("default", first).evidence)
     _section(doc, "Table 2: the claims", "Table 2", judgements, figures, ())
+    _section(doc, "CQ-learning in its own setting (rho 1, rewards with noise of spread "
+                  f"{CQ_ORIGINAL_NOISE:g}, sigma -10)", "CQ-learning's own results", judgements, figures, (),
+             CQ_ORIGINAL_INTRO)
+    _section(doc, "CQ and DDL from imperfect priors (rho 0.8, sigma -10)", "CQ and DDL from imperfect priors",
+             judgements, figures, (), PRIOR_INTRO)
+    _prior_summary(doc, judgements)
     _timing(doc, timing, first.evidence)
     return doc
+
+
+CQ_ORIGINAL_INTRO = (
+    "CQ-learning's own experiments (De Hauwere, Vrancx and Nowe, AAMAS 2010) used deterministic moves and "
+    "rewards drawn from a normal distribution around their nominal values; its Table 1, as two public readers "
+    "of it record it, gives the states as local cells + augmented states and no collisions. Ours: CQ under the "
+    "paper preset (the original's rules) in that setting, with noise of spread 1 (the original's is not "
+    "recorded). An external cross-check, not part of this package: the public CQ-learning reimplementation "
+    "`CQLearner` of tkujiraski/MARL, driven on our ISR, CIT and CMU with our game rules and the DDL paper's "
+    "protocol (rho 0.8, 3 seeds), gave ISR 6.1-7.1 steps, CIT 13.5 and CMU 39.9-40.1 (converged, 0.004-0.058 "
+    "collisions per episode) with 6-18 augmented states per agent: like our CQ, not like the DDL paper's.")
+PRIOR_INTRO = (
+    "The DDL paper's CQ fails on CMU (39,685 steps) yet converges on ISR and CIT. One reading that could give "
+    "that: a prior learned by short solo Q-learning, which CQ never repairs (it updates only its augmented "
+    "entries) while DDL keeps learning its local Q (§3.2). Each row: CQ and DDL with `knowledge=solo_q_learning` "
+    "and the given solo episodes, paper preset.")
+
+
+def _prior_summary(doc: Document, judgements: Mapping[str, PresetJudgement]) -> None:
+    """Per prior level: CQ and DDL on ISR, CIT and CMU, and whether the DDL paper's CQ column
+    (CMU failing, ISR and CIT near its cells) is reproduced."""
+    judgement = judgements.get("paper", next(iter(judgements.values())))
+    evidence = judgement.evidence
+    rows, fits = [], []
+    for n in PRIOR_LEVELS:
+        scenario = PRIOR_SCENARIO.format(n)
+        cells = {}
+        for game in ("ISR", "CIT", "CMU"):
+            for learner in ("cq", "ddl"):
+                steps = evidence.values(scenario, game, learner, "steps")
+                converged = evidence.values(scenario, game, learner, "converged")
+                cells[(game, learner)] = (steps, converged)
+        if not cells[("CMU", "cq")][0].size:
+            continue
+        row = [str(n)]
+        for game in ("ISR", "CIT", "CMU"):
+            for learner in ("cq", "ddl"):
+                steps, converged = cells[(game, learner)]
+                row.append(f"{number(float(steps.mean()))} ({int(converged.sum())}/{converged.size})")
+        cmu_fails = cells[("CMU", "cq")][1].mean() < 0.5
+        intact = all(abs(cells[(g, "cq")][0].mean() / TABLE1[g]["cq"]["steps"].mean - 1) <= TOLERANCE
+                     and cells[(g, "cq")][1].mean() == 1.0 for g in ("ISR", "CIT"))
+        row.append("yes" if cmu_fails and intact else "no")
+        fits.append(cmu_fails and intact)
+        rows.append(row)
+    if not rows:
+        return
+    doc.table(["solo episodes"] + [f"{g} {l} steps (converged runs)" for g in ("ISR", "CIT", "CMU")
+                                   for l in ("CQ", "DDL")] + ["the DDL paper's CQ column?"], rows)
+    doc.paragraph("The DDL paper's CQ column: ISR 7.683 and CIT 19.997 steps, converged; CMU not convergent "
+                  "(39,685 steps). A row reproduces it when CQ fails on CMU in most runs while its ISR and CIT "
+                  f"steps are within {TOLERANCE:.0%} of the paper's in converged runs. "
+                  + ("**No prior level does**: no reading of the prior alone reproduces the DDL paper's CQ."
+                     if not any(fits) else "**Reproduced at: " + ", ".join(r[0] for r, f in zip(rows, fits) if f)
+                     + " solo episodes.**"))
+
+
+def _figure3_intro(evidence: RunEvidence, protocol: Protocol) -> str:
+    """What the paper's 0.657 is, what ours are under both statistics, and which it fits."""
+    text = (f"The paper: in TTG the largest degree of agent 1 is {FIGURE3_TTG_PEAK}, at the tunnel's entrance. "
+            f"Ours: the largest degree of agent 1 over {protocol.runs} sampling seeds (heatmaps: the seed of run 1) "
+            f"under two readings of eq. (4): grouped by the partner's state, as Algorithm 1 identifies "
+            f"coordinated states, and with every sample of (s_i, a_i) pooled, a degree of the state alone; and "
+            f"MTGA's largest state similarity.")
+    grouped = evidence.values("no-penalty", "TTG", "ddl", "degree_peak")
+    pooled = evidence.values("no-penalty", "TTG", "ddl", "ungrouped_degree_peak")
+    if grouped.size and pooled.size:
+        nearer = "pooled" if abs(pooled.mean() - FIGURE3_TTG_PEAK) < abs(grouped.mean() - FIGURE3_TTG_PEAK) else "grouped"
+        text += (f" On our TTG (a stand-in map) the grouped peak is {describe(grouped)} and the pooled one "
+                 f"{describe(pooled)}: the paper's {FIGURE3_TTG_PEAK} is nearer the {nearer} statistic.")
+    return text
 
 
 def _method(doc: Document, stand_ins: Sequence[str]) -> None:
@@ -378,8 +495,8 @@ def _method(doc: Document, stand_ins: Sequence[str]) -> None:
         f"runs (a value quoted without one is taken as exact): **matches** when two one-sided t-tests (TOST, "
         f"Welch) show our mean within {TOLERANCE:.0%} of the paper's at p < {ALPHA} and Welch's test finds no "
         f"difference; **close** when our mean is within {TOLERANCE:.0%} but the two differ significantly or "
-        f"equivalence is not shown; **differs** otherwise. A paper value of 0 (collisions) uses an absolute "
-        f"margin of 0.05 and is a **trivial zero** in the counts. On a stand-in map ({', '.join(stand_ins) or 'none'}: "
+        f"equivalence is not shown; **differs** otherwise. A paper value of 0 uses an absolute margin of 0.05; "
+        f"Table 1's zero collisions, which any converged policy reaches, are **trivial zeros** in the counts. On a stand-in map ({', '.join(stand_ins) or 'none'}: "
         f"docs/layouts.md) a value is not comparable. A **convergence** claim holds when every run agrees "
         f"(converged: every agent reaches its goal in at least {CONVERGED:.0%} of the greedy episodes). An "
         f"**order** (\"A does better than B\", \"ours are the best\", \"A does better on X than on Y\") holds "
@@ -419,6 +536,8 @@ def _section(doc: Document, title: str, part: str, judgements: Mapping[str, Pres
         for path, caption in figures.get(figure_part, []):
             doc.figure(path, caption)
     by_preset = {preset: dict(j.parts)[part] for preset, j in judgements.items()}
+    ran = {p: pairs for p, pairs in by_preset.items() if any(o.ours != "no runs" for _, o in pairs)}
+    by_preset = ran or by_preset  # a study run under one preset shows that one
     first = next(iter(by_preset.values()))
     rows = []
     for k, (claim, outcome) in enumerate(first):
@@ -507,11 +626,12 @@ def _table2(doc: Document, evidence: RunEvidence) -> None:
 def _timing(doc: Document, timing: Timing, evidence: RunEvidence) -> None:
     """What this invocation took, and what every stored run took (the same on a resumed call)."""
     doc.heading(1, "Wall time")
-    summed = []
+    by_part: Dict[str, List[float]] = {}
     for experiment in EXPERIMENTS:
-        seconds = [float(record["wall_seconds"]) for record in evidence.store.records()
-                   if record.get("status") == "ok" and record["scenario"] == experiment.scenario]
-        summed.append([experiment.serves, str(len(seconds)), f"{sum(seconds):.1f}"])
+        by_part.setdefault(experiment.serves, []).extend(
+            float(record["wall_seconds"]) for record in evidence.store.records()
+            if record.get("status") == "ok" and record["scenario"] == experiment.scenario.name)
+    summed = [[part, str(len(seconds)), f"{sum(seconds):.1f}"] for part, seconds in by_part.items()]
     doc.paragraph("The stored runs of both presets, per part: how many and their summed wall time (one worker's "
                   "time; with N workers the part takes about 1/N of it).")
     doc.table(["part", "runs", "summed wall seconds"], summed)
@@ -559,8 +679,8 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     from sparsecoord.experiments.store import ResultsStore
 
     start = time.perf_counter()
-    degree_peaks, tables = figure3_peaks(protocol)
-    peaks = {"degree_peak": degree_peaks, "similarity_peak": similarity_peaks(protocol)}
+    peaks, tables = figure3_peaks(protocol)
+    peaks["similarity_peak"] = similarity_peaks(protocol)
     timing.add("Figure 3 (degrees and similarities)", time.perf_counter() - start)
     start = time.perf_counter()
     store, maps = ResultsStore(out), stand_ins()

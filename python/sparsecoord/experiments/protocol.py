@@ -161,6 +161,17 @@ QUOTED_ARPS: Mapping[Tuple[str, str, str], Tuple[float, ...]] = {
     ("stochastic", "NTU", "mtga"): (0.3, 0.5, 0.3, 0.5), ("stochastic", "NTU", "ddl"): (7.0, 3.8, 5.0, 3.7),
 }
 
+#: CQ-learning's own Table 1 (De Hauwere, Vrancx & Nowe 2010), as two public readers of it
+#: record it: deterministic moves, noisy rewards; states are local cells + augmented states;
+#: steps as mean (± std where recorded); no collisions
+CQ_PAPER_TABLE1: Mapping[str, Mapping[str, Reported]] = {
+    "TTG": {"states_plus_cells": Reported(27), "steps": Reported(10.6, 0.1)},
+    "TR": {"states_plus_cells": Reported(38), "steps": Reported(9.05)},
+    "ISR": {"states_plus_cells": Reported(48.3), "steps": Reported(5.0, 0.28)},
+    "CIT": {"states_plus_cells": Reported(77), "steps": Reported(11.2, 0.9)},
+    "CMU": {"states_plus_cells": Reported(140.5), "steps": Reported(31.3, 0.9)},
+}
+
 #: how close a value must be to the paper's to count as reproduced (issue 9's bar)
 TOLERANCE = 0.15
 #: the share of greedy episodes in which every agent must reach its goal to count as converged

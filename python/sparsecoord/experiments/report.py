@@ -30,6 +30,7 @@ MEASURES: Tuple[Tuple[str, str, int], ...] = (
     ("# coll", "collisions", 3),
     ("# step", "steps", 3),
     ("# reward", "reward", 3),
+    ("# bumps", "bumps", 3),
     ("ARPS", "arps", 3),
     ("reached", "reached", 3),
 )
@@ -45,7 +46,7 @@ def run_values(record: Mapping[str, Any]) -> Dict[str, float]:
     states = summary.get("augmented_states", [])
     values = {"augmented_states": float(np.sum(states)),
               "augmented_states_per_agent": float(np.mean(states)) if len(states) else float("nan")}
-    for name in ("collisions", "steps", "reward", "arps", "reached"):
+    for name in ("collisions", "steps", "reward", "bumps", "arps", "reached"):
         per_agent = summary.get(name, [])
         values[name] = float(np.mean(per_agent)) if len(per_agent) else float("nan")
     return values
@@ -113,6 +114,8 @@ def table2(records: Iterable[Mapping[str, Any]]) -> List[Dict[str, Any]]:
 
 # -- text -------------------------------------------------------------------------------------
 def pm(mean: float, std: float, decimals: int) -> str:
+    if mean != mean:  # not recorded (e.g. wall bumps of runs stored before they were counted)
+        return "-"
     return f"{mean:.{decimals}f} ± {std:.{decimals}f}"
 
 
