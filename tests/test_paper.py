@@ -9,8 +9,8 @@ import pytest
 
 from sparsecoord.cli import main
 from sparsecoord.experiments.claims import (VERDICTS, BestClaim, ConvergenceClaim, CrossGameClaim, OrderClaim,
-                                            UntestedClaim, ValueClaim, correct_orders, judge_all, number,
-                                            paper_claims)
+                                            STUDY_PARTS, UntestedClaim, ValueClaim, correct_orders, judge_all,
+                                            number, paper_claims)
 from sparsecoord.experiments.protocol import TABLE1, TABLE2_SECONDS, TWO_AGENT_GAMES, implied_bumps
 
 
@@ -72,6 +72,13 @@ def test_a_paper_zero_is_a_trivial_cell_with_an_absolute_margin():
     similarity = next(c for c in dict(paper_claims())["Figure 3"] if getattr(c, "measure", "") == "similarity_peak")
     assert not judged(similarity, [0.0]).trivial  # "all 0" is a claim of its own, not a free zero
     assert judged(claim, [0.2, 0.1, 0.15]).verdict == "differs"
+
+
+def test_an_exact_claim_fails_on_any_departure():
+    """§4.2.1: MTGA's similarities are 'all 0' without a collision penalty; a margin of 0."""
+    claim = ValueClaim("Figure 3", "no-penalty", "CMU", "mtga", "similarity_peak", 0.0, margin=0.0)
+    assert judged(claim, [0.0, 0.0, 0.0]).verdict == "matches"
+    assert judged(claim, [0.0, 0.0025, 0.0]).verdict == "differs"
 
 
 def test_values_on_stand_in_maps_or_of_other_code_are_not_comparable():
@@ -182,7 +189,7 @@ TINY = ["--runs", "2", "--episodes", "60", "--eval-episodes", "5", "--max-steps"
         "--progress", "0"]
 PARTS = ("Figure 3", "Figure 4", "Figure 5", "Figure 6", "Table 1", "Aggregate", "Figures 7 and 8", "Table 2",
          "CQ-learning in its own setting", "CQ and DDL from imperfect priors")
-STUDIES = ("CQ-learning's own results", "CQ and DDL from imperfect priors")  # run under the paper preset only
+STUDIES = STUDY_PARTS  # run under the paper preset only
 
 
 @pytest.fixture(scope="module")
@@ -205,13 +212,13 @@ def test_the_report_has_every_part_and_a_verdict_for_every_claim(tiny_paper):
     assert len(rows) == total  # every claim with a verdict: under both presets, a study's under the paper's
     assert sum(len(cells) == 4 for cells in rows) == studies
     assert "**Caution: this is not the paper's budget**" in text
-    for preset in ("paper", "default"):
-        assert f"**{preset} preset**: {total} claims; order claims Holm-corrected over" in text
+    for preset, claims in (("paper", total), ("default", total - studies)):
+        assert f"**{preset} preset**: {claims} claims; order claims Holm-corrected over" in text
     saved = json.loads((tiny_paper / "report.json").read_text())
-    for preset in ("paper", "default"):
-        assert sum(saved["counts"][preset].values()) == total
+    for preset, claims in (("paper", total), ("default", total - studies)):
+        assert sum(saved["counts"][preset].values()) == claims
         assert set(saved["verdicts"][preset].values()) <= set(VERDICTS)
-        assert sum(split["claims"] for split in saved["splits"][preset].values()) == total
+        assert sum(split["claims"] for split in saved["splits"][preset].values()) == claims
 
 
 def test_the_report_names_every_departure_of_the_default_preset(tiny_paper):
@@ -251,3 +258,15 @@ def test_bad_options_are_one_line_errors(tmp_path, capsys):
     assert "--runs must be an integer in [1, 1000000000], got 0" in capsys.readouterr().err
     assert main(["paper", "--out", str(tmp_path / "x"), *TINY[:-2], "--progress", "-1"]) == 2
     assert "--progress must be a number of seconds" in capsys.readouterr().err
+
+
+def test_one_preset_alone_runs_and_judges_only_that_reading(tmp_path, capsys):
+    assert main(["paper", "--out", str(tmp_path), *TINY, "--preset", "default"]) == 0
+    out = capsys.readouterr().out
+    assert "128 runs in 3 experiments" in out and "default preset:" in out and "paper preset:" not in out
+    text = (tmp_path / "report.md").read_text()
+    assert "ours, paper preset" not in text and "ours, default preset" in text
+    assert "Not run: the paper preset was not among those asked for." in text
+    assert "`sparsecoord paper --out " in text and "--preset default" in text  # the command that remakes it
+    assert main(["paper", "--out", str(tmp_path), "--preset", "literal"]) == 2
+    assert "--preset must be among default, paper, got literal" in capsys.readouterr().err

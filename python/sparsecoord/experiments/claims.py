@@ -134,6 +134,7 @@ class ValueClaim:
     paper_std: Optional[float] = None  # std over the paper's runs (None: quoted or read off a figure)
     source: str = ""  # how the paper's number was obtained when it is not printed (e.g. implied)
     trivial: bool = False  # a zero any converged policy reaches (Table 1's zero collisions): counted apart
+    margin: Optional[float] = None  # an absolute margin instead of TOLERANCE (0: the claim is exact)
 
     @property
     def text(self) -> str:
@@ -158,7 +159,8 @@ class ValueClaim:
         return Outcome(verdict, describe(values), paper, detail, faithful=faithful, trivial=trivial)
 
     def _verdict(self, values: np.ndarray) -> Tuple[Verdict, str]:
-        margin = ZERO_TOLERANCE if self.paper == 0 else TOLERANCE * abs(self.paper)
+        margin = self.margin if self.margin is not None else (
+            ZERO_TOLERANCE if self.paper == 0 else TOLERANCE * abs(self.paper))
         test = equivalence(values, self.paper, self.paper_std, PAPER_RUNS, margin)
         gap = (f"{test.difference:+.3g} (absolute)" if self.paper == 0
                else f"{test.difference / abs(self.paper):+.0%}")
@@ -372,6 +374,8 @@ def paper_claims() -> List[Tuple[str, List[Claim]]]:
             ("CQ and DDL from imperfect priors", prior_claims())]
 
 
+#: the parts that are studies of the paper's literal rules (run under the paper preset only)
+STUDY_PARTS = ("CQ-learning's own results", "CQ and DDL from imperfect priors")
 #: the scenario of CQ-learning's own experiments and of the prior-quality sweep (paper.py runs them)
 CQ_ORIGINAL_SCENARIO = "cq-original"
 PRIOR_SCENARIO = "solo-prior-{}"
@@ -384,7 +388,9 @@ def figure3_claims() -> List[Claim]:
     collision penalty."""
     claims: List[Claim] = [ValueClaim("Figure 3", "no-penalty", "TTG", "ddl", measure, FIGURE3_TTG_PEAK)
                            for measure in ("degree_peak", "ungrouped_degree_peak")]
-    claims += [ValueClaim("Figure 3", "no-penalty", game, "mtga", "similarity_peak", 0.0) for game in FIGURE_GAMES]
+    claims += [ValueClaim("Figure 3", "no-penalty", game, "mtga", "similarity_peak", 0.0, margin=0.0,
+                          source="'all 0': exactly")
+               for game in FIGURE_GAMES]
     claims.append(UntestedClaim(
         "Figure 3", "TTG's largest degree lies where agent 1 collides most with agent 2; the cells walled on both "
         "sides have larger degrees than those left of it",

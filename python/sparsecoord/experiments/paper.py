@@ -27,7 +27,8 @@ import numpy as np
 
 from sparsecoord.experiments.bench import (Sweep, Tally, build_manifest, derive_seed, pending_runs, run_sweep,
                                            select_games, select_learners)
-from sparsecoord.experiments.claims import (CQ_ORIGINAL_SCENARIO, MEASURES, PRIOR_LEVELS, PRIOR_SCENARIO, VERDICTS,
+from sparsecoord.experiments.claims import (CQ_ORIGINAL_SCENARIO, MEASURES, PRIOR_LEVELS, PRIOR_SCENARIO, STUDY_PARTS,
+                                            VERDICTS,
                                             Claim, ConvergenceClaim, Outcome, ValueClaim, correct_orders, describe,
                                             judge_all, kind, number, paper_claims, tally)
 from sparsecoord.experiments.document import Document
@@ -56,7 +57,7 @@ class Experiment:
     def presets(self, asked: Sequence[str]) -> Tuple[str, ...]:
         if not self.only_one_preset:
             return tuple(asked)
-        return ("paper",) if "paper" in asked else tuple(asked[:1])
+        return ("paper",) if "paper" in asked else ()
 
 
 #: CQ-learning's own published setting (De Hauwere et al. 2010): deterministic moves, rewards
@@ -114,7 +115,8 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
     learners, missing = select_learners(None)
     if missing:
         print(f"paper: learners not registered, skipped: {', '.join(missing)}", file=sys.stderr)
-    sweeps = [experiment_sweep(e, learners, protocol, progress, presets) for e in EXPERIMENTS]
+    chosen = [e for e in EXPERIMENTS if e.presets(presets)]
+    sweeps = [experiment_sweep(e, learners, protocol, progress, presets) for e in chosen]
     prepare_directory(out, "--out")
     with ResultsStore(out).writing() as store:
         store.check_protocol(protocol.identity())
@@ -128,7 +130,7 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
             return True
         with open_pool(workers=workers, dask=dask, runs=total) as pool:
             print(f"executor: {pool.description}", flush=True)
-            for experiment, specs in zip(EXPERIMENTS, todo):
+            for experiment, specs in zip(chosen, todo):
                 if not specs:
                     continue
                 print(f"-- {experiment.serves}: {experiment.scenario.describe()}, {len(specs)} runs", flush=True)
@@ -344,7 +346,10 @@ class PresetJudgement:
 
 
 def judge_preset(evidence: RunEvidence) -> PresetJudgement:
+    """Every claim under one preset; a study of the literal rules only where it was run."""
     raw = [(part, judge_all(claims, evidence)) for part, claims in paper_claims()]
+    raw = [(part, pairs) for part, pairs in raw
+           if part not in STUDY_PARTS or any(o.ours != "no runs" for _, o in pairs)]
     parts, tests = correct_orders(raw)
     return PresetJudgement(evidence, parts, tests)
 
@@ -535,9 +540,10 @@ def _section(doc: Document, title: str, part: str, judgements: Mapping[str, Pres
     for figure_part in shown:
         for path, caption in figures.get(figure_part, []):
             doc.figure(path, caption)
-    by_preset = {preset: dict(j.parts)[part] for preset, j in judgements.items()}
-    ran = {p: pairs for p, pairs in by_preset.items() if any(o.ours != "no runs" for _, o in pairs)}
-    by_preset = ran or by_preset  # a study run under one preset shows that one
+    by_preset = {preset: dict(j.parts)[part] for preset, j in judgements.items() if part in dict(j.parts)}
+    if not by_preset:  # a study no preset ran
+        doc.paragraph("Not run: the paper preset was not among those asked for.")
+        return
     first = next(iter(by_preset.values()))
     rows = []
     for k, (claim, outcome) in enumerate(first):

@@ -153,7 +153,7 @@ def equivalence(ours: Sequence[float], paper_mean: float, paper_std: Any, paper_
     difference = float(x.mean() - paper_mean)
     if se == 0.0:  # no spread on either side: the difference is exact
         p_diff = 1.0 if difference == 0 else 0.0
-        p_equiv = 0.0 if abs(difference) < margin else 1.0
+        p_equiv = 0.0 if abs(difference) <= margin else 1.0
         return Equivalence(difference, margin, 0.0, float("inf"), p_diff, p_equiv)
     terms = [(variance, n - 1)] + ([] if paper_std is None else [(paper_variance, paper_runs - 1)])
     denominator = sum(v ** 2 / dof for v, dof in terms if dof > 0 and v > 0)
