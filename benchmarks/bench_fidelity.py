@@ -27,7 +27,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from sparsecoord.experiments.protocol import TABLE1, TOLERANCE
+from sparsecoord.experiments.protocol import TABLE1, TOLERANCE, implied_bumps
 
 LEARNERS = ("cq", "mtga", "ddl", "ddl-ni")
 GAMES = ("ISR", "CIT", "CMU")
@@ -40,10 +40,14 @@ class Variant:
     game: Mapping[str, Any] = field(default_factory=dict)
     params: Mapping[str, Any] = field(default_factory=dict)  # applied where the learner declares them
     learners: Tuple[str, ...] = LEARNERS
+    preset: str = "default"  # what the parameters and game rules not named here start from
 
 
 VARIANTS: Tuple[Variant, ...] = (
     Variant("defaults", "the library's defaults"),
+    Variant("paper", "every rule as the paper writes it (the paper preset: Algorithm 1 once, zero-initialised "
+            "entries, rule (7) from the augmented entry, no coordination from collisions, the last episode's "
+            "values, MTGA's tau 0.2)", preset="paper"),
     Variant("reward_model=arrival", "goal reward paid on arrival only, wall bumps only when the move succeeds",
             game={"reward_model": "arrival"}),
     Variant("reward_noise=1", "every reward gets normal noise of spread 1 (the paper's \"expected\" rewards; "
@@ -108,12 +112,14 @@ def one_run(variant: Variant, game_name: str, learner: str, seed: int, episodes:
 
     declared = {p.name for p in sparsecoord.registry().learners[learner].learner.parameters}
     params = {k: v for k, v in variant.params.items() if k in declared}
-    game = sparsecoord.make_game(game_name, rho=0.8, sigma=-10.0, **variant.game)
+    game = sparsecoord.make_game(game_name, rho=0.8, sigma=-10.0, preset=variant.preset, **variant.game)
     start = time.perf_counter()
-    run = sparsecoord.train(learner, game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, **params)
+    run = sparsecoord.train(learner, game, seed=seed, episodes=episodes, eval_episodes=eval_episodes,
+                            preset=variant.preset, **params)
     s = run.summary
     every_agent = run.evaluation["reached"].all(axis=1).mean() if len(run.evaluation["length"]) else 0.0
     return {"steps": float(np.mean(s["steps"])), "reward": float(np.mean(s["reward"])),
+            "bumps": float(np.mean(s["bumps"])),
             "collisions": float(np.mean(s["collisions"])), "states_total": float(s["augmented_states_total"]),
             "states_per_agent": float(s["augmented_states_mean"]), "reached": float(every_agent),
             "seconds": time.perf_counter() - start}
@@ -153,9 +159,9 @@ def markdown(results: Mapping[Tuple[str, str, str], Dict[str, float]], variants:
     lines = []
     for variant in variants:
         lines += [f"### {variant.name}", "", f"{variant.why}.", "",
-                  "| game | learner | steps (paper) | Δ steps | reward (paper) | Δ reward | collisions | "
-                  "states: total / per agent (paper) | reached (min run) | s/run |",
-                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+                  "| game | learner | steps (paper) | Δ steps | reward (paper) | Δ reward | wall bumps (paper's implied) | "
+                  "collisions | states: total / per agent (paper) | reached (min run) | s/run |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         inside = total = 0
         for game in games:
             for learner in LEARNERS:
@@ -172,7 +178,7 @@ def markdown(results: Mapping[Tuple[str, str, str], Dict[str, float]], variants:
                     f"| {game} | {learner}{mark} | {cell['steps']:.2f} ± {cell['steps_std']:.2f} ({paper['steps']:g}) | "
                     f"{deviation(cell['steps'], paper['steps']):+.0%} | {cell['reward']:.2f} ± {cell['reward_std']:.2f} "
                     f"({paper['reward']:g}) | {deviation(cell['reward'], paper['reward']):+.0%} | "
-                    f"{cell['collisions']:.3f} ({paper['collisions']:g}) | {cell['states_total']:.1f} / "
+                    f"{cell['bumps']:.2f} ({implied_bumps(game, learner).mean:.2f}) | {cell['collisions']:.3f} ({paper['collisions']:g}) | {cell['states_total']:.1f} / "
                     f"{cell['states_per_agent']:.1f} ({paper['states']:g}) | {cell['reached_min']:.3f} | "
                     f"{cell['seconds']:.2f} |")
         lines += ["", f"{inside} of {total} cells within {TOLERANCE:.0%} of the paper's steps and reward "

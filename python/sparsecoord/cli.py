@@ -330,16 +330,10 @@ def cmd_params(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
         return 0
-    departing = [row for row in rows if row["departs"]]
-    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE), {len(departing)} of them with a "
+    departing = sum(row["departs"] for row in rows)
+    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE), {departing} of them with a "
           f"default that departs from the paper (--preset paper takes the paper's)")
-    print(f"  {'name':<22} {'default':<16} {'paper':<16} allowed")
-    for row in rows:
-        mark = "*" if row["departs"] else " "
-        print(f"{mark} {row['name']:<22} {_shown(row['default']):<16} {_shown(row['paper']):<16} {row['allowed']}\n"
-              f"  {'':<22} {row['doc']}")
-        if row["departs"]:
-            print(f"  {'':<22} departs: {row['why']}\n  {'':<22} measured: {row['effect']}")
+    print_presets_table(rows, "name", "doc", "allowed")
     return 0
 
 
@@ -354,13 +348,19 @@ def print_game_rules(as_json: bool) -> int:
     departing = sum(row["departs"] for row in rows)
     print(f"game rules: {len(rows)} options of make_game as each preset reads the paper, {departing} departing "
           f"(set with --game-option NAME=VALUE)")
-    print(f"  {'option':<22} {'default':<16} {'paper':<16}")
+    print_presets_table(rows, "option", "reading")
+    return 0
+
+
+def print_presets_table(rows: List[dict], name: str, text: str, allowed: str = "") -> None:
+    """Both presets' values per row, its ``text`` below, and a departure's reason and effect."""
+    print(f"  {name:<22} {'default':<16} {'paper':<16} {allowed}".rstrip())
     for row in rows:
-        print(f"{'*' if row['departs'] else ' '} {row['option']:<22} {_shown(row['default']):<16} "
-              f"{_shown(row['paper']):<16}\n  {'':<22} {row['reading']}")
+        tail = f" {row[allowed]}" if allowed else ""
+        print(f"{'*' if row['departs'] else ' '} {row[name]:<22} {_shown(row['default']):<16} "
+              f"{_shown(row['paper']):<16}{tail}".rstrip() + f"\n  {'':<22} {row[text]}")
         if row["departs"]:
             print(f"  {'':<22} departs: {row['why']}\n  {'':<22} measured: {row['effect']}")
-    return 0
 
 
 def _shown(value: object) -> str:
