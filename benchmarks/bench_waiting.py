@@ -1,4 +1,4 @@
-"""The waiting question (issue 23): the paper's rewards imply that its agents bump into walls
+"""The waiting question: the paper's rewards imply that its agents bump into walls
 (1.4 to 13 times per episode on ISR, CIT and CMU) where ours never do. Which rule set makes
 learned agents wait by pushing against walls, and does any give the paper's steps, rewards
 and implied bumps together?
@@ -73,6 +73,43 @@ map:
 .....
 2....
 """
+
+
+def scripted_waiting(game_name: str = "ISR", waiter: int = 1, episodes: int = 2_000, seed: int = 0) -> Dict[str, float]:
+    """A hand-written policy that waits by pushing against a wall: both agents walk their
+    shortest paths; when they would meet (head-on, or entering one cell), agent ``waiter``
+    (0-based) bumps a wall beside it instead, so the other enters its cell (a mover may share
+    the cell of an agent that stays: standing collisions off) and both then go on. Means per
+    agent over ``episodes`` episodes at rho 0.8, sigma -10."""
+    import sparsecoord
+
+    game = sparsecoord.make_game(game_name, rho=0.8, sigma=-10.0)
+    neighbour, distance, goals = np.asarray(game.layout.neighbour), game.distances(), game.goals
+    totals = {k: np.zeros(game.n_agents) for k in ("steps", "reward", "bumps", "collisions")}
+    for episode_seed in np.random.SeedSequence(seed).generate_state(episodes):
+        states = game.reset(seed=int(episode_seed))
+        while True:
+            absorbed = game.absorbed
+            actions = [0 if absorbed[i] else min((a for a in range(4) if neighbour[states[i]][a] >= 0),
+                                                 key=lambda a: distance[neighbour[states[i]][a], goals[i]])
+                       for i in range(2)]
+            ahead = [states[i] if absorbed[i] else neighbour[states[i]][actions[i]] for i in range(2)]
+            other = 1 - waiter
+            meeting = (ahead[waiter] == states[other] and ahead[other] == states[waiter]) or ahead[0] == ahead[1]
+            walls = [a for a in range(4) if neighbour[states[waiter]][a] < 0]
+            if meeting and not any(absorbed) and walls:
+                actions[waiter] = walls[0]
+            result = game.step(actions)
+            for i in range(2):
+                if not absorbed[i]:
+                    totals["steps"][i] += 1
+                    totals["reward"][i] += result.rewards[i]
+                    totals["bumps"][i] += neighbour[states[i]][actions[i]] < 0
+                    totals["collisions"][i] += result.collisions[i]
+            states = result.states
+            if result.done or result.truncated:
+                break
+    return {k: float(v.mean() / episodes) for k, v in totals.items()}
 
 
 def one_run(variant: Variant, game_name: str, learner: str, seed: int, episodes: int,
@@ -154,8 +191,14 @@ def main(argv: Sequence[str] = ()) -> int:
     results = {key: {m: float(np.mean([r[m] for r in runs])) if m != "reached" else min(r[m] for r in runs)
                      for m in runs[0]} for key, runs in per_run.items()}
     seconds = time.perf_counter() - start
+    waiting = scripted_waiting()
+    scripted = (f"A scripted policy on ISR in which agent 2 waits by pushing against a wall while agent 1 "
+                f"passes (`scripted_waiting`, 2,000 episodes): {waiting['steps']:.3f} steps, reward "
+                f"{waiting['reward']:.3f}, {waiting['bumps']:.3f} wall bumps and {waiting['collisions']:.3f} "
+                f"collisions per agent and episode (the paper's DDL: 6.518 steps, 23.212 reward, no collision).\n\n")
     text = (f"Waiting study: {len(jobs)} runs in {seconds:.0f} s (root seed {args.root_seed}; "
-            f"`python benchmarks/bench_waiting.py --runs {args.runs}`).\n\n" + markdown(results, games, args.runs))
+            f"`python benchmarks/bench_waiting.py --runs {args.runs}`).\n\n" + scripted
+            + markdown(results, games, args.runs))
     if args.out:
         Path(args.out).write_text(text)
     sys.stdout.write(text)

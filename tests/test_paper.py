@@ -79,6 +79,10 @@ def test_an_exact_claim_fails_on_any_departure():
     claim = ValueClaim("Figure 3", "no-penalty", "CMU", "mtga", "similarity_peak", 0.0, margin=0.0)
     assert judged(claim, [0.0, 0.0, 0.0]).verdict == "matches"
     assert judged(claim, [0.0, 0.0025, 0.0]).verdict == "differs"
+    on_a_stand_in = ValueClaim("Figure 3", "no-penalty", "TR", "mtga", "similarity_peak", 0.0, margin=0.0,
+                               qualitative=True)
+    outcome = judged(on_a_stand_in, [0.0153], stand_ins={"TR"})
+    assert outcome.verdict == "differs" and "TR is a stand-in map" in outcome.detail and not outcome.faithful
 
 
 def test_values_on_stand_in_maps_or_of_other_code_are_not_comparable():

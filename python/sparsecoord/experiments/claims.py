@@ -11,7 +11,8 @@ Kinds of claim and their verdicts:
   but the two differ significantly, or equivalence is not shown; *differs* outside the
   margin. A value of 0 uses the absolute margin ``ZERO_TOLERANCE``; Table 1's zero
   collisions, which any converged policy reaches, count apart as *trivial*. On a stand-in
-  map a value is *not comparable*.
+  map a value is *not comparable*, unless it is a property of the method itself
+  (``qualitative``: MTGA's similarities all 0, MTGA collision-free on TR), judged there too.
 - ``ConvergenceClaim``: a learner reaches its goals (every agent in at least ``CONVERGED``
   of the greedy episodes) or does not: *holds* when every run agrees.
 - ``OrderClaim``, ``BestClaim``, ``CrossGameClaim``: "A does better than B", "ours are the
@@ -135,6 +136,7 @@ class ValueClaim:
     source: str = ""  # how the paper's number was obtained when it is not printed (e.g. implied)
     trivial: bool = False  # a zero any converged policy reaches (Table 1's zero collisions): counted apart
     margin: Optional[float] = None  # an absolute margin instead of TOLERANCE (0: the claim is exact)
+    qualitative: bool = False  # a property the paper states of the method, judged on stand-in maps too
 
     @property
     def text(self) -> str:
@@ -154,6 +156,8 @@ class ValueClaim:
         verdict, detail = self._verdict(values)
         if self.incomparable:
             verdict, detail = "not comparable", f"{detail}; {self.incomparable}"
+        elif not faithful and self.qualitative:
+            detail = f"{detail}; {self.game} is a stand-in map"
         elif not faithful:
             verdict, detail = "not comparable", f"{detail}; {self.game} is a stand-in map"
         return Outcome(verdict, describe(values), paper, detail, faithful=faithful, trivial=trivial)
@@ -389,7 +393,7 @@ def figure3_claims() -> List[Claim]:
     claims: List[Claim] = [ValueClaim("Figure 3", "no-penalty", "TTG", "ddl", measure, FIGURE3_TTG_PEAK)
                            for measure in ("degree_peak", "ungrouped_degree_peak")]
     claims += [ValueClaim("Figure 3", "no-penalty", game, "mtga", "similarity_peak", 0.0, margin=0.0,
-                          source="'all 0': exactly")
+                          source="'all 0': exactly", qualitative=True)
                for game in FIGURE_GAMES]
     claims.append(UntestedClaim(
         "Figure 3", "TTG's largest degree lies where agent 1 collides most with agent 2; the cells walled on both "
@@ -417,8 +421,8 @@ def figure5_claims() -> List[Claim]:
     claims += [OrderClaim("Figure 5", "unilateral", game, other, "mtga", "arps:1")
                for game in FIGURE_GAMES if game != "TR" for other in ("cq", "ddl", "ddl-ni")]
     claims.append(ConvergenceClaim("Figure 5", "unilateral", "CMU", "mtga", False))
-    claims += [ValueClaim("Figure 5", "unilateral", "TR", "mtga", "collisions", 0.0),
-               ValueClaim("Figure 5", "unilateral", "TR", "mtga", "optimality", 1.0)]
+    claims += [ValueClaim("Figure 5", "unilateral", "TR", "mtga", "collisions", 0.0, qualitative=True),
+               ValueClaim("Figure 5", "unilateral", "TR", "mtga", "optimality", 1.0, qualitative=True)]
     return claims
 
 

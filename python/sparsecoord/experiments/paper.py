@@ -355,17 +355,21 @@ def judge_preset(evidence: RunEvidence) -> PresetJudgement:
 
 
 def headline_rows(judgement: PresetJudgement) -> List[List[str]]:
-    """Verdict counts split by map (faithful, stand-in) and by kind (non-trivial values,
-    trivial zeros, orders and convergence, untested)."""
+    """Verdict counts of the claims of §4 split by map (faithful, stand-in) and by kind
+    (non-trivial values, trivial zeros, orders and convergence, untested); then the studies
+    of the literal rules (CQ-learning's own setting, the priors) apart."""
     groups = (("faithful maps: values", lambda c, o: o.faithful and kind(c) == "value" and not o.trivial),
               ("faithful maps: trivial zeros", lambda c, o: o.faithful and kind(c) == "value" and o.trivial),
               ("faithful maps: orders", lambda c, o: o.faithful and kind(c) == "order"),
               ("faithful maps: convergence", lambda c, o: o.faithful and kind(c) == "convergence"),
               ("stand-in maps (any kind)", lambda c, o: not o.faithful and kind(c) != "untested"),
               ("not testable here", lambda c, o: kind(c) == "untested"))
+    section4 = [pair for part, pairs in judgement.parts if part not in STUDY_PARTS for pair in pairs]
+    studies = [pair for part, pairs in judgement.parts if part in STUDY_PARTS for pair in pairs]
     rows = []
-    for label, selected in groups:
-        pairs = [(c, o) for c, o in judgement.outcomes() if selected(c, o)]
+    for label, selected in groups + (("studies of the literal rules (any kind)", lambda c, o: True),):
+        pool = studies if label.startswith("studies") else section4
+        pairs = [(c, o) for c, o in pool if selected(c, o)]
         counts = tally(pairs)
         rows.append([label, str(len(pairs))] + [str(counts[v]) for v in VERDICTS])
     return rows
@@ -502,7 +506,8 @@ def _method(doc: Document, stand_ins: Sequence[str]) -> None:
         f"difference; **close** when our mean is within {TOLERANCE:.0%} but the two differ significantly or "
         f"equivalence is not shown; **differs** otherwise. A paper value of 0 uses an absolute margin of 0.05; "
         f"Table 1's zero collisions, which any converged policy reaches, are **trivial zeros** in the counts. On a stand-in map ({', '.join(stand_ins) or 'none'}: "
-        f"docs/layouts.md) a value is not comparable. A **convergence** claim holds when every run agrees "
+        f"docs/layouts.md) a value is not comparable, unless it is a property of the method (MTGA's similarities "
+        f"all 0, MTGA collision-free on TR), judged there too. A **convergence** claim holds when every run agrees "
         f"(converged: every agent reaches its goal in at least {CONVERGED:.0%} of the greedy episodes). An "
         f"**order** (\"A does better than B\", \"ours are the best\", \"A does better on X than on Y\") holds "
         f"when a two-sided Mann-Whitney U test, Holm-corrected over every order test of the report, finds the "
