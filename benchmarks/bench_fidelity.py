@@ -159,8 +159,9 @@ def markdown(results: Mapping[Tuple[str, str, str], Dict[str, float]], variants:
     lines = []
     for variant in variants:
         lines += [f"### {variant.name}", "", f"{variant.why}.", "",
-                  "| game | learner | steps (paper) | Δ steps | reward (paper) | Δ reward | wall bumps (paper's implied) | "
-                  "collisions | states: total / per agent (paper) | reached (min run) | s/run |",
+                  "| game | learner | steps (paper) | Δ steps | reward (paper) | Δ reward | "
+                  "wall bumps (paper's implied) | collisions | states: total / per agent (paper) | "
+                  "reached (min run) | s/run |",
                   "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         inside = total = 0
         for game in games:
@@ -178,7 +179,8 @@ def markdown(results: Mapping[Tuple[str, str, str], Dict[str, float]], variants:
                     f"| {game} | {learner}{mark} | {cell['steps']:.2f} ± {cell['steps_std']:.2f} ({paper['steps']:g}) | "
                     f"{deviation(cell['steps'], paper['steps']):+.0%} | {cell['reward']:.2f} ± {cell['reward_std']:.2f} "
                     f"({paper['reward']:g}) | {deviation(cell['reward'], paper['reward']):+.0%} | "
-                    f"{cell['bumps']:.2f} ({implied_bumps(game, learner).mean:.2f}) | {cell['collisions']:.3f} ({paper['collisions']:g}) | {cell['states_total']:.1f} / "
+                    f"{cell['bumps']:.2f} ({implied_bumps(game, learner).mean:.2f}) | "
+                    f"{cell['collisions']:.3f} ({paper['collisions']:g}) | {cell['states_total']:.1f} / "
                     f"{cell['states_per_agent']:.1f} ({paper['states']:g}) | {cell['reached_min']:.3f} | "
                     f"{cell['seconds']:.2f} |")
         lines += ["", f"{inside} of {total} cells within {TOLERANCE:.0%} of the paper's steps and reward "

@@ -75,7 +75,8 @@ map:
 """
 
 
-def scripted_waiting(game_name: str = "ISR", waiter: int = 1, episodes: int = 2_000, seed: int = 0) -> Dict[str, float]:
+def scripted_waiting(game_name: str = "ISR", waiter: int = 1, episodes: int = 2_000,
+                     seed: int = 0) -> Dict[str, float]:
     """A hand-written policy that waits by pushing against a wall: both agents walk their
     shortest paths; when they would meet (head-on, or entering one cell), agent ``waiter``
     (0-based) bumps a wall beside it instead, so the other enters its cell (a mover may share

@@ -190,7 +190,8 @@ def test_the_ungrouped_degree_pools_every_sample_of_a_state(name):
     pooled_totals = [pooled["samples"][pooled["agent"] == a].sum() for a in range(table.game.n_agents)]
     assert 0.5 * sum(pooled_totals) < sum(totals) <= sum(pooled_totals)
     peak = table.peak(0, "ungrouped")
-    assert peak == np.nanmax(table.cell_map(0, statistic="ungrouped")) and peak == pooled["degree"][pooled["agent"] == 0].max()
+    assert peak == np.nanmax(table.cell_map(0, statistic="ungrouped"))
+    assert peak == pooled["degree"][pooled["agent"] == 0].max()
     assert table.peak(0) == np.nanmax(table.cell_map(0))
 
 

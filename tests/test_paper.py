@@ -140,7 +140,8 @@ def test_fewer_steps_are_better_and_more_states_can_be_claimed():
 
 
 def test_ours_are_best_only_when_the_best_of_ours_beats_the_best_of_the_others():
-    steps = {("ISR", "ddl", "steps"): [6.5, 6.6, 6.4, 6.5, 6.55], ("ISR", "ddl-ni", "steps"): [7.0, 7.1, 6.9, 7.0, 7.2],
+    steps = {("ISR", "ddl", "steps"): [6.5, 6.6, 6.4, 6.5, 6.55],
+             ("ISR", "ddl-ni", "steps"): [7.0, 7.1, 6.9, 7.0, 7.2],
              ("ISR", "cq", "steps"): [7.7, 7.6, 7.8, 7.7, 7.9], ("ISR", "mtga", "steps"): [7.4, 7.3, 7.5, 7.4, 7.35]}
     claim = BestClaim("Table 1", "stochastic", "ISR", "steps")
     (outcome,), _ = corrected([claim], FakeEvidence(steps))
@@ -159,7 +160,8 @@ def test_a_claim_across_games_compares_one_learner_on_two_maps():
 
 
 def test_an_untested_claim_says_why():
-    outcome = UntestedClaim("Figure 8", "agent 1 ignores agents 3 and 4", "no per-partner counts").judge(FakeEvidence({}))
+    claim = UntestedClaim("Figure 8", "agent 1 ignores agents 3 and 4", "no per-partner counts")
+    outcome = claim.judge(FakeEvidence({}))
     assert outcome.verdict == "not comparable" and outcome.detail == "no per-partner counts"
 
 

@@ -30,8 +30,9 @@ def test_the_paper_preset_takes_each_parameters_paper_value():
 
 def test_the_papers_rules_are_the_ones_it_writes_down():
     ddl = resolve("ddl", parameters("ddl"), {}, "paper")
-    assert (ddl["reidentify_every"], ddl["coordinate_collisions"], ddl["local_target"], ddl["augmented_init"],
-            ddl["average_last"], ddl["tau"], ddl["sampling_episodes"]) == (0, False, "augmented", "zero", 0.0, 0.2, 500)
+    literal = (ddl["reidentify_every"], ddl["coordinate_collisions"], ddl["local_target"], ddl["augmented_init"],
+               ddl["average_last"], ddl["tau"], ddl["sampling_episodes"])
+    assert literal == (0, False, "augmented", "zero", 0.0, 0.2, 500)
     assert resolve("mtga", parameters("mtga"), {}, "paper")["tau"] == 0.2
     assert resolve("ddl-ni", parameters("ddl-ni"), {}, "paper")["sampling_epsilon"] == 0.9999
 
@@ -111,3 +112,18 @@ def test_replay_and_degree_take_a_preset(tmp_path, capsys):
     assert "episode 1:" in capsys.readouterr().out
     assert main(["degree", "TTG", "--preset", "paper"]) == 0
     assert "largest model difference degree per cell" in capsys.readouterr().out
+
+
+def test_a_stored_run_of_the_paper_preset_replays_as_it_was_evaluated(tmp_path, capsys):
+    assert main(["bench", "--learners", "ddl", "--games", "ISR", "--runs", "1", "--episodes", "200",
+                 "--eval-episodes", "5", "--workers", "1", "--no-report", "--progress", "0", "--keep-policies",
+                 "--preset", "paper", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    record = ResultsStore(tmp_path).finished()["ddl@paper/ISR/stochastic/0"]
+    assert main(["replay", str(tmp_path), "ddl@paper/ISR/stochastic/0", "--quiet", "--play", "5"]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    lengths = [int(line.split(": ")[1].split(" steps")[0]) for line in printed if line.startswith("episode ")]
+    # the replay plays the run's own evaluation episodes: each lasts as long as its slowest agent
+    per_agent = record["summary"]["steps"]
+    assert len(lengths) == 5 and max(per_agent) <= sum(lengths) / 5 <= sum(per_agent)
+    assert record["config"]["preset"] == "paper"

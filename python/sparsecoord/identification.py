@@ -205,7 +205,8 @@ class DegreeTable:
         cells = layout.cells
         grid[cells[:, 0], cells[:, 1]] = 0.0
         if statistic == "ungrouped":
-            agents, states, values = (self.ungrouped.get(k, np.zeros(0, dtype=int)) for k in ("agent", "state", "degree"))
+            agents, states, values = (self.ungrouped.get(k, np.zeros(0, dtype=int))
+                                      for k in ("agent", "state", "degree"))
             mine = agents == agent
             np.maximum.at(grid, (cells[states[mine], 0], cells[states[mine], 1]), values[mine])
             return grid

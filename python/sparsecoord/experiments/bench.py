@@ -338,8 +338,8 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
 
 def base_record(spec: RunSpec, started: str, seconds: float) -> Dict[str, Any]:
     return {"key": spec.key, "learner": spec.learner, "preset": spec.preset, "game": spec.game,
-            "scenario": spec.scenario.name, "run": spec.run, "seed": spec.seed, "config": spec.config(), "started": started,
-            "finished": _now(), "wall_seconds": seconds, "host": socket.gethostname(),
+            "scenario": spec.scenario.name, "run": spec.run, "seed": spec.seed, "config": spec.config(),
+            "started": started, "finished": _now(), "wall_seconds": seconds, "host": socket.gethostname(),
             "python": platform.python_version()}
 
 

@@ -490,7 +490,8 @@ def _figure3_intro(evidence: RunEvidence, protocol: Protocol) -> str:
     grouped = evidence.values("no-penalty", "TTG", "ddl", "degree_peak")
     pooled = evidence.values("no-penalty", "TTG", "ddl", "ungrouped_degree_peak")
     if grouped.size and pooled.size:
-        nearer = "pooled" if abs(pooled.mean() - FIGURE3_TTG_PEAK) < abs(grouped.mean() - FIGURE3_TTG_PEAK) else "grouped"
+        gaps = {name: abs(v.mean() - FIGURE3_TTG_PEAK) for name, v in (("pooled", pooled), ("grouped", grouped))}
+        nearer = min(gaps, key=gaps.get)
         text += (f" On our TTG (a stand-in map) the grouped peak is {describe(grouped)} and the pooled one "
                  f"{describe(pooled)}: the paper's {FIGURE3_TTG_PEAK} is nearer the {nearer} statistic.")
     return text
@@ -505,7 +506,8 @@ def _method(doc: Document, stand_ins: Sequence[str]) -> None:
         f"Welch) show our mean within {TOLERANCE:.0%} of the paper's at p < {ALPHA} and Welch's test finds no "
         f"difference; **close** when our mean is within {TOLERANCE:.0%} but the two differ significantly or "
         f"equivalence is not shown; **differs** otherwise. A paper value of 0 uses an absolute margin of 0.05; "
-        f"Table 1's zero collisions, which any converged policy reaches, are **trivial zeros** in the counts. On a stand-in map ({', '.join(stand_ins) or 'none'}: "
+        f"Table 1's zero collisions, which any converged policy reaches, are **trivial zeros** in the counts. "
+        f"On a stand-in map ({', '.join(stand_ins) or 'none'}: "
         f"docs/layouts.md) a value is not comparable, unless it is a property of the method (MTGA's similarities "
         f"all 0, MTGA collision-free on TR), judged there too. A **convergence** claim holds when every run agrees "
         f"(converged: every agent reaches its goal in at least {CONVERGED:.0%} of the greedy episodes). An "
@@ -557,8 +559,8 @@ def _section(doc: Document, title: str, part: str, judgements: Mapping[str, Pres
             outcome = by_preset[preset][k][1]
             row += [outcome.ours, f"{outcome.verdict}: {outcome.detail}" if outcome.detail else outcome.verdict]
         rows.append(row)
-    doc.table(["claim", "paper"] + [f"{label}, {preset} preset" for preset in by_preset for label in ("ours", "verdict")],
-              rows)
+    columns = [f"{label}, {preset} preset" for preset in by_preset for label in ("ours", "verdict")]
+    doc.table(["claim", "paper"] + columns, rows)
 
 
 def _table1(doc: Document, judgement: PresetJudgement) -> None:
@@ -583,7 +585,8 @@ def _table1(doc: Document, judgement: PresetJudgement) -> None:
             rows.append(row)
     doc.table(["Env", "Alg"] + [label for _, label in measures], rows)
     doc.paragraph("Each cell: our mean / the paper's mean, and the verdict: = matches, ~ close, ✗ differs, "
-                  "✓ holds, n/c not comparable (a stand-in map). The claims below give the std, intervals and tests.")
+                  "✓ holds, n/c not comparable (a stand-in map). The claims below give the std, intervals and "
+                  "tests.")
 
 
 def _mean_only(text: str) -> str:
@@ -710,8 +713,8 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     for path, text in ((report, doc.markdown(report.parent)), (html_path, doc.html())):
         write_text(path, text)
     counts = {preset: tally(j.outcomes()) for preset, j in judgements.items()}
-    verdicts = {preset: {f"{part}: {claim.text}": outcome.verdict for part, pairs in j.parts for claim, outcome in pairs}
-                for preset, j in judgements.items()}
+    verdicts = {preset: {f"{part}: {claim.text}": outcome.verdict for part, pairs in j.parts
+                         for claim, outcome in pairs} for preset, j in judgements.items()}
     splits = {preset: {row[0]: dict(zip(["claims", *VERDICTS], map(int, row[1:]))) for row in headline_rows(j)}
               for preset, j in judgements.items()}
     summary = {"counts": counts, "splits": splits, "order_tests": {p: j.order_tests for p, j in judgements.items()},
