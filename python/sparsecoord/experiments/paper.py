@@ -86,7 +86,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
       for n in PRIOR_LEVELS),
 )
 
-#: ``--quick``: two runs of a tenth of the budget (about a minute on 2 cores)
+#: ``--quick``: two runs of a tenth of the budget (about 40 s on 2 cores, both presets)
 QUICK = Protocol(episodes=1_000, eval_episodes=100, runs=2)
 EARLY = 0.1  # "early in learning": the first 10% of the learning episodes (Figure 6)
 
@@ -737,7 +737,8 @@ def add_paper_command(commands: Any) -> None:
                        help="the Markdown report (default OUT/report.md); the HTML, JSON and figures go beside it")
     paper.add_argument("--runs", type=int, default=None, help="runs per cell (default 10; --quick: 2)")
     paper.add_argument("--quick", action="store_true",
-                       help="2 runs of 1,000 learning and 100 greedy episodes (about a minute on 2 cores)")
+                       help="2 runs of 1,000 learning and 100 greedy episodes (about 40 s on 2 cores; the "
+                            "verdicts then say little about the paper)")
     paper.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
     paper.add_argument("--eval-episodes", type=int, default=None, help="greedy episodes per run (default 1,000)")
     paper.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
