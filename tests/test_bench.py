@@ -172,17 +172,101 @@ FLAKY_PLUGIN = """
 """
 
 
-@pytest.fixture
-def flaky_learner(tmp_path, monkeypatch, fresh_plugins):
-    """A learner from a fake installed distribution, visible to worker processes too."""
+def install_plugin(tmp_path, monkeypatch, module, source):
+    """A plugin from a fake installed distribution, visible to worker processes too."""
     site = tmp_path / "site"
-    info = site / "flaky_plugin-1.0.dist-info"
+    info = site / f"{module}-1.0.dist-info"
     info.mkdir(parents=True)
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: flaky-plugin\nVersion: 1.0\n")
-    (info / "entry_points.txt").write_text("[sparsecoord]\nflaky = flaky_plugin\n")
-    (site / "flaky_plugin.py").write_text(textwrap.dedent(FLAKY_PLUGIN))
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {module.replace('_', '-')}\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(f"[sparsecoord]\n{module} = {module}\n")
+    (site / f"{module}.py").write_text(textwrap.dedent(source))
     monkeypatch.syspath_prepend(str(site))
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH")])))
+
+
+@pytest.fixture
+def flaky_learner(tmp_path, monkeypatch, fresh_plugins):
+    install_plugin(tmp_path, monkeypatch, "flaky_plugin", FLAKY_PLUGIN)
+
+
+HOSTILE_PLUGIN = """
+    import os
+
+    from sparsecoord import hookimpl
+    from sparsecoord_learners.ddl import DDL
+
+    class Exits(DDL):
+        "DDL that calls sys.exit on ISR."
+        name = "exits"
+
+        def run(self, game, **kwargs):
+            if game.name == "ISR":
+                raise SystemExit(7)
+            return super().run(game, **kwargs)
+
+    class Dies(DDL):
+        "DDL that ends its process on ISR."
+        name = "dies"
+
+        def run(self, game, **kwargs):
+            if game.name == "ISR":
+                os._exit(3)
+            return super().run(game, **kwargs)
+
+    class Opaque(DDL):
+        "DDL whose summary holds an object that is not JSON on ISR."
+        name = "opaque"
+
+        def run(self, game, **kwargs):
+            result = super().run(game, **kwargs)
+            if game.name == "ISR":
+                result.summary["handle"] = object()
+            return result
+
+    @hookimpl
+    def register_learners(register):
+        for learner in (Exits, Dies, Opaque):
+            register(learner)
+"""
+
+
+@pytest.fixture
+def hostile_learners(tmp_path, monkeypatch, fresh_plugins):
+    install_plugin(tmp_path, monkeypatch, "hostile_plugin", HOSTILE_PLUGIN)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_run_that_exits_or_returns_what_cannot_be_stored_is_a_failed_run(tmp_path, capsys, hostile_learners,
+                                                                          workers):
+    out = tmp_path / "r"
+    args = ["bench", "--learners", "exits,opaque,iql", "--games", "TTG,ISR", "--runs", "1", *TINY,
+            "--out", str(out), "--workers", workers, "--no-report", "--progress", "0"]
+    assert main(args) == 0
+    assert "4 finished, 2 failed" in capsys.readouterr().out
+    failed = ResultsStore(out).failed()
+    assert set(failed) == {"exits/ISR/stochastic/0", "opaque/ISR/stochastic/0"}
+    assert failed["exits/ISR/stochastic/0"]["error"]["type"] == "SystemExit"
+    assert failed["exits/ISR/stochastic/0"]["error"]["message"] == "7"
+    assert "cannot be stored" in failed["opaque/ISR/stochastic/0"]["error"]["message"]
+    assert "not JSON serialisable: object" in failed["opaque/ISR/stochastic/0"]["error"]["message"]
+    assert main(args + ["--keep-failed"]) == 0  # the failed runs stay failed
+    assert "6 already in" in capsys.readouterr().out
+    assert main(args) == 0  # a plain rerun retries them, and only them
+    assert "4 already in" in capsys.readouterr().out
+
+
+def test_a_run_that_kills_its_worker_is_recorded_and_the_runs_beside_it_are_kept(tmp_path, capsys,
+                                                                                hostile_learners):
+    out = tmp_path / "r"
+    args = ["bench", "--learners", "dies,ddl,iql", "--games", "TTG,ISR", "--runs", "2", *TINY, "--out", str(out),
+            "--workers", "2", "--no-report", "--progress", "0"]
+    assert main(args) == 0
+    assert "10 finished, 2 failed" in capsys.readouterr().out
+    store = ResultsStore(out)
+    assert set(store.failed()) == {"dies/ISR/stochastic/0", "dies/ISR/stochastic/1"}
+    assert all("worker process running it died" in r["error"]["message"] for r in store.failed().values())
+    assert {k for k in store.finished() if "/ISR/" in k} == {f"{l}/ISR/stochastic/{r}" for l in ("ddl", "iql")
+                                                             for r in (0, 1)}
 
 
 def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path, capsys, flaky_learner):

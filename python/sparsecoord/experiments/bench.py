@@ -12,6 +12,7 @@ same random streams and the results do not depend on the executor that ran them.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import platform
 import re
@@ -326,14 +327,32 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
             result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
                            eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, preset=spec.preset,
                            **dict(spec.overrides))
-    except Exception as exc:  # recorded; the sweep goes on
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # recorded, a plugin's SystemExit too; the sweep goes on
         record = failure_record(spec, exc, started, time.perf_counter() - clock)
         return {"record": record, "curves": None}
     record = base_record(spec, started, time.perf_counter() - clock)
     record.update(status="ok", agents=game.n_agents, params=result.params, summary=result.summary,
                   cpu_seconds=time.process_time() - cpu)
+    problem = json_problem(record)
+    if problem:
+        failure = TypeError(f"learner {spec.learner!r} returned a result that cannot be stored: {problem}")
+        return {"record": failure_record(spec, failure, started, record["wall_seconds"]), "curves": None}
     policy = result.policy.arrays() if spec.keep_policy and result.policy is not None else None
     return {"record": record, "curves": compact_curves(result.curves), "policy": policy}
+
+
+def json_problem(record: Mapping[str, Any]) -> str:
+    """Why ``record`` cannot be one line of runs.jsonl ('' when it can): a value that is not
+    JSON (an object of its own class) or not finite (NaN and infinity are not JSON)."""
+    from sparsecoord.experiments.store import json_default
+
+    try:
+        json.dumps(record, default=json_default, allow_nan=False)
+    except (TypeError, ValueError, OverflowError, RecursionError) as exc:
+        return str(exc)
+    return ""
 
 
 def base_record(spec: RunSpec, started: str, seconds: float) -> Dict[str, Any]:
@@ -388,7 +407,7 @@ def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", pro
     the record is written and counted."""
     tally = Tally(planned=len(specs))
     start = time.perf_counter()
-    queue = iter(specs)
+    queue = _Queue(specs)
     in_flight: Dict[Future, RunSpec] = {}
     interrupts = _Interrupts()
     try:
@@ -399,7 +418,7 @@ def run_sweep(specs: Sequence[RunSpec], store: "ResultsStore", pool: "Pool", pro
             done, _ = wait(list(in_flight), timeout=progress.interval, return_when=FIRST_COMPLETED)
             for future in done:
                 with interrupts.deferred():
-                    _collect(in_flight.pop(future), future, store, progress, tally)
+                    _collect(in_flight.pop(future), future, store, progress, tally, queue)
             progress.tick()
     except KeyboardInterrupt:
         interrupts.restore()  # a second signal while the pool stops ends this process (workers follow)
@@ -456,22 +475,63 @@ class _Interrupts:
         self._previous = {}
 
 
-def _fill(queue: Iterator[RunSpec], in_flight: Dict[Future, RunSpec], pool: "Pool", progress: "Progress") -> None:
-    while len(in_flight) < pool.slots:
-        spec = next(queue, None)
+class _Queue:
+    """The runs still to submit. A worker that dies breaks the whole local pool, and every run
+    in flight with it: those runs come back here as suspects and run again one at a time, so
+    that only the run that kills its worker when alone is recorded as failed."""
+
+    def __init__(self, specs: Sequence[RunSpec]):
+        self._fresh = iter(specs)
+        self._suspects: List[RunSpec] = []
+        self.alone: Optional[RunSpec] = None  # the suspect now running by itself
+
+    def suspect(self, spec: RunSpec) -> None:
+        self._suspects.append(spec)
+
+    def next(self, in_flight: int) -> Optional[RunSpec]:
+        if self._suspects:
+            if in_flight:
+                return None  # a suspect waits until it can run alone
+            self.alone = self._suspects.pop(0)
+            return self.alone
+        self.alone = None
+        return next(self._fresh, None)
+
+
+def _fill(queue: _Queue, in_flight: Dict[Future, RunSpec], pool: "Pool", progress: "Progress") -> None:
+    while len(in_flight) < pool.slots and queue.alone is None:
+        spec = queue.next(len(in_flight))
         if spec is None:
             return
         progress.started(spec.label)
         in_flight[pool.submit(execute_run, spec)] = spec
 
 
-def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Progress", tally: Tally) -> None:
+def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Progress", tally: Tally,
+             queue: _Queue) -> None:
+    from concurrent.futures.process import BrokenProcessPool
+
     try:
         outcome = future.result()
-    except Exception as exc:  # the executor failed (a worker died, pickling, ...), not the run
+    except BrokenProcessPool as exc:  # a worker died: this run's, or another one in flight
+        if queue.alone is not spec:
+            queue.suspect(spec)
+            return
+        queue.alone = None
+        died = RuntimeError(f"the worker process running it died ({exc}); a run that ends its process "
+                            "(os._exit, a crash in native code, the out-of-memory killer) cannot be recorded "
+                            "otherwise")
+        outcome = {"record": failure_record(spec, died), "curves": None}
+    except Exception as exc:  # the executor failed (pickling, ...), not the run
         outcome = {"record": failure_record(spec, exc), "curves": None}
+    if queue.alone is spec:
+        queue.alone = None
     record = outcome["record"]
-    store.append(record, outcome["curves"], outcome.get("policy"))
+    try:
+        store.append(record, outcome["curves"], outcome.get("policy"))
+    except (TypeError, ValueError) as exc:  # the record cannot be written: keep its failure instead
+        record = failure_record(spec, TypeError(f"the run's record cannot be stored: {exc}"))
+        store.append(record)
     ok = record["status"] == "ok"
     if ok:
         tally.finished += 1
@@ -548,6 +608,8 @@ def add_bench_command(commands: Any, add_game_option_argument: Callable[[argpars
     bench.add_argument("--quick", action="store_true",
                        help="small preset: TTG,ISR, 2 runs, 1,000 episodes, 200 evaluation episodes, stochastic")
     bench.add_argument("--no-report", action="store_true", help="do not write and print the tables at the end")
+    bench.add_argument("--keep-failed", action="store_true",
+                       help="do not retry the runs recorded as failed (by default a rerun retries them, and only them)")
     bench.set_defaults(handler=cmd_bench)
 
 
@@ -626,7 +688,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     specs = sweep.runs()
     with ResultsStore(out).writing() as store:
         store.check_protocol(sweep.protocol.identity())
-        todo = pending_runs(specs, store.finished(), out)
+        done = {**store.failed(), **store.finished()} if args.keep_failed else store.finished()
+        todo = pending_runs(specs, done, out)
         _announce(sweep, missing, len(specs), len(todo), out)
         try:
             tally = _execute(sweep, todo, store, args)
@@ -682,7 +745,8 @@ def _conclude(tally: Tally, out: Any) -> None:
     for line in tally.failures:
         print(f"  failed: {line}")
     if tally.failed:
-        print("  (failed runs are recorded with their tracebacks in runs.jsonl; re-running retries them)")
+        print("  (failed runs are recorded with their tracebacks in runs.jsonl; re-running retries them, "
+              "--keep-failed does not)")
 
 
 def build_manifest(sweep: Sweep) -> Dict[str, Any]:

@@ -37,7 +37,9 @@ class InProcessExecutor(Executor):
         future.set_running_or_notify_cancel()
         try:
             future.set_result(fn(*args, **kwargs))
-        except Exception as exc:
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # SystemExit from the call too: it belongs to the future
             future.set_exception(exc)
         return future
 
