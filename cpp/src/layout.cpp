@@ -14,6 +14,7 @@ namespace {
 constexpr const char* kMapChars = "'#' wall, '.' free, '*' shaded, '1'-'8' start, 'G' shared goal, 'a'-'h' goal of agent 1-8";
 constexpr const char* kKeys = "name, provenance, faithful, goal_reward, collisions, agents, goals, goal N, thin_wall";
 constexpr std::size_t kQuoteLimit = 60;  // characters of the offending text an error repeats
+constexpr std::size_t kMaxNameBytes = 200;  // a layout's name: it keys runs and heads tables
 constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
 
 struct Location {
@@ -51,10 +52,48 @@ std::string quote(const std::string& text) {
   std::string shown;
   for (std::size_t i = 0; i < cut; ++i) {
     const auto byte = static_cast<unsigned char>(text[i]);
-    shown += (byte < 0x20 || byte == 0x7F) ? "\\x" + hex_digits(byte) : std::string(1, text[i]);
+    const auto next = i + 1 < cut ? static_cast<unsigned char>(text[i + 1]) : 0;
+    if (byte == 0xC2 && next >= 0x80 && next <= 0x9F) {  // a C1 control, U+0080-U+009F
+      shown += "\\u00" + hex_digits(next);
+      ++i;
+    } else {
+      shown += (byte < 0x20 || byte == 0x7F) ? "\\x" + hex_digits(byte) : std::string(1, text[i]);
+    }
   }
   if (cut == text.size()) return "'" + shown + "'";
   return "'" + shown + "...' (" + std::to_string(text.size()) + " bytes)";
+}
+
+// A terminal control: C0 (below space), DEL, or C1 (U+0080-U+009F, bytes C2 80-9F in UTF-8).
+// Names and provenance lines reach terminals, so they may hold none.
+bool has_control(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x20 || byte == 0x7F) return true;
+    if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) <= 0x9F) return true;
+  }
+  return false;
+}
+
+// The name a layout without a 'name:' line takes: its source's file name without directories
+// or extension (so that no machine path enters run keys and tables).
+std::string stem_of(const std::string& source) {
+  const std::size_t slash = source.find_last_of("/\\");
+  std::string base = slash == std::string::npos ? source : source.substr(slash + 1);
+  const std::size_t dot = base.rfind('.');
+  if (dot != std::string::npos && dot > 0) base.erase(dot);
+  std::string name;  // a file name may hold control characters too: they become '_'
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(base[i]);
+    const bool c1 = byte == 0xC2 && i + 1 < base.size() && static_cast<unsigned char>(base[i + 1]) <= 0x9F;
+    if (byte < 0x20 || byte == 0x7F || c1) {
+      name += '_';
+      i += c1;
+    } else {
+      name += base[i];
+    }
+  }
+  return name.empty() ? "layout" : name;
 }
 
 // Length of the well-formed UTF-8 sequence at `at` (Unicode's table 3-7: no overlong forms,
@@ -158,8 +197,12 @@ class Parser {
   void header_entry(const std::string& key, const std::string& value, Location at) {
     if (key == "name") {
       if (value.empty()) fail(at, "expected a non-empty name");
+      if (value.size() > kMaxNameBytes)
+        fail(at, "expected a name of at most " + std::to_string(kMaxNameBytes) + " bytes, got " + quote(value));
+      if (has_control(value)) fail(at, "expected a name without control characters, got " + quote(value));
       layout_.name = value;
     } else if (key == "provenance") {
+      if (has_control(value)) fail(at, "expected a provenance without control characters, got " + quote(value));
       layout_.provenance = value;
     } else if (key == "faithful") {
       const std::string v = lower(value);
@@ -400,7 +443,7 @@ int Layout::state_at(int row, int col) const {
 
 Layout parse_layout(const std::string& text, const std::string& source) {
   Layout layout = Parser(text, source).run();
-  if (layout.name.empty()) layout.name = source;
+  if (layout.name.empty()) layout.name = stem_of(source);
   return layout;
 }
 

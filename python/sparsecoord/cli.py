@@ -20,6 +20,7 @@ from typing import List, NoReturn, Optional, Tuple
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
 from sparsecoord.params import PRESETS
+from sparsecoord.text import printable
 from sparsecoord.layout import load_layout
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.plugins import registry
@@ -103,8 +104,9 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
 
 
 def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
-    """``text`` on one line (whitespace runs collapsed), cut to ``limit`` characters."""
-    text = " ".join(text.split())
+    """``text`` on one line (whitespace runs collapsed, control characters escaped), cut to
+    ``limit`` characters."""
+    text = printable(" ".join(text.split()))
     return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."
 
 
@@ -302,21 +304,21 @@ def cmd_list(args: argparse.Namespace) -> int:
     print("games:")
     for g in games:
         kind = "faithful" if g["faithful"] else "stand-in"
-        print(f"  {g['name']:<10} {g['agents']} agents  {g['cells']:>4} cells  {kind:<9} "
-              f"collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})")
+        print(printable(f"  {g['name']:<10} {g['agents']} agents  {g['cells']:>4} cells  {kind:<9} "
+                        f"collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})"))
     if families:
         print("generated maps (FAMILY-ROWSxCOLS-aAGENTS[-wWIDTH]-sSEED, e.g. rooms-40x40-a6-s3):")
         for f in families:
-            print(f"  {f['name']:<10} plugin {f['plugin']} ({f['distribution']})")
+            print(printable(f"  {f['name']:<10} plugin {f['plugin']} ({f['distribution']})"))
     print("learners:")
     for lrn in learners:
-        print(f"  {lrn['name']:<10} {lrn['description']}  plugin {lrn['plugin']} ({lrn['distribution']})")
+        print(printable(f"  {lrn['name']:<10} {lrn['description']}  plugin {lrn['plugin']} ({lrn['distribution']})"))
     if not learners:
         print("  (none registered)")
     for f in failures:
-        print(f"failed plugin: {f}")
+        print(f"failed plugin: {printable(f)}")
     if disabled:
-        print(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(disabled)}")
+        print(printable(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(disabled)}"))
     return 0
 
 
@@ -331,7 +333,7 @@ def cmd_params(args: argparse.Namespace) -> int:
         print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
         return 0
     departing = sum(row["departs"] for row in rows)
-    print(f"{learner.name}: {len(rows)} parameters (set with --set NAME=VALUE), {departing} of them with a "
+    print(f"{printable(learner.name)}: {len(rows)} parameters (set with --set NAME=VALUE), {departing} of them with a "
           f"default that departs from the paper (--preset paper takes the paper's)")
     print_presets_table(rows, "name", "doc", "allowed")
     return 0
@@ -357,10 +359,10 @@ def print_presets_table(rows: List[dict], name: str, text: str, allowed: str = "
     print(f"  {name:<22} {'default':<16} {'paper':<16} {allowed}".rstrip())
     for row in rows:
         tail = f" {row[allowed]}" if allowed else ""
-        print(f"{'*' if row['departs'] else ' '} {row[name]:<22} {_shown(row['default']):<16} "
-              f"{_shown(row['paper']):<16}{tail}".rstrip() + f"\n  {'':<22} {row[text]}")
+        print(printable(f"{'*' if row['departs'] else ' '} {row[name]:<22} {_shown(row['default']):<16} "
+                        f"{_shown(row['paper']):<16}{tail}".rstrip()) + f"\n  {'':<22} {printable(row[text])}")
         if row["departs"]:
-            print(f"  {'':<22} departs: {row['why']}\n  {'':<22} measured: {row['effect']}")
+            print(f"  {'':<22} departs: {printable(row['why'])}\n  {'':<22} measured: {printable(row['effect'])}")
 
 
 def _shown(value: object) -> str:

@@ -228,9 +228,14 @@ def _game_registrar(reg: Registry, source: Source) -> Callable[..., None]:
     from sparsecoord.layout import load_layout
 
     def register(path: "str | Path", *, name: Optional[str] = None) -> None:
+        from sparsecoord.text import has_control
+
         try:
             path = Path(path)
             game_name = name or load_layout(path).name
+            if not isinstance(game_name, str) or not game_name.strip() or has_control(game_name):
+                raise ValueError(f"its name must be a non-empty string without control characters, "
+                                 f"got {game_name!r}")
         except (TypeError, ValueError, OSError) as exc:
             _invalid(reg, source, f"registered an invalid game {path!r}: {exc}")
             return
@@ -268,9 +273,13 @@ def learner_problem(learner: Any) -> str:
     a callable ``run`` and valid ``parameters`` declarations are required."""
     from sparsecoord.params import declaration_problem
 
+    from sparsecoord.text import has_control
+
     name = getattr(learner, "name", None)
     if not isinstance(name, str) or not name.strip():
         return "it has no string 'name'"
+    if has_control(name):
+        return "its name holds control characters"
     if not callable(getattr(learner, "run", None)):
         return f"learner {name!r} has no 'run' method (subclass sparsecoord.Learner)"
     return declaration_problem(name, getattr(learner, "parameters", None))

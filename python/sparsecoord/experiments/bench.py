@@ -32,6 +32,7 @@ import numpy as np
 from sparsecoord.game import MAX_SEED
 from sparsecoord.experiments.protocol import PAPER_GAMES, PAPER_LEARNERS, SCENARIOS, Protocol, Scenario
 from sparsecoord.limits import MAX_COUNT
+from sparsecoord.text import printable
 from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
 
 if TYPE_CHECKING:
@@ -537,9 +538,9 @@ def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Pr
         tally.finished += 1
     else:
         tally.failed += 1
-        tally.failures.append(f"{spec.label}: {record['error']['type']}: {record['error']['message']}")
+        tally.failures.append(printable(f"{spec.label}: {record['error']['type']}: {record['error']['message']}"))
     progress.finished(spec.label, ok, record["wall_seconds"],
-                      None if ok else f"{record['error']['type']}: {record['error']['message']}")
+                      None if ok else printable(f"{record['error']['type']}: {record['error']['message']}"))
 
 
 def pending_runs(specs: Sequence[RunSpec], finished: Mapping[str, Mapping[str, Any]],

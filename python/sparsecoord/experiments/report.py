@@ -22,6 +22,7 @@ import numpy as np
 from sparsecoord.experiments.protocol import PAPER_GAMES, SCENARIOS, TABLE_ORDER
 from sparsecoord.game import ACTIONS
 from sparsecoord.experiments.store import ResultsStore, prepare_directory, write_error
+from sparsecoord.text import printable
 
 #: Table 1's measures: (column, CSV name, decimals)
 MEASURES: Tuple[Tuple[str, str, int], ...] = (
@@ -162,7 +163,8 @@ def failures_text(failed: Mapping[str, Mapping[str, Any]]) -> str:
     lines = [f"Failed runs ({len(failed)}; re-running the sweep retries them):"]
     for key, record in sorted(failed.items()):
         error = record.get("error", {})
-        lines.append(f"- {key}: {error.get('type', '?')}: {error.get('message', '')}")
+        message = " ".join(str(error.get("message", "")).split())
+        lines.append(printable(f"- {key}: {error.get('type', '?')}: {message}"))
     return "\n".join(lines) + "\n"
 
 

@@ -289,6 +289,11 @@ def record_problem(record: Any) -> Optional[str]:
             return f"record without {name!r}"
         if not _is(record[name], kind):
             return f"record's {name!r} is {_json_type(record[name])}, not {_json_type_name(kind)}"
+    from sparsecoord.text import has_control
+
+    for name in ("key", "learner", "game", "scenario", "preset"):
+        if isinstance(record.get(name), str) and has_control(record[name]):
+            return f"record's {name!r} holds control characters"
     parts = record["key"].split("/")
     if len(parts) != 4 or not all(parts) or not parts[3].isdigit():
         return f"record's 'key' {record['key'][:80]!r} is not learner/game/scenario/run"
