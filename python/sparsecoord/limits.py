@@ -22,3 +22,9 @@ PEAK_BYTES_PER_GROUP = 105
 #: the default of ``max_groups`` (DDL, DDL-NI, MTGA): the most grouped statistics, summed over
 #: the agents, that sampling (and continued identification) may keep: about 2 GB
 DEFAULT_MAX_GROUPS = 20_000_000
+#: the most bytes the arrays of one stored .npz file (a saved run, a run's curves or policy)
+#: may inflate to; each member's size is read from the archive's directory before anything is
+#: inflated, so a small file that would inflate to gigabytes is refused at once
+MAX_ARCHIVE_BYTES = 2**31
+#: the largest layout file read (a 4096 x 4096 map, the largest allowed, takes about 16 MiB)
+MAX_LAYOUT_BYTES = 64 * 2**20

@@ -233,6 +233,8 @@ def _game_registrar(reg: Registry, source: Source) -> Callable[..., None]:
         try:
             path = Path(path)
             game_name = name or load_layout(path).name
+            if name:
+                load_layout(path)  # a FIFO, a device or a huge file is refused here, not when used
             if not isinstance(game_name, str) or not game_name.strip() or has_control(game_name):
                 raise ValueError(f"its name must be a non-empty string without control characters, "
                                  f"got {game_name!r}")

@@ -15,7 +15,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, Iterator, List, Sequence, Tuple
+from typing import Any, Dict, Iterator, List, Mapping, Sequence, Tuple
 
 import numpy as np
 
@@ -79,13 +79,34 @@ def stored_policy(directory: Path, key: str) -> Tuple[Policy, Game]:
         raise ValueError(f"{directory} holds no successful run {key!r} (keys look like learner/game/scenario/run: "
                          f"{known or 'none'})")
     record = runs[key]
-    config = record["config"]
+    config = checked_config(record)
     scenario = config["scenario"]
     game = make_game(config.get("game_source", config["game"]), rho=scenario["rho"], sigma=scenario["sigma"],
                      unilateral=scenario["unilateral"], max_steps=config["max_steps"],
                      preset=config.get("preset", "default"),
                      **config.get("game_options", {}))
     return store.load_policy(record), game
+
+
+def checked_config(record: Mapping[str, Any]) -> Mapping[str, Any]:
+    """A stored record's ``config`` with the fields a replay reads checked: ValueError naming
+    the run and the field (a hand-edited or crafted runs.jsonl is data, not a program)."""
+    key = record.get("key")
+    config = record.get("config")
+    if not isinstance(config, dict):
+        raise ValueError(f"run {key}: its record has no 'config' object")
+    scenario = config.get("scenario")
+    fields = [("game", config.get("game"), str), ("max_steps", config.get("max_steps"), int),
+              ("scenario", scenario, dict), ("game_options", config.get("game_options", {}), dict),
+              ("preset", config.get("preset", "default"), str), ("game_source", config.get("game_source", ""), str)]
+    if isinstance(scenario, dict):
+        fields += [("scenario.rho", scenario.get("rho"), (int, float)), ("scenario.sigma", scenario.get("sigma"),
+                   (int, float)), ("scenario.unilateral", scenario.get("unilateral"), bool)]
+    for name, value, kind in fields:
+        if not isinstance(value, kind) or (kind in (int, (int, float)) and isinstance(value, bool)):
+            raise ValueError(f"run {key}: its record's config field {name!r} is missing or of the wrong type "
+                             f"({type(value).__name__})")
+    return config
 
 
 # -- showing ----------------------------------------------------------------------------------

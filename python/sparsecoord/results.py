@@ -11,6 +11,8 @@ from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
+from sparsecoord.limits import MAX_SEED
+
 if TYPE_CHECKING:
     from sparsecoord.policy import Policy
 
@@ -153,25 +155,47 @@ def save_run(result: RunResult, path: Union[str, "os.PathLike[str]"]) -> Path:
 def load_run(path: Union[str, "os.PathLike[str]"]) -> RunResult:
     from sparsecoord.policy import Policy
 
+    from sparsecoord.archive import read_arrays
+
     source = Path(path)
-    try:
-        with np.load(source, allow_pickle=False) as data:
-            arrays = {key: data[key] for key in data.files}
-        meta = json.loads(str(arrays.pop("meta")))
-    except (OSError, ValueError, KeyError) as exc:
-        raise ValueError(f"{source}: not a run saved by RunResult.save ({exc})") from exc
-    if meta.get("format") != RUN_FORMAT:
-        raise ValueError(f"{source}: saved run format {meta.get('format')!r}, this version reads {RUN_FORMAT}")
+    arrays = read_arrays(source, "run saved by RunResult.save")
+    meta = _meta(arrays.pop("meta", None), source)
 
     def table(prefix: str) -> Dict[str, np.ndarray]:
         return {k[len(prefix) + 1:]: v for k, v in arrays.items() if k.startswith(prefix + "/")}
 
     policy = table("policy")
-    return RunResult(learner=meta["learner"], game=meta["game"], seed=int(meta["seed"]), params=meta["params"],
+    return RunResult(learner=meta["learner"], game=meta["game"], seed=meta["seed"], params=meta["params"],
                      curves=table("curves"), evaluation=table("evaluation"), summary=meta["summary"],
                      degrees=table("degrees") or None,
                      policy=Policy.from_arrays({k: _scalar(v) for k, v in policy.items()}, f"{source}: policy")
                      if policy else None)
+
+
+#: the fields of a saved run's ``meta`` and the JSON type each must have
+META_FIELDS = {"learner": str, "game": str, "seed": int, "params": dict, "summary": dict}
+
+
+def _meta(raw: Any, source: Path) -> Dict[str, Any]:
+    """The checked ``meta`` member of a saved run; ValueError naming the file and the field."""
+    if raw is None:
+        raise ValueError(f"{source}: not a run saved by RunResult.save (no 'meta' member)")
+    try:
+        meta = json.loads(str(raw))
+    except ValueError as exc:
+        raise ValueError(f"{source}: the saved run's 'meta' is not JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise ValueError(f"{source}: the saved run's 'meta' is not a JSON object")
+    if meta.get("format") != RUN_FORMAT:
+        raise ValueError(f"{source}: saved run format {meta.get('format')!r}, this version reads {RUN_FORMAT}")
+    for name, kind in META_FIELDS.items():
+        value = meta.get(name)
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise ValueError(f"{source}: the saved run's meta field {name!r} must be a JSON "
+                             f"{kind.__name__}, got {type(value).__name__}")
+    if not 0 <= meta["seed"] <= MAX_SEED:
+        raise ValueError(f"{source}: the saved run's seed must be in [0, {MAX_SEED}], got {meta['seed']}")
+    return meta
 
 
 def _scalar(value: np.ndarray) -> Any:

@@ -239,44 +239,36 @@ class ResultsStore:
         or the file if it kept none or the file is damaged."""
         from sparsecoord.policy import Policy
 
+        from sparsecoord.archive import read_arrays
+
         name = record.get("policy")
         if not isinstance(name, str) or not name:
             raise ValueError(f"run {record.get('key')} kept no policy (run bench with --keep-policies)")
-        path = self.root / name
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                arrays = {key: (data[key].item() if data[key].ndim == 0 else data[key]) for key in data.files}
-        except OSError as exc:
-            raise read_error(path, exc) from exc
-        except Exception as exc:  # not an archive, truncated: numpy and zipfile raise several kinds
-            raise ValueError(f"{path}: damaged policy file ({type(exc).__name__}: {str(exc)[:120]})") from None
+        path = self.stored_path(record, "policy")
+        arrays = {key: (v.item() if v.ndim == 0 else v) for key, v in read_arrays(path, "policy file").items()}
         return Policy.from_arrays(arrays, str(path))
+
+    def stored_path(self, record: Mapping[str, Any], field: str) -> Path:
+        """The file a record's ``field`` names, which must lie inside this results folder
+        (after following links); ValueError naming the record and the field otherwise."""
+        name = record.get(field)
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"run {record.get('key')}: its {field!r} names no file")
+        root = self.root.resolve()
+        path = (root / name).resolve()
+        if root not in path.parents:
+            raise ValueError(f"run {record.get('key')}: its {field!r} file {name!r} lies outside {self.root}")
+        return path
 
     def load_curves(self, record: Mapping[str, Any]) -> Dict[str, np.ndarray]:
         """The per-episode curves of a successful run (``arps``: shape (episodes, agents));
         ValueError naming the file if it is missing or not a curves file."""
+        from sparsecoord.archive import read_arrays
+
         name = record.get("curves")
         if not isinstance(name, str) or not name:
             raise ValueError(f"run {record.get('key')} has no curves file")
-        path = self.root / name
-        if not path.is_file():
-            raise ValueError(f"{path}: no such curves file")
-        try:
-            with open(path, "rb") as handle:
-                magic = handle.read(4)
-            data = np.load(path, allow_pickle=False) if magic[:2] == b"PK" else None
-            if not isinstance(data, np.lib.npyio.NpzFile):
-                raise ValueError(f"{path}: not a curves file (not an .npz archive)")
-            with data:
-                return {name: data[name] for name in data.files}
-        except OSError as exc:
-            raise read_error(path, exc) from exc
-        except ValueError as exc:
-            if str(exc).startswith(f"{path}: "):
-                raise
-            raise ValueError(f"{path}: damaged curves file ({type(exc).__name__}: {str(exc)[:120]})") from None
-        except Exception as exc:  # a truncated archive: numpy and zipfile raise several kinds
-            raise ValueError(f"{path}: damaged curves file ({type(exc).__name__}: {str(exc)[:120]})") from None
+        return read_arrays(self.stored_path(record, "curves"), "curves file")
 
 
 def record_problem(record: Any) -> Optional[str]:

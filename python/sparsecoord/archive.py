@@ -1,0 +1,62 @@
+"""Reading the .npz files a run stores (``RunResult.save``, a sweep's curves and policies)
+as untrusted data: only a regular file, only arrays (no pickles), and no more than
+``limits.MAX_ARCHIVE_BYTES`` once inflated, checked before anything is inflated. Every
+failure is a ValueError naming the file."""
+
+from __future__ import annotations
+
+import os
+import stat
+import zipfile
+from pathlib import Path
+from typing import Dict, Optional, Union
+
+import numpy as np
+
+from sparsecoord import limits
+
+
+def read_arrays(path: Union[str, "os.PathLike[str]"], what: str,
+                limit: Optional[int] = None) -> Dict[str, np.ndarray]:
+    """Every array of the .npz file at ``path`` (``what`` names it in errors: 'saved run',
+    'curves file', ...), refused if it would inflate to more than ``limit`` bytes (default
+    ``limits.MAX_ARCHIVE_BYTES``)."""
+    limit = limits.MAX_ARCHIVE_BYTES if limit is None else limit
+    source = Path(path)
+    check_regular_file(source, what)
+    try:
+        with open(source, "rb") as handle:
+            zipped = handle.read(2) == b"PK"
+        if not zipped:
+            raise ValueError(f"{source}: not a {what} (not an .npz archive)")
+        with zipfile.ZipFile(source) as archive:
+            inflated = sum(member.file_size for member in archive.infolist())
+    except (zipfile.BadZipFile, EOFError) as exc:
+        raise ValueError(f"{source}: damaged {what} ({_reason(exc)})") from None
+    except OSError as exc:
+        raise ValueError(f"{source}: cannot read the {what} ({exc.strerror or exc})") from None
+    if inflated > limit:
+        raise ValueError(f"{source}: the {what} would inflate to {inflated:,} bytes, more than the "
+                         f"{limit:,} allowed (sparsecoord.limits.MAX_ARCHIVE_BYTES)")
+    try:
+        with np.load(source, allow_pickle=False) as data:
+            return {key: data[key] for key in data.files}
+    except Exception as exc:  # a damaged member: numpy and zipfile raise several kinds
+        raise ValueError(f"{source}: damaged {what} ({_reason(exc)})") from None
+
+
+def check_regular_file(path: Path, what: str) -> None:
+    """ValueError unless ``path`` is a regular file (a FIFO would hang a reader, a device
+    would never end)."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such {what}") from None
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(mode):
+        raise ValueError(f"{path}: the {what} is not a regular file")
+
+
+def _reason(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {str(exc)[:120]}"

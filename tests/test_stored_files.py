@@ -1,0 +1,126 @@
+"""Files a run stores are data from outside (sparsecoord.archive, ResultsStore, RunResult.load,
+replay DIR KEY): confined to their results folder, regular, bounded before they inflate, and
+every failure a ValueError naming the file and the field."""
+
+import io
+import json
+import os
+import zipfile
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import sparsecoord
+from sparsecoord import archive
+from sparsecoord.cli import main
+from sparsecoord.experiments.store import ResultsStore
+
+
+@pytest.fixture(scope="module")
+def kept(tmp_path_factory):
+    """A results folder with one run that kept its policy."""
+    out = tmp_path_factory.mktemp("kept")
+    assert main(["bench", "--learners", "cq", "--games", "TTG", "--runs", "1", "--episodes", "50",
+                 "--eval-episodes", "3", "--workers", "1", "--no-report", "--progress", "0", "--keep-policies",
+                 "--out", str(out)]) == 0
+    return out
+
+
+def rewritten(folder, tmp_path, **fields):
+    """A copy of ``folder``'s runs.jsonl (in ``tmp_path``) with the record's fields replaced."""
+    target = tmp_path / "copy"
+    target.mkdir()
+    for sub in ("curves", "policies"):
+        (target / sub).mkdir()
+        for f in (folder / sub).iterdir():
+            (target / sub / f.name).write_bytes(f.read_bytes())
+    record = json.loads((folder / "runs.jsonl").read_text().splitlines()[0])
+    record.update(fields)
+    (target / "runs.jsonl").write_text(json.dumps(record) + "\n")
+    return target, record
+
+
+@pytest.mark.parametrize("name", ["../elsewhere.npz", "/etc/passwd", "policies/../../outside.npz"])
+def test_a_records_path_outside_its_folder_is_refused(kept, tmp_path, name, capsys):
+    policy = json.loads((kept / "runs.jsonl").read_text().splitlines()[0])["policy"]
+    (tmp_path / "elsewhere.npz").write_bytes((kept / policy).read_bytes())  # a real policy, out of bounds
+    folder, record = rewritten(kept, tmp_path, policy=name)
+    with pytest.raises(ValueError, match="lies outside"):
+        ResultsStore(folder).load_policy(record)
+    assert main(["replay", str(folder), record["key"], "--quiet"]) == 2
+    assert "lies outside" in capsys.readouterr().err
+
+
+def test_a_link_out_of_the_folder_is_refused_and_a_fifo_does_not_hang(kept, tmp_path):
+    folder, record = rewritten(kept, tmp_path)
+    outside = tmp_path / "outside.npz"
+    outside.write_bytes((folder / record["policy"]).read_bytes())
+    (folder / "policies" / "link.npz").symlink_to(outside)
+    with pytest.raises(ValueError, match="lies outside"):
+        ResultsStore(folder).load_policy({**record, "policy": "policies/link.npz"})
+    os.mkfifo(folder / "policies" / "fifo.npz")
+    with pytest.raises(ValueError, match="is not a regular file"):
+        ResultsStore(folder).load_policy({**record, "policy": "policies/fifo.npz"})
+
+
+def test_an_archive_is_refused_before_it_inflates_past_the_bound(tmp_path, monkeypatch):
+    path = tmp_path / "bomb.npz"
+    np.savez_compressed(path, zeros=np.zeros(2_000_000))  # 16 MB of zeros in a few kB
+    assert path.stat().st_size < 100_000
+    monkeypatch.setattr(sparsecoord.limits, "MAX_ARCHIVE_BYTES", 1_000_000)
+    with pytest.raises(ValueError, match=r"would inflate to 16,000,\d+ bytes, more than the 1,000,000 allowed"):
+        archive.read_arrays(path, "curves file")
+    with pytest.raises(ValueError, match="bomb.npz: the run saved by RunResult.save would inflate"):
+        sparsecoord.RunResult.load(path)
+
+
+def zipped(members):
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as z:
+        for name, data in members.items():
+            z.writestr(name, data)
+    return buffer.getvalue()
+
+
+def npy(array):
+    buffer = io.BytesIO()
+    np.save(buffer, array)
+    return buffer.getvalue()
+
+
+GOOD_META = {"format": 1, "learner": "cq", "game": "TTG", "seed": 3, "params": {}, "summary": {}}
+
+
+@pytest.mark.parametrize("content, message", [
+    (b"", "not an .npz archive"),
+    (b"PK\x03\x04 cut short", "damaged run saved by RunResult.save"),
+    (zipped({"x.npy": npy(np.zeros(2))}), "no 'meta' member"),
+    (zipped({"meta.npy": npy(np.array("{not json"))}), "'meta' is not JSON"),
+    (zipped({"meta.npy": npy(np.array("[1, 2]"))}), "'meta' is not a JSON object"),
+    (zipped({"meta.npy": npy(np.array(json.dumps({**GOOD_META, "seed": "3"})))}), "field 'seed' must be a JSON int"),
+    (zipped({"meta.npy": npy(np.array(json.dumps({**GOOD_META, "seed": -1})))}), "seed must be in"),
+    (zipped({"meta.npy": npy(np.array(json.dumps({**GOOD_META, "summary": []})))}), "field 'summary' must be"),
+])
+def test_a_damaged_saved_run_is_a_value_error_naming_the_file_and_field(tmp_path, content, message):
+    path = tmp_path / "run.npz"
+    path.write_bytes(content)
+    with pytest.raises(ValueError, match=message) as caught:
+        sparsecoord.RunResult.load(path)
+    assert str(path) in str(caught.value)
+
+
+@given(st.binary(max_size=300))
+@settings(max_examples=60, deadline=None)
+def test_any_bytes_load_as_a_run_or_raise_value_error(tmp_path_factory, content):
+    path = tmp_path_factory.mktemp("any") / "run.npz"
+    path.write_bytes(content)
+    with pytest.raises(ValueError):
+        sparsecoord.RunResult.load(path)
+
+
+def test_replay_of_a_record_without_config_names_the_field(kept, tmp_path, capsys):
+    folder, record = rewritten(kept, tmp_path, config={"game": "TTG"})
+    assert main(["replay", str(folder), record["key"], "--quiet"]) == 2
+    assert "config field 'max_steps' is missing or of the wrong type" in capsys.readouterr().err
