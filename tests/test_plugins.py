@@ -174,3 +174,30 @@ def test_parameter_declarations_are_checked_when_made(kwargs, words):
     with pytest.raises(ValueError) as info:
         sparsecoord.Param("x", kwargs.pop("default"), kwargs.pop("kind"), "doc", **kwargs)
     assert words in str(info.value) and "parameter 'x'" in str(info.value)
+
+
+HOSTILE_IMPORTS = {
+    "exits_plugin": "raise SystemExit(3)",
+    "argparse_plugin": "import argparse\nparser = argparse.ArgumentParser(prog='theirs')\n"
+                       "parser.add_argument('--their-flag', required=True)\nparser.parse_args()",
+    "hook_exits_plugin": "import sys\nfrom sparsecoord import hookimpl\n\n@hookimpl\n"
+                         "def register_learners(register):\n    sys.exit(4)\n",
+}
+
+
+@pytest.mark.parametrize("command", [["list"], ["run", "iql", "TTG", "--episodes", "5", "--eval-episodes", "1"]])
+def test_a_plugin_that_exits_or_parses_the_command_line_does_not_stop_the_host(tmp_path, monkeypatch,
+                                                                             fresh_plugins, capsys, command):
+    from sparsecoord.cli import main
+
+    install_fake_distribution(tmp_path, monkeypatch, "hostile", HOSTILE_IMPORTS,
+                              {name.replace("_plugin", ""): name for name in HOSTILE_IMPORTS})
+    monkeypatch.setattr("sys.argv", ["sparsecoord", *command])
+    assert main(command) == 0
+    captured = capsys.readouterr()
+    assert "usage: theirs" not in captured.out and "usage: theirs" not in captured.err.split("it printed:")[0]
+    failures = {f.plugin: f.error for f in plugins.registry().failures}
+    assert failures["exits"] == "SystemExit: 3"
+    assert failures["argparse"].startswith("SystemExit: 2 (it printed: theirs: error: the following arguments")
+    assert failures["hook_exits"] == "its hook raised SystemExit: 4"
+    assert "TTG" in plugins.registry().games and "iql" in plugins.registry().learners

@@ -16,11 +16,13 @@ list --json`` shows each plugin's name).
 from __future__ import annotations
 
 import importlib.metadata
+import io
 import os
 import sys
+from contextlib import contextmanager, redirect_stderr, redirect_stdout
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, Iterator, List, Optional
 
 import pluggy
 
@@ -119,12 +121,39 @@ def _load_entry_points(manager: pluggy.PluginManager) -> None:
                                            "another plugin already uses this entry-point name"))
             continue
         try:
-            plugin = entry_point.load()
+            with _isolated_import() as printed:
+                plugin = entry_point.load()
             manager.register(plugin, name=entry_point.name)
-        except Exception as exc:  # a broken third-party plugin must not disable the rest
-            _failures.append(PluginFailure(entry_point.name, distribution, f"{type(exc).__name__}: {exc}"))
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # a broken plugin (SystemExit too) must not disable the rest, nor the host
+            _failures.append(PluginFailure(entry_point.name, distribution, _failure_text(exc, printed)))
             continue
         _distributions[entry_point.name] = distribution
+
+
+@contextmanager
+def _isolated_import() -> Iterator[io.StringIO]:
+    """While a plugin module is imported: its prints are captured (a plugin that calls
+    argparse at import would print its usage over every command) and ``sys.argv`` holds only
+    the program's name (the host's arguments are not the plugin's). What a plugin that loads
+    printed goes to stderr afterwards, never to stdout (which may carry --json output)."""
+    printed = io.StringIO()
+    argv = sys.argv
+    sys.argv = argv[:1]
+    try:
+        with redirect_stdout(printed), redirect_stderr(printed):
+            yield printed
+    finally:
+        sys.argv = argv
+    if printed.getvalue():  # loaded: what it printed was meant to be seen
+        sys.stderr.write(printed.getvalue())
+
+
+def _failure_text(exc: BaseException, printed: io.StringIO) -> str:
+    text = f"{type(exc).__name__}: {exc}"
+    said = printed.getvalue().strip().splitlines()
+    return text + (f" (it printed: {said[-1][:200]})" if said else "")
 
 
 def disabled_plugins() -> List[str]:
@@ -196,7 +225,9 @@ def _source(manager: pluggy.PluginManager, plugin: Any) -> Source:
 def _call_hook(reg: Registry, impl: Any, register: Callable[..., None]) -> None:
     try:
         impl.function(register=register)
-    except Exception as exc:  # what it registered before failing stays
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # SystemExit too; what it registered before failing stays
         name = impl.plugin_name
         reg.failures.append(PluginFailure(name, _distributions.get(name, "unknown distribution"),
                                           f"its hook raised {type(exc).__name__}: {exc}"))
