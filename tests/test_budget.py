@@ -285,3 +285,50 @@ def test_the_cli_prints_the_grouped_samples_of_a_learner_that_samples(capsys):
     entries, groups = sum(summary["augmented_entries"]), summary["sampled_groups"]
     assert len(memory) == 1 and groups > 0
     assert memory[0].startswith(f"  memory: {entries:,} augmented entries, {groups:,} grouped samples, process peak ")
+
+
+# -- every set-up phase obeys the time limit ---------------------------------------------------
+@pytest.fixture(scope="module")
+def long_snake():
+    """A corridor 20,000 cells long: value iteration needs about as many sweeps as there are
+    cells (about 20 s here), so a set-up that never polls overruns a 0.3 s limit by far."""
+    from conftest import layout_text, snake_rows
+
+    return sparsecoord.parse_layout(layout_text(snake_rows(200, 100)), "snake.txt")
+
+
+@pytest.mark.parametrize("learner, params", [
+    ("iql", {}),  # value iteration
+    ("jsq", {}),  # value iteration before the joint tables
+    ("ddl", {}),  # value iteration before sampling
+    ("cq", {}),  # value iteration before the detector
+])
+def test_value_iteration_stops_at_the_time_limit(long_snake, learner, params):
+    started = time.monotonic()
+    with pytest.raises(TimeLimitExceeded, match="stopped at its time limit of 0.3 s"):
+        sparsecoord.train(learner, sparsecoord.make_game(long_snake, rho=0.8), episodes=1, time_limit=0.3, **params)
+    assert time.monotonic() - started < 5  # a liveness bound: without polling it runs about 20 s
+
+
+@pytest.mark.parametrize("learner, params", [
+    ("iql", {"prior": "solo_q_learning"}), ("jsq", {"prior": "solo_q_learning"}),
+    ("ddl", {"knowledge": "solo_q_learning"}), ("mtga", {"knowledge": "solo_q_learning"}),
+    ("cq", {"knowledge": "solo_q_learning"}),
+])
+def test_solo_q_learning_stops_at_the_time_limit(learner, params):
+    started = time.monotonic()
+    with pytest.raises(TimeLimitExceeded):
+        sparsecoord.train(learner, "CMU", episodes=1, time_limit=0.3, solo_episodes=MAX_COUNT, **params)
+    assert time.monotonic() - started < 5  # a liveness bound: a billion solo episodes never end
+
+
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "mtga", "cq"])
+def test_a_map_too_large_for_a_learner_is_refused_before_any_set_up(learner):
+    rows = ["." * 300 for _ in range(300)]
+    rows[0], rows[-1] = "1" + "." * 298 + "a", "2" + "." * 298 + "b"
+    game = sparsecoord.make_game(sparsecoord.parse_layout("map:\n" + "\n".join(rows) + "\n", "open.txt"))
+    params = {} if learner == "ddl-ni" else {"knowledge": "solo_q_learning", "solo_episodes": MAX_COUNT}
+    started = time.monotonic()
+    with pytest.raises(ValueError, match=r"too many states for (sampling|CQ-learning): 90000 \(max 65535\)"):
+        sparsecoord.train(learner, game, episodes=1, **params)
+    assert time.monotonic() - started < 5  # a liveness bound: the set-up would never end

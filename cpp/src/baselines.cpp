@@ -22,23 +22,24 @@ IndividualKnowledge knowledge_of(const BaselineConfig& config) {
 
 }  // namespace
 
-std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed) {
+std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed,
+                                         const InterruptCheck& interrupted) {
   validate(config);
   return individual_knowledge(game, solo_models(game), knowledge_of(config), config.solo_episodes,
-                              config.learning.gamma, derive_seed(seed, 2));
+                              config.learning.gamma, derive_seed(seed, 2), interrupted);
 }
 
 LearningResult run_independent(Game& game, const BaselineConfig& config, std::uint64_t seed,
                                const InterruptCheck& interrupted) {
   const NoCoordination none;
-  return learn(game, baseline_initial_q(game, config, seed), none, nullptr,
+  return learn(game, baseline_initial_q(game, config, seed, interrupted), none, nullptr,
                with_tie_scale(config.learning, knowledge_of(config)), derive_seed(seed, 1), interrupted);
 }
 
 LearningResult run_joint(Game& game, const BaselineConfig& config, std::uint64_t seed,
                          const InterruptCheck& interrupted) {
   const FullJointCoordination joint;
-  return learn(game, baseline_initial_q(game, config, seed), joint, nullptr,
+  return learn(game, baseline_initial_q(game, config, seed, interrupted), joint, nullptr,
                with_tie_scale(config.learning, knowledge_of(config)), derive_seed(seed, 1), interrupted);
 }
 

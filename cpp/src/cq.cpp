@@ -158,6 +158,8 @@ RewardWindow& CqDetector::window_at(std::unordered_map<std::uint64_t, RewardWind
 
 CqResult run_cq(Game& game, const CqConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
   validate(config);
+  if (game.n_states() > kMaxKeyField)  // before the set-up work below
+    throw InputError("too many states for CQ-learning: " + std::to_string(game.n_states()) + " (max 65535)");
   const std::vector<SoloModel> solo = solo_models(game);
   std::vector<MatrixRM> expected, variances;
   for (int k = 0; k < game.n_agents(); ++k) {
@@ -168,7 +170,7 @@ CqResult run_cq(Game& game, const CqConfig& config, std::uint64_t seed, const In
       variances.push_back(solo[k].reward_variance.array() + noise * noise);
   }
   std::vector<MatrixRM> q = individual_knowledge(game, solo, config.knowledge, config.solo_episodes,
-                                                 config.learning.gamma, derive_seed(seed, 2));
+                                                 config.learning.gamma, derive_seed(seed, 2), interrupted);
   CqResult result{PairwiseCoordination(game.n_agents(), game.n_states()), {}, {}, {}};
   CqDetector detector(result.coordination, std::move(expected), config.window, config.significance,
                       config.joint_sampling, std::move(variances));

@@ -47,19 +47,19 @@ std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloM
 
 std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<SoloModel>& solo,
                                            IndividualKnowledge kind, std::int64_t solo_episodes, double gamma,
-                                           std::uint64_t seed) {
+                                           std::uint64_t seed, const InterruptCheck& interrupted) {
   std::vector<MatrixRM> q;
   for (int i = 0; i < game.n_agents(); ++i) {
     switch (kind) {
       case IndividualKnowledge::ValueIteration:
-        q.push_back(value_iteration(solo[i], gamma));
+        q.push_back(value_iteration(solo[i], gamma, 1e-10, 100000, interrupted));
         break;
       case IndividualKnowledge::SoloQLearning: {
         SoloLearningConfig config;
         config.episodes = solo_episodes;
         config.gamma = gamma;
         q.push_back(solo_q_learning(game.layout(), i, game.options().rho, game.reward_rule(), config,
-                                    derive_seed(seed, static_cast<std::uint64_t>(i))));
+                                    derive_seed(seed, static_cast<std::uint64_t>(i)), interrupted));
         break;
       }
       case IndividualKnowledge::Sampling:
@@ -74,10 +74,12 @@ KnowledgeAndSamples sample_with_knowledge(Game& game, IndividualKnowledge knowle
                                           const SamplingConfig& sampling, std::uint64_t seed,
                                           const InterruptCheck& interrupted) {
   validate(sampling);
+  check_samplable(game);  // before the set-up work below
   const Stopwatch clock;
   KnowledgeAndSamples out;
   out.solo = solo_models(game);
-  out.individual_q = individual_knowledge(game, out.solo, knowledge, solo_episodes, sampling.gamma, derive_seed(seed, 2));
+  out.individual_q =
+      individual_knowledge(game, out.solo, knowledge, solo_episodes, sampling.gamma, derive_seed(seed, 2), interrupted);
   SamplingConfig with_ties = sampling;
   with_ties.tie_scale = tie_scale_of(knowledge);
   out.samples = sample(game, out.individual_q, with_ties, derive_seed(seed, 0), interrupted);

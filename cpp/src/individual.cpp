@@ -20,12 +20,14 @@ double convergence_scale(double value) { return std::clamp(std::abs(value), kVal
 
 }  // namespace
 
-MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance, int max_iterations) {
+MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance, int max_iterations,
+                         const InterruptCheck& interrupted) {
   if (!(gamma >= 0.0 && gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(gamma));
   const int S = model.n_states, A = model.n_actions;
   MatrixRM q = MatrixRM::Zero(S, A);
   Vector value = Vector::Zero(S);
   for (int it = 0; it < max_iterations; ++it) {
+    poll_interrupt(interrupted);
     double change = 0.0;
     for (int s = 0; s < S; ++s) {
       if (model.terminal[s]) continue;
@@ -48,14 +50,17 @@ MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance,
 }
 
 MatrixRM solo_q_learning(const Layout& layout, int agent, double rho, const RewardRule& rewards,
-                         const SoloLearningConfig& config, std::uint64_t seed) {
+                         const SoloLearningConfig& config, std::uint64_t seed, const InterruptCheck& interrupted) {
   if (agent < 0 || agent >= layout.n_agents()) throw InputError("agent out of range");
   Rng rng(seed);
   const int goal = layout.goals[agent];
   MatrixRM q = MatrixRM::Zero(layout.n_states(), kNumActions);
+  std::int64_t steps = 0;
   for (std::int64_t e = 0; e < config.episodes; ++e) {
+    poll_interrupt(interrupted);
     int s = layout.starts[agent];
     for (std::int64_t step = 0; step < config.max_steps && s != goal; ++step) {
+      poll_interrupt_at_step(interrupted, ++steps);
       const int a = epsilon_greedy(q.row(s).data(), config.epsilon, kLearnedTieScale, rng);
       const bool moved = rng.bernoulli(rho);
       const int target = layout.neighbour[s][a];

@@ -66,13 +66,18 @@ void validate(const SamplingConfig& c) {
   if (c.max_groups < 1) throw InputError("max_groups must be >= 1, got " + std::to_string(c.max_groups));
 }
 
+void check_samplable(const Game& game) {
+  if (game.n_states() > GroupKey::kMaxField)
+    throw InputError("too many states for sampling: " + std::to_string(game.n_states()) + " (max " +
+                     std::to_string(GroupKey::kMaxField) + ")");
+}
+
 SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& config, std::uint64_t seed,
                  const InterruptCheck& interrupted) {
   validate(config);
   const int n = game.n_agents();
   if (static_cast<int>(q.size()) != n) throw InputError("need one individual Q-table per agent");
-  if (game.n_states() > GroupKey::kMaxField)
-    throw InputError("too many states for sampling (max " + std::to_string(GroupKey::kMaxField) + ")");
+  check_samplable(game);
   SampleSet set;
   set.n_agents = n;
   set.n_states = game.n_states();

@@ -24,7 +24,8 @@ struct BaselineConfig {
 void validate(const BaselineConfig& config);
 
 // The local Q-tables the baselines start from (individual knowledge on derive_seed(seed, 2)).
-std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed);
+std::vector<MatrixRM> baseline_initial_q(const Game& game, const BaselineConfig& config, std::uint64_t seed,
+                                         const InterruptCheck& interrupted = {});
 
 // Learning runs on derive_seed(seed, 1), as for every learner.
 LearningResult run_independent(Game& game, const BaselineConfig& config, std::uint64_t seed,

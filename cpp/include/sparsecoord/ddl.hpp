@@ -108,6 +108,6 @@ std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloM
 // The individual Q-tables of every agent before sampling (zero for IndividualKnowledge::Sampling).
 std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<SoloModel>& solo,
                                            IndividualKnowledge kind, std::int64_t solo_episodes, double gamma,
-                                           std::uint64_t seed);
+                                           std::uint64_t seed, const InterruptCheck& interrupted = {});
 
 }  // namespace sparsecoord

@@ -2,6 +2,7 @@
 // value iteration on its solo model (eq. 2), or learned by solo Q-learning (eq. 3).
 #pragma once
 
+#include "sparsecoord/interrupt.hpp"
 #include "sparsecoord/rng.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/types.hpp"
@@ -12,9 +13,9 @@ namespace sparsecoord {
 
 // Q*(s,a) = R(s,a) + gamma * sum_t T(s,a,t) max_a' Q*(t,a'), terminal states worth 0;
 // iterates until no entry changes by `tolerance` times its magnitude, capped at 1 (absolute
-// from 1 up; throws SolverError after max_iter).
+// from 1 up; throws SolverError after max_iter). Polls `interrupted` after every sweep.
 MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance = 1e-10,
-                         int max_iterations = 100000);
+                         int max_iterations = 100000, const InterruptCheck& interrupted = {});
 
 struct SoloLearningConfig {
   std::int64_t episodes = 1000;
@@ -27,8 +28,8 @@ struct SoloLearningConfig {
 struct Layout;
 
 // Q-learning of `agent` alone on the layout (same dynamics as the game without the others),
-// from its start cell, with its own generator.
+// from its start cell, with its own generator. Polls `interrupted` as the episode loops do.
 MatrixRM solo_q_learning(const Layout& layout, int agent, double rho, const RewardRule& rewards,
-                         const SoloLearningConfig& config, std::uint64_t seed);
+                         const SoloLearningConfig& config, std::uint64_t seed, const InterruptCheck& interrupted = {});
 
 }  // namespace sparsecoord

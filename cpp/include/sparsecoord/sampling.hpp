@@ -63,6 +63,10 @@ void record_step(SampleSet& set, const Game& game, const std::vector<int>& befor
 
 // Samples with the agents' individual Q-tables `q` (updated in place when config.learn).
 // Episode e runs the game on seed derive_seed(seed, 2e) and the policies on 2e + 1.
+// Throws InputError when the game has more states than grouped statistics can key: called
+// before any set-up work (value iteration, solo Q-learning) so that a refusal comes at once.
+void check_samplable(const Game& game);
+
 SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& config, std::uint64_t seed,
                  const InterruptCheck& interrupted = {});
 
