@@ -332,3 +332,35 @@ def test_a_map_too_large_for_a_learner_is_refused_before_any_set_up(learner):
     with pytest.raises(ValueError, match=r"too many states for (sampling|CQ-learning): 90000 \(max 65535\)"):
         sparsecoord.train(learner, game, episodes=1, **params)
     assert time.monotonic() - started < 5  # a liveness bound: the set-up would never end
+
+
+# -- every count and every table is bounded ----------------------------------------------------
+def test_the_demo_plays_a_bounded_number_of_episodes(capsys):
+    from sparsecoord.demo import MAX_DEMO_EPISODES
+
+    assert main(["demo", "TTG", "--episodes", "10000000000"]) == 2
+    assert f"episodes must be an integer in [1, {MAX_DEMO_EPISODES}], got 10000000000" in capsys.readouterr().err
+
+
+def test_a_replay_of_a_livelocked_policy_stops_at_its_step_bound():
+    from sparsecoord.policy import MAX_REPLAY_STEPS
+
+    game = sparsecoord.make_game("TTG", rho=1.0, sigma=0.0, max_steps=50_000)
+    run = sparsecoord.train("cq", game, seed=5, episodes=200, eval_episodes=2)
+    assert (run.evaluation["length"] == 50_000).all()  # every greedy episode livelocks
+    assert len(run.policy.play(game, episodes=2)) == 2  # within the bound
+    with pytest.raises(ValueError, match=f"a replay records at most {MAX_REPLAY_STEPS} steps in all"):
+        run.policy.play(game, episodes=MAX_REPLAY_STEPS // 50_000 + 1)
+
+
+def test_mtga_refuses_a_map_whose_state_pairs_would_not_fit_before_sampling():
+    from sparsecoord import _core
+
+    side = 101  # 10,201 free cells, one more than MTGA serves
+    rows = ["." * side for _ in range(side)]
+    rows[0], rows[-1] = "1" + "." * (side - 2) + "a", "2" + "." * (side - 2) + "b"
+    game = sparsecoord.make_game(sparsecoord.parse_layout("map:\n" + "\n".join(rows) + "\n", "open.txt"))
+    started = time.monotonic()
+    with pytest.raises(ValueError, match=f"at most {_core.MAX_MTGA_STATES} states, this one has 10201"):
+        sparsecoord.train("mtga", game, episodes=1, knowledge="solo_q_learning", solo_episodes=MAX_COUNT)
+    assert time.monotonic() - started < 5  # a liveness bound: refused before the endless set-up

@@ -182,6 +182,7 @@ void bind_competitors(nb::module_& m) {
 
   m.def("run_cq", &run_cq_binding, "game"_a, "config"_a, "seed"_a,
         "CQ-learning: online detection by t-tests on reward windows, learning and greedy evaluation.");
+  m.attr("MAX_MTGA_STATES") = kMaxMtgaStates;
   m.def("identify_mtga", &identify_mtga_binding, "game"_a, "config"_a, "seed"_a,
         "MTGA steps 1-4: sampling, state similarities and related states.");
   m.def("run_mtga", &run_mtga_binding, "game"_a, "config"_a, "seed"_a,

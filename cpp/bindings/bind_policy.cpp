@@ -117,6 +117,7 @@ nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Dou
 }  // namespace
 
 void bind_policy(nb::module_& m) {
+  m.attr("MAX_REPLAY_STEPS") = kMaxReplaySteps;
   m.def("play_greedy", &play_binding, "game"_a, "coordination"_a, "local_q"_a, "augmented_keys"_a,
         "augmented_values"_a, "pairs"_a, "related"_a, "init"_a, "tie_scale"_a,
         "augmented_tie_scale"_a, "seed"_a, "episodes"_a,

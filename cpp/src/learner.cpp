@@ -133,8 +133,12 @@ class EpisodeRunner {
     record_moment(trace, view_);
   }
 
-  // After a step: what was done, then where everyone now stands (next_view_).
-  void extend_trace(Trajectory& trace) const {
+  // After a step: what was done, then where everyone now stands (next_view_). A replay's
+  // trajectories are bounded in all (a livelocked policy fills 50,000 steps an episode).
+  void extend_trace(Trajectory& trace) {
+    if (++traced_steps_ > kMaxReplaySteps)
+      throw InputError("a replay records at most " + std::to_string(kMaxReplaySteps) +
+                       " steps in all, its episodes' steps summed; play fewer episodes or lower max_steps");
     trace.actions.insert(trace.actions.end(), actions_.begin(), actions_.end());
     trace.collided.insert(trace.collided.end(), game_.collided().begin(), game_.collided().end());
     trace.rewards.insert(trace.rewards.end(), game_.rewards().begin(), game_.rewards().end());
@@ -270,6 +274,7 @@ class EpisodeRunner {
   QAverage* average_;  // learning only
   int n_;
   std::int64_t entries_ = 0;  // in all agents' augmented tables
+  std::int64_t traced_steps_ = 0;  // recorded in trajectories, over every episode this runner played
   std::int64_t episode_ = 0;  // of the records being played
   std::vector<AgentView> view_, next_view_;
   std::vector<int> actions_, states_before_;

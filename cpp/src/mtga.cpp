@@ -113,6 +113,10 @@ Vector state_similarity(const MatrixRM& sampled, const MatrixRM& solo) {
 MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t seed,
                            const InterruptCheck& interrupted) {
   validate(config);
+  if (game.n_states() > kMaxMtgaStates)
+    throw InputError("MTGA compares every pair of states (three S x S tables, 24 bytes a pair): it serves maps "
+                     "of at most " + std::to_string(kMaxMtgaStates) + " states, this one has " +
+                     std::to_string(game.n_states()));
   if (config.distance == StateDistance::OneStep) check_metric_fits(config.metric, game.n_states());
   const int n = game.n_agents();
   MtgaModel model{{}, {}, {}, JointCoordination(n, game.n_states())};

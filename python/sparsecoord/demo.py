@@ -9,13 +9,16 @@ import numpy as np
 from sparsecoord.game import Game, check_int, check_seed
 from sparsecoord.render import render
 
+#: the most episodes a demo plays (it prints a line for each)
+MAX_DEMO_EPISODES = 100_000
+
 
 def random_episodes(game: Game, episodes: int, seed: int, echo: Callable[[str], None] = print) -> List[dict]:
     """Plays ``episodes`` episodes with uniform random actions; prints and returns a line each.
 
     The game's draws and the actions come from two streams of one SeedSequence(seed).
     """
-    episodes = check_int("episodes", episodes, minimum=1)
+    episodes = check_int("episodes", episodes, minimum=1, maximum=MAX_DEMO_EPISODES)
     game_stream, action_stream = np.random.SeedSequence(check_seed(seed)).spawn(2)
     actions_rng = np.random.default_rng(action_stream)
     game_seeds = game_stream.generate_state(episodes, dtype=np.uint64)

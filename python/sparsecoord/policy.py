@@ -25,6 +25,8 @@ COORDINATION_KINDS = ("none", "pairwise", "joint", "full_joint")
 UNVISITED = ("zero", "local", "partners")
 #: the most greedy episodes one ``play`` call records
 MAX_REPLAY_EPISODES = 10_000
+#: the most steps one ``play`` call records, its episodes' steps summed (the core's bound)
+MAX_REPLAY_STEPS: int = _core.MAX_REPLAY_STEPS
 #: the tie scale of tables learned from zero, and of policies saved before it was kept
 LEARNED_TIE_SCALE = 1.0
 

@@ -152,10 +152,14 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
                      StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
                      const InterruptCheck& interrupted = {});
 
+// The most steps a replay's trajectories hold, summed over its episodes (about 40 bytes a
+// step with 2 agents): past it play_greedy throws InputError.
+inline constexpr std::int64_t kMaxReplaySteps = 5'000'000;
+
 // Plays `episodes` greedy episodes of the learned `tables` (augmented entries missing from
 // them act as config.unvisited says); episode e uses the game seed derive_seed(root, 2e) and the
 // tie-breaking stream 2e + 1, as learn's evaluation does from its root. With `trajectories`,
-// every step of every episode is recorded there.
+// every step of every episode is recorded there, kMaxReplaySteps at most.
 EpisodeRecords play_greedy(Game& game, AgentTables& tables, const Coordination& coordination,
                            const LearningConfig& config, std::uint64_t root, std::int64_t episodes,
                            std::vector<Trajectory>* trajectories = nullptr, const InterruptCheck& interrupted = {});

@@ -33,6 +33,10 @@ enum class StateDistance {
   FixedPoint,  // the Ferns et al. bisimulation fixed point (the MTGA authors' code)
 };
 
+// MTGA's state distances are S x S tables (the metric, the sampled and the solo distances
+// coexist: 24 bytes per pair of states): maps of more states are refused before sampling.
+inline constexpr int kMaxMtgaStates = 10'000;
+
 struct MtgaConfig {
   IndividualKnowledge knowledge = IndividualKnowledge::ValueIteration;  // not Sampling
   std::int64_t solo_episodes = 1000;
