@@ -121,6 +121,7 @@ def test_the_corpus_of_once_bad_files_is_read_or_rejected_as_recorded(name):
 def test_non_finite_goal_rewards_and_fractional_agent_counts_are_refused():
     for header, words in [({"goal_reward": "nan"}, "finite number for goal_reward"),
                           ({"goal_reward": "-inf"}, "finite number for goal_reward"),
+                          ({"goal_reward": "1e300"}, "goal_reward in [-1e12, 1e12], got '1e300'"),
                           ({"agents": "2.9"}, "whole number of agents in 1..8, got '2.9'"),
                           ({"agents": "0"}, "whole number of agents in 1..8, got '0'")]:
         with pytest.raises(ValueError, match=re.escape(words)):

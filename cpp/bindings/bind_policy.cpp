@@ -13,6 +13,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <string>
+#include <limits>
 #include <vector>
 
 namespace nb = nanobind;
@@ -33,13 +34,20 @@ CoordinationKind coordination_kind(const std::string& name) {
   throw InputError("coordination must be 'none', 'pairwise', 'joint' or 'full_joint', got '" + name + "'");
 }
 
+// An index read from a saved policy: refused, not narrowed, when it does not fit an int.
+int index_of(std::int64_t value, const char* what) {
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+    throw InputError(std::string(what) + " holds " + std::to_string(value) + ", not a state or agent index");
+  return static_cast<int>(value);
+}
+
 template <std::size_t N>
 std::vector<std::array<int, N>> rows_of(const Integers& rows, const char* what) {
   if (rows.shape(0) > 0 && rows.shape(1) != N)
     throw InputError(std::string(what) + " must have " + std::to_string(N) + " columns");
   std::vector<std::array<int, N>> out(rows.shape(0));
   for (std::size_t r = 0; r < rows.shape(0); ++r)
-    for (std::size_t c = 0; c < N; ++c) out[r][c] = static_cast<int>(rows(r, c));
+    for (std::size_t c = 0; c < N; ++c) out[r][c] = index_of(rows(r, c), what);
   return out;
 }
 
@@ -59,8 +67,8 @@ AgentTables tables_of(const Game& game, const std::vector<Doubles>& local, const
     AugmentedTable table;
     for (std::size_t r = 0; r < keys[i].shape(0); ++r) {
       AugmentedState key;
-      key.own = static_cast<int>(keys[i](r, 0));
-      for (int j = 0; j < n; ++j) key.partner[j] = static_cast<int>(keys[i](r, j + 1));
+      key.own = index_of(keys[i](r, 0), "augmented keys");
+      for (int j = 0; j < n; ++j) key.partner[j] = index_of(keys[i](r, j + 1), "augmented keys");
       ActionValues q{};
       for (int a = 0; a < kNumActions; ++a) q[a] = values[i](r, a);
       table.emplace(key, q);

@@ -7,14 +7,14 @@ namespace sparsecoord {
 
 void validate(const GameOptions& o) {
   if (!(o.rho >= 0.0 && o.rho <= 1.0)) throw InputError("rho must be in [0, 1], got " + std::to_string(o.rho));
-  if (!std::isfinite(o.sigma)) throw InputError("sigma must be a finite number");
-  if (!std::isnan(o.goal_reward) && !std::isfinite(o.goal_reward))
-    throw InputError("goal_reward must be a finite number");
+  if (!(std::abs(o.sigma) <= kMaxReward)) throw InputError("sigma must be a number in [-1e12, 1e12]");
+  if (!std::isnan(o.goal_reward) && !(std::abs(o.goal_reward) <= kMaxReward))
+    throw InputError("goal_reward must be a number in [-1e12, 1e12]");
   if (o.collision_scope < -1 || o.collision_scope > 1)
     throw InputError("collisions must be 'anywhere' or 'shaded'");
   if (o.max_steps < 1) throw InputError("max_steps must be >= 1, got " + std::to_string(o.max_steps));
-  if (!(std::isfinite(o.reward_noise) && o.reward_noise >= 0.0))
-    throw InputError("reward_noise must be a finite number >= 0, got " + std::to_string(o.reward_noise));
+  if (!(o.reward_noise >= 0.0 && o.reward_noise <= kMaxReward))
+    throw InputError("reward_noise must be a number in [0, 1e12], got " + std::to_string(o.reward_noise));
 }
 
 Game::Game(std::shared_ptr<const Layout> layout, GameOptions options)

@@ -211,7 +211,8 @@ class Parser {
       else fail(at, "expected 'yes' or 'no' for faithful, got " + quote(value));
     } else if (key == "goal_reward") {
       layout_.goal_reward = parse_number(value, at, "goal_reward");
-      if (!std::isfinite(layout_.goal_reward)) fail(at, "expected a finite number for goal_reward, got " + quote(value));
+      if (!(std::abs(layout_.goal_reward) <= kMaxReward))
+        fail(at, "expected a finite number for goal_reward in [-1e12, 1e12], got " + quote(value));
     } else if (key == "collisions") {
       const std::string v = lower(value);
       if (v == "anywhere") layout_.collisions = CollisionScope::Anywhere;

@@ -405,9 +405,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         from sparsecoord.experiments.store import json_default
 
-        print(json.dumps({"learner": result.learner, "game": result.game, "seed": result.seed,
-                          "preset": args.preset, "params": result.params, "summary": result.summary},
-                         indent=2, default=json_default))
+        document = {"learner": result.learner, "game": result.game, "seed": result.seed, "preset": args.preset,
+                    "params": result.params, "summary": result.summary}
+        try:  # JSON has no NaN or infinity: such a value is an error, never "NaN" in the output
+            print(json.dumps(document, indent=2, default=json_default, allow_nan=False))
+        except ValueError as exc:
+            raise ValueError(f"learner {result.learner!r}: its summary holds a number JSON cannot carry ({exc})") from None
         return 0
     s = result.summary
     print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {args.eval_episodes} "

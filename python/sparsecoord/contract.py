@@ -59,18 +59,18 @@ def checked_table(table: Any, where: str, learner: str, episodes: int, agents: i
         if key not in out:
             raise ContractError(f"learner {learner!r}: {where} has no {key!r} "
                                 f"(needed: {', '.join(TABLE_FIELDS)})")
+    for key in (*TABLE_FIELDS, *(k for k in ("arps", *BEHAVIOUR_FIELDS) if k in out)):
         shape = (episodes,) if key == "length" else (episodes, agents)
         if out[key].shape != shape:
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] must have shape {shape} "
                                 f"({'episodes' if key == 'length' else 'episodes, agents'}), got {out[key].shape}")
-        if not np.issubdtype(out[key].dtype, np.number) and out[key].dtype != bool:
-            raise ContractError(f"learner {learner!r}: {where}[{key!r}] must hold numbers, got dtype {out[key].dtype}")
+        # real numbers: booleans only where a flag is due (reached), never complex or text
+        kinds = "biuf" if key == "reached" else "iuf"
+        if out[key].dtype.kind not in kinds:
+            wanted = "booleans or numbers" if key == "reached" else "real numbers (not booleans, complex or text)"
+            raise ContractError(f"learner {learner!r}: {where}[{key!r}] must hold {wanted}, got dtype {out[key].dtype}")
         if not np.all(np.isfinite(out[key].astype(np.float64))):
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] holds NaN or infinite values")
-    for key in BEHAVIOUR_FIELDS:
-        if key in out and out[key].shape != (episodes, agents):
-            raise ContractError(f"learner {learner!r}: {where}[{key!r}] must have shape {(episodes, agents)} "
-                                f"(episodes, agents), got {out[key].shape}")
     for key in (*INTEGER_FIELDS, "length", *(k for k in BEHAVIOUR_FIELDS if k in out)):
         if np.any(out[key] != np.round(out[key])) or np.any(out[key] < 0):
             raise ContractError(f"learner {learner!r}: {where}[{key!r}] must hold counts (integers >= 0)")

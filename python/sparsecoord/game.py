@@ -14,7 +14,7 @@ import numpy.typing as npt
 
 from sparsecoord import _core
 from sparsecoord.layout import Layout, load_layout
-from sparsecoord.limits import MAX_COUNT, MAX_SEED
+from sparsecoord.limits import MAX_COUNT, MAX_REWARD, MAX_SEED
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -235,8 +235,9 @@ def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.
     core = _core.Game(
         layout,
         rho=check_real("rho", rho, low=0.0, high=1.0),
-        sigma=check_real("sigma", sigma),
-        goal_reward=math.nan if goal_reward is None else check_real("goal_reward", goal_reward),
+        sigma=check_real("sigma", sigma, low=-MAX_REWARD, high=MAX_REWARD),
+        goal_reward=math.nan if goal_reward is None else check_real("goal_reward", goal_reward, low=-MAX_REWARD,
+                                                                    high=MAX_REWARD),
         reward_model=check_choice("reward_model", opts["reward_model"], ("arrival", "action")),
         collisions=check_choice("collisions", opts["collisions"], ("default", "anywhere", "shaded")),
         reset=check_choice("reset", opts["reset"], ("previous", "start")),
@@ -244,7 +245,7 @@ def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.
         standing_collisions=check_bool("standing_collisions", opts["standing_collisions"]),
         unilateral=check_bool("unilateral", opts["unilateral"]),
         max_steps=check_int("max_steps", opts["max_steps"], minimum=1, maximum=MAX_COUNT),
-        reward_noise=check_real("reward_noise", opts["reward_noise"], low=0.0),
+        reward_noise=check_real("reward_noise", opts["reward_noise"], low=0.0, high=MAX_REWARD),
     )
     return Game(core, name)
 
@@ -279,10 +280,14 @@ def resolve_layout(name_or_path: GameSource) -> "tuple[str, Layout]":
 
 # -- argument checks shared by the public API ---------------------------------------------
 def check_real(name: str, value: Any, *, low: Optional[float] = None, high: Optional[float] = None) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    x = float(value)
-    allowed = f"[{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+    allowed = f"[{'-inf' if low is None else f'{low:g}'}, {'inf' if high is None else f'{high:g}'}]"
+    try:
+        x = float(value)
+    except OverflowError:  # an integer beyond any float (10**400)
+        raise ValueError(f"{name} must be a finite number in {allowed}, got an integer of "
+                         f"{len(str(abs(int(value))))} digits") from None
     if not math.isfinite(x) or (low is not None and x < low) or (high is not None and x > high):
         raise ValueError(f"{name} must be a finite number in {allowed}, got {value!r}")
     return x

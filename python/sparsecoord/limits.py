@@ -28,3 +28,6 @@ DEFAULT_MAX_GROUPS = 20_000_000
 MAX_ARCHIVE_BYTES = 2**31
 #: the largest layout file read (a 4096 x 4096 map, the largest allowed, takes about 16 MiB)
 MAX_LAYOUT_BYTES = 64 * 2**20
+#: the largest magnitude of a reward (sigma, goal_reward) and of reward_noise's spread: sums
+#: over 10^9 steps of 10^9 episodes stay finite (the core's kMaxReward)
+MAX_REWARD = 1e12

@@ -14,5 +14,8 @@ using Vector = Eigen::VectorXd;
 enum Action : int { Up = 0, Down = 1, Left = 2, Right = 3 };
 inline constexpr int kNumActions = 4;
 inline constexpr int kMaxAgents = 8;
+// The largest magnitude of a reward (goal, wall, collision) and of the reward noise's spread:
+// sums over 10^9 steps of 10^9 episodes then stay far from overflow.
+inline constexpr double kMaxReward = 1e12;
 
 }  // namespace sparsecoord
