@@ -245,3 +245,23 @@ def test_bench_keeps_policies_only_when_asked(tmp_path):
     plain = ResultsStore(tmp_path / "plain")
     with pytest.raises(ValueError, match="kept no policy"):
         plain.load_policy(plain.finished()["ddl/TTG/stochastic/0"])
+
+
+def test_an_index_beyond_int_in_a_saved_policy_is_refused_not_narrowed():
+    """2**32 + s narrowed to an int would be the valid state s: the replay would then play
+    another policy than the one saved."""
+    game = make_game("TTG", rho=1.0)
+    result = train("ddl", game, seed=1, episodes=50, eval_episodes=1)
+    arrays = result.policy.arrays()
+    pairs = np.array(arrays["pairs"], dtype=np.int64)
+    assert len(pairs) > 0
+    pairs[0, 1] += 2**32
+    broken = Policy.from_arrays({**arrays, "pairs": pairs}, "test")
+    with pytest.raises(ValueError, match=f"holds {int(pairs[0, 1])}, not a state or agent index"):
+        broken.play(game, episodes=1)
+    keys = [np.array(k, dtype=np.int64) for k in result.policy.augmented_keys]
+    owner = next(i for i, k in enumerate(keys) if len(k))
+    keys[owner][0, 0] -= 2**40
+    bad_keys = dataclasses.replace(result.policy, augmented_keys=keys)
+    with pytest.raises(ValueError, match="augmented keys holds"):
+        bad_keys.play(game, episodes=1)
