@@ -355,3 +355,21 @@ def test_any_actions_move_the_agents_or_are_refused_without_moving_them(actions)
         return
     assert len(actions) == 2 and all(int(a) == a and 0 <= a <= 3 for a in actions)
     assert result.states.tolist() == game_after_one_step([int(a) for a in actions])
+
+
+def test_state_of_takes_any_integer_and_numpy_ones_alike():
+    game = sparsecoord.make_game("TTG")
+    assert game.state_of(2**40, 0) == -1 and game.state_of(-5, 0) == -1
+    assert game.state_of(np.int64(0), np.int32(0)) == game.state_of(0, 0) == 0
+    with pytest.raises(TypeError, match="row must be an integer, got float"):
+        game.state_of(1.5, 0)
+
+
+def test_big_endian_actions_are_the_same_actions():
+    game = sparsecoord.make_game("TTG")
+    vector = sparsecoord.VectorGame(game, 2)
+    vector.reset(seed=3)
+    native = vector.step(np.array([[1, 3], [0, 2]], dtype="<i8"))
+    vector.reset(seed=3)
+    swapped = vector.step(np.array([[1, 3], [0, 2]], dtype=">i8"))
+    assert np.array_equal(native.states, swapped.states) and np.array_equal(native.rewards, swapped.rewards)

@@ -3,6 +3,7 @@ ValueError/TypeError that names the parameter; nothing crashes, narrows or hangs
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -85,3 +86,9 @@ def test_int_parameters_without_a_bound_get_the_documented_one():
     assert Param("n", 1, "int", "a count", low=0).allowed() == "an integer in [0, 1000000000]"
     with pytest.raises(ValueError, match=r"n must be an integer in \[0, 1000000000\], got 1099511627776"):
         Param("n", 1, "int", "a count", low=0).check(2**40)
+
+
+def test_numpy_booleans_are_booleans_for_a_parameter_as_for_a_game_option():
+    flag = Param("flag", True, "bool", "a switch")
+    assert flag.check(np.bool_(False)) is False
+    assert sparsecoord.make_game("TTG", swap_collisions=np.bool_(False)).options["swap_collisions"] is False

@@ -265,3 +265,10 @@ def test_an_index_beyond_int_in_a_saved_policy_is_refused_not_narrowed():
     bad_keys = dataclasses.replace(result.policy, augmented_keys=keys)
     with pytest.raises(ValueError, match="augmented keys holds"):
         bad_keys.play(game, episodes=1)
+
+
+def test_a_saved_evaluation_seed_out_of_range_is_a_value_error_naming_the_policy():
+    result = train("ddl", make_game("TTG"), seed=1, episodes=5, eval_episodes=1)
+    arrays = {**result.policy.arrays(), "evaluation_seed": -1}
+    with pytest.raises(ValueError, match=r"saved.npz: not a saved policy \(seed must be an integer in \[0, "):
+        Policy.from_arrays(arrays, "saved.npz")

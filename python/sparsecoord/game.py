@@ -107,8 +107,13 @@ class Game:
         return self.layout.cells
 
     def state_of(self, row: int, col: int) -> int:
-        """The local state at a cell, or -1 on walls and outside the map."""
-        return self.layout.state_at(row, col)
+        """The local state at a cell, or -1 on walls and outside the map (any integer row and
+        column is accepted; a non-integer is a TypeError)."""
+        row, col = check_int("row", row), check_int("col", col)
+        layout = self.layout
+        if not (0 <= row < layout.rows and 0 <= col < layout.cols):
+            return -1
+        return layout.state_at(row, col)
 
     @property
     def starts(self) -> List[int]:

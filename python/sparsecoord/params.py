@@ -7,6 +7,8 @@ import numbers
 from dataclasses import dataclass
 from typing import Any, Dict, Iterable, Literal, Mapping, Optional, Tuple
 
+import numpy as np
+
 from sparsecoord.limits import MAX_COUNT
 
 
@@ -113,9 +115,9 @@ class Param:
                 raise ValueError(f"{self.name} must be {self.allowed()}, got {value!r}")
             return value
         if self.kind == "bool":
-            if not isinstance(value, bool):
+            if not isinstance(value, (bool, np.bool_)):
                 raise TypeError(f"{self.name} must be true or false, got {value!r}")
-            return value
+            return bool(value)
         integral = isinstance(value, numbers.Integral) and not isinstance(value, bool)
         if self.kind == "int" and not integral:
             raise TypeError(f"{self.name} must be {self.allowed()}, got {value!r}")

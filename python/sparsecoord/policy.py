@@ -97,7 +97,7 @@ class Policy:
                              f"{self.local_q[0].shape[0]} states) does not fit game {game.name} "
                              f"({game.n_agents} agents, {game.n_states[0]} states)")
         episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_REPLAY_EPISODES)
-        root = self.evaluation_seed if seed is None else check_seed(seed)
+        root = check_seed(self.evaluation_seed if seed is None else seed)
         raw = _core.play_greedy(game._core, self.coordination, [np.ascontiguousarray(q) for q in self.local_q],
                                 [np.ascontiguousarray(k, dtype=np.int64) for k in self.augmented_keys],
                                 [np.ascontiguousarray(v) for v in self.augmented_values],
@@ -137,7 +137,7 @@ class Policy:
                                          for i in range(agents)],
                        pairs=np.asarray(arrays["pairs"], dtype=np.int64).reshape(-1, 4),
                        related=np.asarray(arrays["related"], dtype=np.int64).reshape(-1, 2),
-                       evaluation_seed=int(arrays["evaluation_seed"]),
+                       evaluation_seed=check_seed(int(arrays["evaluation_seed"])),
                        tie_scale=_scale(arrays, "tie_scale"),
                        augmented_tie_scale=_scale(arrays, "augmented_tie_scale"))
         except (KeyError, ValueError, TypeError) as exc:

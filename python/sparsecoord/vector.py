@@ -130,6 +130,8 @@ def check_vector_actions(actions: Any, shape: "tuple[int, int]") -> npt.NDArray[
         raise TypeError(f"actions must be {allowed}, got dtype {actions.dtype}")
     if actions.shape != shape:
         raise ValueError(f"actions must be {allowed}, got shape {actions.shape}")
+    if not actions.dtype.isnative:  # a big-endian array: its values, in this machine's byte order
+        actions = actions.astype(actions.dtype.newbyteorder("="))
     # One reduction checks both bounds: viewed as unsigned, negative values are huge.
     unsigned = actions.view(np.dtype(f"u{actions.itemsize}"))
     if unsigned.max() >= len(ACTIONS):
