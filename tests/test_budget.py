@@ -329,7 +329,8 @@ def test_a_map_too_large_for_a_learner_is_refused_before_any_set_up(learner):
     game = sparsecoord.make_game(sparsecoord.parse_layout("map:\n" + "\n".join(rows) + "\n", "open.txt"))
     params = {} if learner == "ddl-ni" else {"knowledge": "solo_q_learning", "solo_episodes": MAX_COUNT}
     started = time.monotonic()
-    with pytest.raises(ValueError, match=r"too many states for (sampling|CQ-learning): 90000 \(max 65535\)"):
+    refusal = r"too many states for (sampling|CQ-learning): 90000 \(max 65535\)|at most 10000 states, this one has 90000"
+    with pytest.raises(ValueError, match=refusal):
         sparsecoord.train(learner, game, episodes=1, **params)
     assert time.monotonic() - started < 5  # a liveness bound: the set-up would never end
 

@@ -112,7 +112,7 @@ Identification identify_keeping_samples(Game& game, const DdlConfig& config, std
   const Stopwatch clock;
   report_progress(Phase::Identification, 0, game.n_agents());
   out.metrics = ground_metrics(game, out.sampled.solo, config.metric, config.metric_options);
-  model.degrees = grouped_degrees(out.sampled.samples, out.sampled.solo, out.metrics, config.degree);
+  model.degrees = grouped_degrees(out.sampled.samples, out.sampled.solo, out.metrics, config.degree, interrupted);
   model.coordination = coordinated_states(model.degrees, game.n_agents(), game.n_states(), config.tau, config.scope);
   report_progress(Phase::Identification, game.n_agents(), game.n_agents());
   model.identification_seconds = clock.seconds();

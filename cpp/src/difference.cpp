@@ -71,13 +71,15 @@ double DegreeTerm::operator()(int state, int action, const TransitionStats& obse
 }
 
 std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config) {
+                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config,
+                                         const InterruptCheck& interrupted) {
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
   std::vector<std::pair<std::uint64_t, const TransitionStats*>> groups;
   for (int i = 0; i < samples.n_agents; ++i) {
     DegreeTerm term(solo[i], metrics[i], config.gamma);
     for (int s = 0; s < samples.n_states; ++s) {
+      if (s % kStatesBetweenPolls == 0) poll_interrupt(interrupted);
       // Sorted by key, the actions of one (s_i, j, s_j) become adjacent. The sort is of one
       // state's statistics, which are contiguous: it stays in cache however many there are.
       groups.clear();

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "sparsecoord/ground_metric.hpp"
+#include "sparsecoord/interrupt.hpp"
 #include "sparsecoord/sampling.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/types.hpp"
@@ -32,9 +33,12 @@ struct DegreeEntry {
 };
 
 // D(s_i | j, s_j) for every sampled group of every agent (Algorithm 1, lines 8-14).
-// `metrics[i]` is agent i's ground metric (n_states x n_states).
+// `metrics[i]` is agent i's ground metric (n_states x n_states). Polls `interrupted` every
+// kStatesBetweenPolls states.
 std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
-                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config);
+                                         const std::vector<GroundCost>& metrics, const DegreeConfig& config,
+                                         const InterruptCheck& interrupted = {});
+inline constexpr int kStatesBetweenPolls = 1024;
 
 // D(s_i) of Definition 3 with the other agents marginalised out (no grouping).
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
