@@ -197,3 +197,19 @@ def mutate(text: str, edits: "list[tuple[int, str]]") -> bytes:
                 min_size=1, max_size=6))
 def test_near_valid_maps_parse_or_fail_with_a_located_message(text, edits):
     check_parse(mutate(text, edits))
+
+
+@given(st.text(max_size=40))
+@settings(max_examples=150, deadline=None)
+def test_any_name_line_gives_a_clean_name_or_a_one_line_error(name):
+    """A layout's name reaches run keys, tables and terminals: it is kept as written when it
+    holds no control character, else refused with the offending text escaped."""
+    from sparsecoord.text import has_control
+
+    text = f"name: {name}\nmap:\n1a\n2b\n"
+    try:
+        layout = sparsecoord.parse_layout(text, "fuzz.txt")
+    except ValueError as exc:
+        assert "\n" not in str(exc) and not has_control(str(exc))
+        return
+    assert not has_control(layout.name) and layout.name == name.strip(" ")  # the parser trims spaces

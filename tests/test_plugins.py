@@ -4,6 +4,8 @@ recorded with its distribution and everything else keeps working."""
 import textwrap
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import sparsecoord
 from sparsecoord import plugins
@@ -201,3 +203,37 @@ def test_a_plugin_that_exits_or_parses_the_command_line_does_not_stop_the_host(t
     assert failures["argparse"].startswith("SystemExit: 2 (it printed: theirs: error: the following arguments")
     assert failures["hook_exits"] == "its hook raised SystemExit: 4"
     assert "TTG" in plugins.registry().games and "iql" in plugins.registry().learners
+
+
+@given(name=st.text(max_size=20), outcome=st.sampled_from(["return", "raise", "exit", "register twice"]))
+@settings(max_examples=80, deadline=None)
+def test_any_plugin_learner_is_registered_cleanly_or_recorded_as_a_failure(name, outcome):
+    """Whatever a hook does (register a learner of any name, raise, exit), building the
+    registry never raises, every registered name is printable, and a refusal is recorded."""
+    from sparsecoord.text import has_control
+
+    class Anything(sparsecoord.Learner):
+        parameters = ()
+
+        def run(self, game, **kwargs):
+            raise NotImplementedError
+
+    Anything.name = name
+
+    def hook(register):
+        register(Anything)
+        if outcome == "register twice":
+            register(Anything)
+        if outcome == "raise":
+            raise RuntimeError("hook broke")
+        if outcome == "exit":
+            raise SystemExit(5)
+
+    reg = plugins.Registry()
+    impl = type("Impl", (), {"function": staticmethod(hook), "plugin_name": "fuzz"})()
+    plugins._call_hook(reg, impl, plugins._learner_registrar(reg, plugins.Source("fuzz", "fuzz 1.0")))
+    assert all(not has_control(entry.name) for entry in reg.learners.values())
+    valid = bool(name.strip()) and not has_control(name)
+    assert (name.lower() in reg.learners) == valid
+    if not valid or outcome in ("raise", "exit", "register twice"):
+        assert reg.failures
