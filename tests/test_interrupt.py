@@ -6,6 +6,8 @@ import sys
 import time
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from conftest import default_sigint
 
@@ -37,3 +39,42 @@ def test_ctrl_c_interrupts_a_training_run_promptly(learner, game, episodes, with
     assert proc.returncode == 3, err
     assert "interrupted" in out
     assert time.monotonic() - sent < within
+
+
+SET_UP = """
+import sys, sparsecoord
+print("started", flush=True)
+try:
+    sparsecoord.train({learner!r}, sparsecoord.make_game({game!r}, rho=0.8), episodes=1, eval_episodes=0, **{params!r})
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(3)
+"""
+
+
+@pytest.fixture(scope="module")
+def snake_file(tmp_path_factory):
+    """A corridor 20,000 cells long: value iteration takes about 20 s on it."""
+    from conftest import layout_text, snake_rows
+
+    path = tmp_path_factory.mktemp("snake") / "snake.txt"
+    path.write_text(layout_text(snake_rows(200, 100)))
+    return str(path)
+
+
+@given(phase=st.sampled_from(["value iteration", "solo Q-learning"]), delay=st.sampled_from([0.5, 1.5]))
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+def test_ctrl_c_stops_every_set_up_phase_promptly(snake_file, phase, delay):
+    learner, game, params = (("iql", snake_file, {}) if phase == "value iteration" else
+                             ("cq", "CMU", {"knowledge": "solo_q_learning", "solo_episodes": 10**9}))
+    script = SET_UP.format(learner=learner, game=game, params=params)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, preexec_fn=default_sigint)
+    assert proc.stdout.readline().strip() == "started"
+    time.sleep(delay)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 3, err
+    assert "interrupted" in out
+    assert time.monotonic() - sent < 5.0  # a liveness bound: the phase itself lasts about 20 s or for ever
