@@ -98,7 +98,7 @@ VARIANTS: Tuple[Variant, ...] = (
             "every visit after a rejection: the most augmented states of any CQ reading",
             game={"reward_noise": 1.0}, params={"joint_sampling": "after_detection"}, learners=("cq",)),
     Variant("standing_collisions=True,reward_noise=1,bootstrap=next_state,joint_sampling=after_detection",
-            "the game closest to the paper's CQ on ISR and CIT (LAYOUTS.md's collision rule, noisy rewards), with "
+            "the game closest to the paper's CQ on ISR and CIT (the public benchmarks' strict collision rule, noisy rewards), with "
             "CQ bootstrapping from the next augmented entry and feeding joint windows at every visit after a "
             "rejection; every learner in the same game",
             game={"standing_collisions": True, "reward_noise": 1.0},

@@ -31,7 +31,7 @@ def cq_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "
 
 
 class CQ(CoreLearner):
-    """CQ-learning: augments (s_k, (l, s_l)) when both t-tests reject (ALGORITHMS.md)."""
+    """CQ-learning: augments (s_k, (l, s_l)) when both t-tests reject (docs/algorithms.md)."""
 
     name = "cq"
     coordination = "pairwise"

@@ -1,5 +1,5 @@
 // CQ-learning (De Hauwere, Vrancx & Nowé 2010, "Learning multi-agent state space
-// representations"), as ALGORITHMS.md specifies it. Every agent starts from its individual
+// representations"), as docs/algorithms.md describes it. Every agent starts from its individual
 // optimal Q and its solo expected rewards E[R(s, a)], and detects online, while learning:
 //   1. per (s_k, a_k), a sliding window of the last N rewards;
 //   2. once full, a one-sample two-sided Student t-test of its mean against E[R(s_k, a_k)];
@@ -76,7 +76,7 @@ LearningConfig cq_learning_defaults();  // UpdateRule::CQ, AugmentedInit::Local
 
 // When the rewards of (s_k, a_k) go to the joint windows.
 enum class JointSampling {
-  OnRejection,     // at the steps where the (s_k, a_k) window rejects (ALGORITHMS.md)
+  OnRejection,     // at the steps where the (s_k, a_k) window rejects (docs/algorithms.md)
   AfterDetection,  // from its first rejection on, at every visit of (s_k, a_k)
 };
 

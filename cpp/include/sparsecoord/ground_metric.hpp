@@ -1,5 +1,5 @@
 // The ground metric d over an agent's local states under which eq. (4)'s Kantorovich term
-// is taken (ALGORITHMS.md): discrete 0/1 (K is then total variation — the paper's default
+// is taken (docs/algorithms.md): discrete 0/1 (K is then total variation — the paper's default
 // reading), move distance on the map, or the Ferns et al. bisimulation metric of the solo MDP.
 #pragma once
 

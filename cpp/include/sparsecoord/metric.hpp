@@ -1,7 +1,7 @@
 // Ground metrics over one agent's local states, for the Kantorovich term K_d of the model
 // difference degree (paper eq. 4):
 //   - discrete (0/1): K_d is then the total-variation distance (the default, see
-//     ALGORITHMS.md);
+//     docs/algorithms.md);
 //   - shortest-path distance on the map: just an n x n matrix (all-pairs BFS from the
 //     layout), passed to the transport solver as it is;
 //   - the bisimulation metric of the agent's solo MDP (Ferns, Panangaden & Precup 2004).

@@ -1,5 +1,5 @@
 // MTGA, model transfer-based game abstraction (Hu, Gao & An 2015), as the DDL paper ran it
-// for comparison (§4.1; ALGORITHMS.md):
+// for comparison (§4.1; docs/algorithms.md):
 //   1. sampling shared with DDL (L episodes, epsilon-greedy on the individual Q), and per
 //      agent the empirical local model with the other agents marginalised out;
 //   2. in the empirical and in the solo model separately, the distance between every pair of
