@@ -136,7 +136,8 @@ def test_the_default_bound_cannot_refuse_on_the_paper_maps():
 def test_a_default_run_on_the_largest_joint_state_of_the_paper_finishes(learner):
     game = sparsecoord.make_game("NTU", rho=0.8, sigma=-10.0)  # 4 agents: the most joint states
     summary = sparsecoord.train(learner, game, episodes=2000, eval_episodes=20).summary
-    assert sum(summary["augmented_entries"]) > 0
+    assert 0 < sum(summary["augmented_entries"]) < DEFAULT_MAX_ENTRIES // 1000  # far inside the bound
+    assert summary["reached"] == [1.0] * 4  # and the run did its job
 
 
 @pytest.mark.parametrize("bad", [0, -1])

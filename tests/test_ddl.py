@@ -137,14 +137,20 @@ def test_min_samples_drops_sparsely_sampled_groups():
 
 
 def test_metric_choice_changes_the_transport_term_only():
-    game = sparsecoord.make_game("TTG", rho=1.0, sigma=0.0)
-    discrete = sparsecoord.degrees(game, seed=0)
-    path = sparsecoord.degrees(game, seed=0, metric="shortest_path")
-    bisim = sparsecoord.degrees(game, seed=0, metric="bisimulation")
-    # same samples, same groups; a blocked move costs one step of distance under both metrics
-    np.testing.assert_array_equal(discrete.state, path.state)
-    assert path.degree.max() >= discrete.degree.max() - 1e-12
-    assert bisim.degree.max() > 0
+    # a colliding agent goes back to its start, several moves from where it meant to go
+    game = sparsecoord.make_game("TTG", rho=1.0, sigma=-10.0, reset="start")
+    metrics = ("discrete", "shortest_path", "bisimulation")
+    tables = {m: sparsecoord.degrees(game, seed=0, metric=m) for m in metrics}
+    discrete, path = tables["discrete"], tables["shortest_path"]
+    for table in tables.values():  # the same samples behind the same groups
+        for column in ("agent", "state", "partner", "partner_state", "samples", "actions"):
+            np.testing.assert_array_equal(getattr(table, column), getattr(discrete, column))
+    # distinct states are at least one move apart: the move distance never lowers K below TV
+    assert np.all(path.degree >= discrete.degree - 1e-12) and np.any(path.degree > discrete.degree)
+    # without the transport term (gamma 0 in eq. 4) the metric cannot matter at all
+    flat = {m: sparsecoord.degrees(game, seed=0, metric=m, gamma=0.0).degree for m in metrics}
+    assert all(np.array_equal(flat["discrete"], flat[m]) for m in metrics)
+    assert not np.array_equal(flat["discrete"], discrete.degree)
 
 
 @pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "mtga"])

@@ -9,8 +9,6 @@ seen), never with a count's value, so a large bound costs nothing until it is us
 
 MAX_COUNT = 10**9
 MAX_SEED = 2**64 - 1  # seeds are unsigned 64-bit integers
-MAX_AGENTS = 8  # the layout format's starts '1'..'8'
-MAX_LAYOUT_CELLS = 2**24  # rows x cols of a map, walls included (4096 x 4096)
 #: peak memory of one augmented entry, measured (docs/limits.md): its hash-table node in the
 #: core and its copy in the arrays handed to Python, which coexist at the end of a run
 PEAK_BYTES_PER_ENTRY = 250

@@ -45,11 +45,6 @@ def thin_walls(layout: Layout) -> np.ndarray:
     return blocked
 
 
-def has_thin_walls(layout: Layout) -> bool:
-    """True when some move between two free neighbouring cells is blocked."""
-    return bool(thin_walls(layout).any())
-
-
 def _cell_glyphs(layout: Layout, positions: Optional[Sequence[int]]) -> "list[list[str]]":
     cells = layout.cells
     glyphs = np.full((layout.rows, layout.cols), WALL)

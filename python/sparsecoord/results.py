@@ -16,7 +16,6 @@ from sparsecoord.limits import MAX_SEED
 if TYPE_CHECKING:
     from sparsecoord.policy import Policy
 
-CURVE_FIELDS = ("steps", "reward", "collisions", "arps")
 #: the version of the files RunResult.save writes (load refuses other versions)
 RUN_FORMAT = 1
 

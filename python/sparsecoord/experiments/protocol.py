@@ -22,8 +22,6 @@ TWO_AGENT_GAMES: Tuple[str, ...] = PAPER_GAMES[:6]
 FIGURE_GAMES: Tuple[str, ...] = ("TTG", "TR", "HG", "CMU")
 #: the games of Figure 3 (model difference degrees of agent 1)
 DEGREE_GAMES: Tuple[str, ...] = ("TTG", "TR", "HG")
-#: the games of Table 2
-RUNTIME_GAMES: Tuple[str, ...] = ("TTG", "ISR", "CMU", "NJU", "NTU")
 
 
 # -- scenarios --------------------------------------------------------------------------------
