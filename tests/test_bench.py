@@ -325,7 +325,7 @@ def test_ctrl_c_on_a_terminal_stops_the_worker_pool(tmp_path):
                 break
         workers = _children(proc.pid)
         deadline = time.monotonic() + 20  # spawned workers take a while to start on a loaded machine
-        while workers is not None and len(workers) < 2 and time.monotonic() < deadline:
+        while len(workers) < 2 and time.monotonic() < deadline:
             time.sleep(0.2)
             workers = _children(proc.pid)
         time.sleep(0.5)
@@ -336,18 +336,15 @@ def test_ctrl_c_on_a_terminal_stops_the_worker_pool(tmp_path):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode == 130, err
-    if workers is not None:  # psutil (it comes with dask[distributed]) lists the worker processes
-        assert len(workers) == 2 and _all_gone(workers, timeout=5)
+    assert len(workers) == 2 and _all_gone(workers, timeout=5)
     assert "interrupted: 0 runs finished" in rest
     assert time.monotonic() - sent < 15
     assert "Traceback" not in err
 
 
 def _children(pid):
-    try:
-        import psutil
-    except ImportError:
-        return None
+    import psutil  # a test extra: the worker check never skips
+
     return [p for p in psutil.Process(pid).children(recursive=True) if "spawn_main" in " ".join(p.cmdline())]
 
 

@@ -13,26 +13,36 @@ from conftest import default_sigint
 
 TRAINING = """
 import sys, sparsecoord
+from sparsecoord.watch import watching
+
+def seen(snapshot):  # each phase the core reports, once: the run is inside that loop now
+    if snapshot.phase != seen.last:
+        seen.last = snapshot.phase
+        print("in the core:", snapshot.phase, flush=True)
+
+seen.last = "idle"
 print("started", flush=True)
 try:
-    sparsecoord.train({learner!r}, {game!r}, episodes={episodes}, eval_episodes=0)
+    with watching(seen, 0.05):
+        sparsecoord.train({learner!r}, {game!r}, episodes={episodes}, eval_episodes=0)
 except KeyboardInterrupt:
     print("interrupted", flush=True)
     sys.exit(3)
 """
 
 
-@pytest.mark.parametrize("learner, game, episodes, within", [
-    ("ddl", "CMU", 10_000_000, 10.0),  # learning
+@pytest.mark.parametrize("learner, game, episodes, phase, within", [
+    ("ddl", "CMU", 10_000_000, "learning", 10.0),
     # MTGA's one-step state distances: about 10 s for the 4,264 states of this map, checked per state
-    ("mtga", "rooms-70x70-a2-s0", 0, 5.0),
+    ("mtga", "rooms-70x70-a2-s0", 0, "identification", 5.0),
 ])
-def test_ctrl_c_interrupts_a_training_run_promptly(learner, game, episodes, within):
+def test_ctrl_c_interrupts_a_training_run_promptly(learner, game, episodes, phase, within):
     script = TRAINING.format(learner=learner, game=game, episodes=episodes)
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, preexec_fn=default_sigint)
     assert proc.stdout.readline().strip() == "started"
-    time.sleep(2.0)
+    while proc.stdout.readline().strip() != f"in the core: {phase}":  # the core's own progress, not a sleep
+        assert proc.poll() is None, proc.stderr.read()
     sent = time.monotonic()
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)

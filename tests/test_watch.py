@@ -121,10 +121,18 @@ def test_intervals_are_checked(value, error):
 
 
 def test_interval_zero_watches_nothing():
+    """No watcher thread at all, whatever the block takes (a positive interval starts one)."""
+    import threading
+
+    def watchers():
+        return [t for t in threading.enumerate() if t.name == "sparsecoord-progress"]
+
     calls = []
     with watching(calls.append, 0):
-        time.sleep(0.03)
-    assert calls == []
+        assert watchers() == []
+    with watching(calls.append, 3600):
+        assert len(watchers()) == 1
+    assert watchers() == [] and calls == []
 
 
 def test_snapshots_read_as_a_progress_line():
