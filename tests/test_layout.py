@@ -199,7 +199,7 @@ def test_near_valid_maps_parse_or_fail_with_a_located_message(text, edits):
     check_parse(mutate(text, edits))
 
 
-@given(st.text(max_size=40))
+@given(st.text(max_size=40).filter(lambda text: "\n" not in text and "\r" not in text))  # one line
 @settings(max_examples=150, deadline=None)
 def test_any_name_line_gives_a_clean_name_or_a_one_line_error(name):
     """A layout's name reaches run keys, tables and terminals: it is kept as written when it
@@ -212,4 +212,4 @@ def test_any_name_line_gives_a_clean_name_or_a_one_line_error(name):
     except ValueError as exc:
         assert "\n" not in str(exc) and not has_control(str(exc))
         return
-    assert not has_control(layout.name) and layout.name == name.strip(" ")  # the parser trims spaces
+    assert not has_control(layout.name) and layout.name == name.strip(" \t")  # the parser trims blanks

@@ -200,8 +200,19 @@ STUDIES = STUDY_PARTS  # run under the paper preset only
 
 @pytest.fixture(scope="module")
 def tiny_paper(tmp_path_factory):
+    """One tiny paper run for the module, into a directory where a bench call left two runs
+    of the same protocol (the paper must reuse them); ``printed`` is what it wrote."""
+    import contextlib
+    import io
+
     out = tmp_path_factory.mktemp("paper")
-    assert main(["paper", "--out", str(out), *TINY]) == 0
+    assert main(["bench", "--learners", "ddl", "--games", "TTG", "--scenario", "no-penalty", "--runs", "2",
+                 "--episodes", "60", "--eval-episodes", "5", "--max-steps", "300", "--workers", "1",
+                 "--out", str(out), "--no-report", "--progress", "0"]) == 0
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main(["paper", "--out", str(out), *TINY]) == 0
+    (out / "printed.txt").write_text(printed.getvalue())
     return out
 
 
@@ -248,15 +259,10 @@ def test_the_figures_are_written_linked_and_embedded(tiny_paper):
     assert "<table>" in page and 'src="report-figures' not in page  # self-contained
 
 
-def test_a_second_call_runs_nothing_and_bench_runs_are_shared(tmp_path, capsys):
-    assert main(["bench", "--learners", "ddl", "--games", "TTG", "--scenario", "no-penalty", "--runs", "2",
-                 "--episodes", "60", "--eval-episodes", "5", "--max-steps", "300", "--workers", "1",
-                 "--out", str(tmp_path), "--no-report", "--progress", "0"]) == 0
-    capsys.readouterr()
-    assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
-    assert "326 runs in 9 experiments, 324 to run" in capsys.readouterr().out
-    assert main(["paper", "--out", str(tmp_path), *TINY]) == 0
-    assert "0 to run" in capsys.readouterr().out
+def test_bench_runs_are_shared_and_a_second_call_runs_nothing(tiny_paper, capsys):
+    assert "326 runs in 9 experiments, 324 to run" in (tiny_paper / "printed.txt").read_text()
+    assert main(["paper", "--out", str(tiny_paper), *TINY]) == 0
+    assert "326 runs in 9 experiments, 0 to run" in capsys.readouterr().out
 
 
 def test_bad_options_are_one_line_errors(tmp_path, capsys):
