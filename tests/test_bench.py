@@ -153,25 +153,6 @@ def test_results_do_not_depend_on_the_executor(tmp_path):
 
 
 # -- failures and interruptions -----------------------------------------------------------------
-FLAKY_PLUGIN = """
-    from sparsecoord import hookimpl
-    from sparsecoord_learners.ddl import DDL
-
-    class Flaky(DDL):
-        "DDL that breaks on ISR."
-        name = "flaky"
-
-        def run(self, game, **kwargs):
-            if game.name == "ISR":
-                raise RuntimeError("flaky learner cannot handle ISR")
-            return super().run(game, **kwargs)
-
-    @hookimpl
-    def register_learners(register):
-        register(Flaky)
-"""
-
-
 def install_plugin(tmp_path, monkeypatch, module, source):
     """A plugin from a fake installed distribution, visible to worker processes too."""
     site = tmp_path / "site"
@@ -184,16 +165,20 @@ def install_plugin(tmp_path, monkeypatch, module, source):
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH")])))
 
 
-@pytest.fixture
-def flaky_learner(tmp_path, monkeypatch, fresh_plugins):
-    install_plugin(tmp_path, monkeypatch, "flaky_plugin", FLAKY_PLUGIN)
-
-
 HOSTILE_PLUGIN = """
     import os
 
     from sparsecoord import hookimpl
     from sparsecoord_learners.ddl import DDL
+
+    class Flaky(DDL):
+        "DDL that breaks on ISR."
+        name = "flaky"
+
+        def run(self, game, **kwargs):
+            if game.name == "ISR":
+                raise RuntimeError("flaky learner cannot handle ISR")
+            return super().run(game, **kwargs)
 
     class Exits(DDL):
         "DDL that calls sys.exit on ISR."
@@ -225,14 +210,18 @@ HOSTILE_PLUGIN = """
 
     @hookimpl
     def register_learners(register):
-        for learner in (Exits, Dies, Opaque):
+        for learner in (Flaky, Exits, Dies, Opaque):
             register(learner)
 """
 
 
 @pytest.fixture
 def hostile_learners(tmp_path, monkeypatch, fresh_plugins):
+    """Learners that fail in every way a run can, from a fake installed distribution."""
     install_plugin(tmp_path, monkeypatch, "hostile_plugin", HOSTILE_PLUGIN)
+
+
+flaky_learner = hostile_learners
 
 
 @pytest.mark.parametrize("workers", ["1", "2"])
@@ -280,7 +269,7 @@ def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path, capsys, flaky
     [failed] = ResultsStore(out).failed().values()
     assert failed["key"] == "flaky/ISR/stochastic/0" and failed["error"]["type"] == "RuntimeError"
     assert failed["error"]["message"] == "flaky learner cannot handle ISR"
-    assert "flaky_plugin.py" in failed["error"]["traceback"] and "curves" not in failed
+    assert "hostile_plugin.py" in failed["error"]["traceback"] and "curves" not in failed
     assert set(ResultsStore(out).finished()) == {"flaky/TTG/stochastic/0", "ddl/TTG/stochastic/0",
                                                  "ddl/ISR/stochastic/0"}
 
