@@ -92,3 +92,21 @@ def test_numpy_booleans_are_booleans_for_a_parameter_as_for_a_game_option():
     flag = Param("flag", True, "bool", "a switch")
     assert flag.check(np.bool_(False)) is False
     assert sparsecoord.make_game("TTG", swap_collisions=np.bool_(False)).options["swap_collisions"] is False
+
+
+@pytest.mark.parametrize("text, value", [("true", True), ("Yes", True), ("on", True), ("1", True),
+                                         ("false", False), ("NO", False), ("off", False), ("0", False)])
+def test_one_boolean_parser_serves_learner_parameters_and_game_options(text, value):
+    from sparsecoord.game import parse_game_options
+    from sparsecoord.params import parse_assignments
+
+    declared = registry().learners["ddl"].learner.parameters
+    assert parse_assignments("ddl", declared, [f"coordinate_collisions={text}"]) == {"coordinate_collisions": value}
+    assert parse_game_options([f"standing_collisions={text}"]) == {"standing_collisions": value}
+
+
+def test_a_word_that_is_not_a_boolean_names_the_words_allowed():
+    from sparsecoord.game import parse_game_options
+
+    with pytest.raises(ValueError, match=r"game option swap_collisions must be true or false \(true/yes/on/1 or"):
+        parse_game_options(["swap_collisions=maybe"])

@@ -19,11 +19,11 @@ from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
-from sparsecoord.params import PRESETS
-from sparsecoord.text import printable
 from sparsecoord.layout import load_layout
-from sparsecoord.limits import MAX_COUNT
+from sparsecoord.limits import DEFAULT_MAX_STEPS, MAX_COUNT
+from sparsecoord.params import PRESETS
 from sparsecoord.plugins import registry
+from sparsecoord.text import printable
 from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
 
 EXIT_ERROR = 2  # the message says what to change
@@ -240,7 +240,8 @@ def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: f
     parser.add_argument("--rho", type=float, default=rho, help=f"move success probability (default {rho})")
     parser.add_argument("--sigma", type=float, default=sigma, help=f"collision reward (default {sigma})")
     parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
-    parser.add_argument("--max-steps", type=int, default=50_000, help="step limit per episode")
+    parser.add_argument("--max-steps", type=int, default=DEFAULT_MAX_STEPS,
+                        help=f"step limit per episode (default {DEFAULT_MAX_STEPS:,}, the paper's)")
     add_game_option_argument(parser)
     parser.add_argument("--preset", choices=PRESETS, default="default",
                         help="the reading of the paper the learner's parameters and the game options start from: "

@@ -14,7 +14,7 @@ import numpy.typing as npt
 
 from sparsecoord import _core
 from sparsecoord.layout import Layout, load_layout
-from sparsecoord.limits import MAX_COUNT, MAX_REWARD, MAX_SEED
+from sparsecoord.limits import DEFAULT_MAX_STEPS, MAX_COUNT, MAX_REWARD, MAX_SEED
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -169,7 +169,7 @@ OPTION_DEFAULTS: Dict[str, Any] = {
     "swap_collisions": True,
     "standing_collisions": False,
     "unilateral": False,
-    "max_steps": 50_000,
+    "max_steps": DEFAULT_MAX_STEPS,
     "reward_noise": 0.0,  # std of normal noise on every reward
 }
 
@@ -197,13 +197,11 @@ def parse_game_options(assignments: Iterable[str]) -> Dict[str, Any]:
 
 
 def _option_value(name: str, text: str) -> Any:
+    from sparsecoord.params import parse_bool
+
     default = OPTION_DEFAULTS[name]
     if isinstance(default, bool):
-        if text.lower() in ("true", "yes", "on", "1"):
-            return True
-        if text.lower() in ("false", "no", "off", "0"):
-            return False
-        raise ValueError(f"game option {name} must be true or false, got {text!r}")
+        return parse_bool(text, f"game option {name}")
     if name in ("goal_reward", "reward_noise"):
         try:
             return float(text)

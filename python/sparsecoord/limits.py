@@ -29,3 +29,5 @@ MAX_LAYOUT_BYTES = 64 * 2**20
 #: the largest magnitude of a reward (sigma, goal_reward) and of reward_noise's spread: sums
 #: over 10^9 steps of 10^9 episodes stay finite (the core's kMaxReward)
 MAX_REWARD = 1e12
+#: the paper's step limit per episode (§4.1), every game's and protocol's default
+DEFAULT_MAX_STEPS = 50_000

@@ -31,6 +31,22 @@ class _Same:
 SAME: Any = _Same()
 
 
+#: how command-line text says true or false (--set, --game-option): one parser for both
+TRUE_WORDS = ("true", "yes", "on", "1")
+FALSE_WORDS = ("false", "no", "off", "0")
+
+
+def parse_bool(text: str, name: str) -> bool:
+    """``text`` as a boolean; ValueError naming ``name`` and the words allowed."""
+    lowered = text.strip().lower()
+    if lowered in TRUE_WORDS:
+        return True
+    if lowered in FALSE_WORDS:
+        return False
+    raise ValueError(f"{name} must be true or false ({'/'.join(TRUE_WORDS)} or {'/'.join(FALSE_WORDS)}), "
+                     f"got {text!r}")
+
+
 def check_preset(preset: Any) -> str:
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {', '.join(map(repr, PRESETS))}, got {preset!r}")
@@ -148,10 +164,7 @@ class Param:
             except ValueError:
                 raise ValueError(f"{self.name} must be {self.allowed()}, got {text!r}") from None
         if self.kind == "bool":
-            lowered = text.strip().lower()
-            if lowered not in ("true", "false", "1", "0", "yes", "no"):
-                raise ValueError(f"{self.name} must be true or false, got {text!r}")
-            return lowered in ("true", "1", "yes")
+            return parse_bool(text, self.name)
         return self.check(text)
 
 

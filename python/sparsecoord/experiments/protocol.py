@@ -12,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Mapping, Optional, Tuple
 
+from sparsecoord.limits import DEFAULT_MAX_STEPS
+
 #: the paper's learners, and the order of its Table 1 rows
 PAPER_LEARNERS: Tuple[str, ...] = ("ddl", "ddl-ni", "cq", "mtga")
 TABLE_ORDER: Tuple[str, ...] = ("cq", "mtga", "ddl", "ddl-ni")
@@ -56,7 +58,7 @@ class Protocol:
     eval_episodes: int = 1_000
     runs: int = 10
     seed: int = 0
-    max_steps: int = 50_000
+    max_steps: int = DEFAULT_MAX_STEPS
 
     def identity(self) -> Dict[str, int]:
         """What every run in one results directory must share (``runs`` may grow)."""
