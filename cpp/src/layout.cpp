@@ -44,35 +44,37 @@ std::string hex_digits(unsigned char byte) {
   return {kDigits[byte >> 4], kDigits[byte & 0xF]};
 }
 
+// A terminal control at text[at] (reading no further than `end`): C0 (below space) or DEL, one
+// byte, or C1 (U+0080-U+009F, bytes C2 80-9F in UTF-8), two bytes; 0 when there is none.
+// Names and provenance lines reach terminals, so they may hold none.
+std::size_t control_at(const std::string& text, std::size_t at, std::size_t end) {
+  const auto byte = static_cast<unsigned char>(text[at]);
+  if (byte < 0x20 || byte == 0x7F) return 1;
+  if (byte != 0xC2 || at + 1 >= end) return 0;
+  const auto next = static_cast<unsigned char>(text[at + 1]);
+  return next >= 0x80 && next <= 0x9F ? 2 : 0;
+}
+
+bool has_control(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (control_at(text, i, text.size())) return true;
+  return false;
+}
+
 // The offending text for an error message: shortened, so a huge line is not echoed whole.
-// Control characters are escaped (\xNN) so that the message prints as one clean line.
+// Control characters are escaped (\xNN, \u00NN) so that the message prints as one clean line.
 std::string quote(const std::string& text) {
   std::size_t cut = std::min(text.size(), kQuoteLimit);
   while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
   std::string shown;
   for (std::size_t i = 0; i < cut; ++i) {
-    const auto byte = static_cast<unsigned char>(text[i]);
-    const auto next = i + 1 < cut ? static_cast<unsigned char>(text[i + 1]) : 0;
-    if (byte == 0xC2 && next >= 0x80 && next <= 0x9F) {  // a C1 control, U+0080-U+009F
-      shown += "\\u00" + hex_digits(next);
-      ++i;
-    } else {
-      shown += (byte < 0x20 || byte == 0x7F) ? "\\x" + hex_digits(byte) : std::string(1, text[i]);
-    }
+    const std::size_t control = control_at(text, i, cut);
+    if (control == 2) shown += "\\u00" + hex_digits(static_cast<unsigned char>(text[++i]));
+    else if (control == 1) shown += "\\x" + hex_digits(static_cast<unsigned char>(text[i]));
+    else shown += text[i];
   }
   if (cut == text.size()) return "'" + shown + "'";
   return "'" + shown + "...' (" + std::to_string(text.size()) + " bytes)";
-}
-
-// A terminal control: C0 (below space), DEL, or C1 (U+0080-U+009F, bytes C2 80-9F in UTF-8).
-// Names and provenance lines reach terminals, so they may hold none.
-bool has_control(const std::string& text) {
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto byte = static_cast<unsigned char>(text[i]);
-    if (byte < 0x20 || byte == 0x7F) return true;
-    if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) <= 0x9F) return true;
-  }
-  return false;
 }
 
 // The name a layout without a 'name:' line takes: its source's file name without directories
@@ -82,16 +84,11 @@ std::string stem_of(const std::string& source) {
   std::string base = slash == std::string::npos ? source : source.substr(slash + 1);
   const std::size_t dot = base.rfind('.');
   if (dot != std::string::npos && dot > 0) base.erase(dot);
-  std::string name;  // a file name may hold control characters too: they become '_'
+  std::string name;  // a file name may hold control characters too: each becomes '_'
   for (std::size_t i = 0; i < base.size(); ++i) {
-    const auto byte = static_cast<unsigned char>(base[i]);
-    const bool c1 = byte == 0xC2 && i + 1 < base.size() && static_cast<unsigned char>(base[i + 1]) <= 0x9F;
-    if (byte < 0x20 || byte == 0x7F || c1) {
-      name += '_';
-      i += c1;
-    } else {
-      name += base[i];
-    }
+    const std::size_t control = control_at(base, i, base.size());
+    name += control ? '_' : base[i];
+    if (control == 2) ++i;
   }
   return name.empty() ? "layout" : name;
 }

@@ -527,12 +527,8 @@ def _collect(spec: RunSpec, future: Future, store: "ResultsStore", progress: "Pr
         outcome = {"record": failure_record(spec, exc), "curves": None}
     if queue.alone is spec:
         queue.alone = None
-    record = outcome["record"]
-    try:
-        store.append(record, outcome["curves"], outcome.get("policy"))
-    except (TypeError, ValueError) as exc:  # the record cannot be written: keep its failure instead
-        record = failure_record(spec, TypeError(f"the run's record cannot be stored: {exc}"))
-        store.append(record)
+    record = outcome["record"]  # storable: execute_run turned any record that is not into a failure
+    store.append(record, outcome["curves"], outcome.get("policy"))
     ok = record["status"] == "ok"
     if ok:
         tally.finished += 1
