@@ -341,7 +341,9 @@ def test_the_demo_plays_a_bounded_number_of_episodes(capsys):
     from sparsecoord.demo import MAX_DEMO_EPISODES
 
     assert main(["demo", "TTG", "--episodes", "10000000000"]) == 2
-    assert f"episodes must be an integer in [1, {MAX_DEMO_EPISODES}], got 10000000000" in capsys.readouterr().err
+    captured = capsys.readouterr()
+    assert f"episodes must be an integer in [1, {MAX_DEMO_EPISODES}], got 10000000000" in captured.err
+    assert captured.out == ""  # refused before the map is drawn
 
 
 def test_a_replay_of_a_livelocked_policy_stops_at_its_step_bound():

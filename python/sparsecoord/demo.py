@@ -41,5 +41,6 @@ def random_episodes(game: Game, episodes: int, seed: int, echo: Callable[[str], 
 
 
 def run_demo(game: Game, episodes: int, seed: int, echo: Callable[[str], None] = print) -> List[dict]:
+    episodes = check_int("episodes", episodes, minimum=1, maximum=MAX_DEMO_EPISODES)  # before anything is shown
     echo(f"{game!r}\n{render(game.layout)}\n")
     return random_episodes(game, episodes, seed, echo)
