@@ -102,6 +102,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/cq.cpp
   cpp/src/mtga.cpp
   cpp/src/baselines.cpp
+  cpp/src/presets.cpp
 )
 add_library(sparsecoord_core STATIC ${SPARSECOORD_CORE_SOURCES})
 add_library(sparsecoord::core ALIAS sparsecoord_core)

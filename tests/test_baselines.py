@@ -7,14 +7,14 @@ import pytest
 import sparsecoord
 from sparsecoord import _core
 from sparsecoord.cli import main
-from sparsecoord_learners.baselines import JSQ, IQL, baseline_config
+from sparsecoord_learners.baselines import JSQ, IQL
 from sparsecoord.params import resolve
 
 
 def raw_run(learner, game, seed=0, episodes=200, eval_episodes=5, **params):
-    cfg = baseline_config(resolve(learner.name, learner.parameters, params), episodes=episodes,
-                          eval_episodes=eval_episodes)
-    return learner.core_run(game._core, cfg, seed)
+    cfg = learner().core_config(resolve(learner.name, learner.parameters, params), episodes=episodes,
+                                eval_episodes=eval_episodes)
+    return learner.core_run(game.core, cfg, seed)
 
 
 @pytest.fixture

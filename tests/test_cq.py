@@ -112,7 +112,7 @@ def test_window_t_statistic_and_test_match_scipy(values, expected):
         window.push(v)
     last = np.array(values[-20:])
     test = _core.OneSampleTTest(20, 0.01)
-    t = window.t_statistic(expected)
+    t = window.t_statistic(expected, 0.0)
     if np.all(last == last[0]):  # no variance: decided by the value alone
         assert window.constant
         assert t == (0.0 if last[0] == expected else math.copysign(math.inf, last[0] - expected))
@@ -131,9 +131,9 @@ def test_constant_window_equal_to_the_expectation_never_rejects():
         window.push(16.0)
     test = _core.OneSampleTTest(20, 0.01)
     assert window.variance() == 0.0
-    assert window.t_statistic(16.0) == 0.0 and not test.rejects(window.t_statistic(16.0))
-    assert window.t_statistic(0.8 * 20) == 0.0  # E[R] = rho * goal reward, up to round-off
-    assert window.t_statistic(0.0) == math.inf and test.rejects(window.t_statistic(0.0))
+    assert window.t_statistic(16.0, 0.0) == 0.0 and not test.rejects(window.t_statistic(16.0, 0.0))
+    assert window.t_statistic(0.8 * 20, 0.0) == 0.0  # E[R] = rho * goal reward, up to round-off
+    assert window.t_statistic(0.0, 0.0) == math.inf and test.rejects(window.t_statistic(0.0, 0.0))
 
 
 @given(st.floats(0.01, 100.0), st.floats(-5.0, 5.0))
@@ -155,7 +155,7 @@ def test_a_run_of_successful_goal_moves_is_no_evidence_under_the_solo_variance()
     for _ in range(20):
         window.push(20.0)
     test = _core.OneSampleTTest(20, 0.01)
-    assert test.rejects(window.t_statistic(16.0))
+    assert test.rejects(window.t_statistic(16.0, 0.0))
     assert not test.rejects(window.t_statistic(16.0, 0.8 * 0.2 * 400))
     assert window.t_statistic(16.0, 64.0) == pytest.approx(4 / math.sqrt(64 / 20))
 

@@ -266,16 +266,17 @@ def test_action_rewards_exceed_the_goal_reward_as_in_table_1():
 
 # -- Algorithm 1 continued while learning -------------------------------------------------
 def test_algorithm_1_runs_again_every_k_learning_episodes_and_only_adds_states():
-    from sparsecoord import _core
-    from sparsecoord.identification import ddl_config, ddl_parameters
-    from sparsecoord.params import resolve
+    from sparsecoord import core
 
     game = sparsecoord.make_game("CIT", rho=0.8, sigma=-10.0)
 
     def run(every):
-        params = resolve("ddl", ddl_parameters(no_prior=False), {"reidentify_every": every,
-                                                                 "coordinate_collisions": False})
-        return _core.run_ddl(game._core, ddl_config(params, no_prior=False, episodes=1000, eval_episodes=0), 5)
+        config = core.DdlConfig.defaults()
+        config.reidentify_every, config.coordinate_collisions = every, False
+        learning = config.learning
+        learning.episodes, learning.eval_episodes = 1000, 0
+        config.learning = learning
+        return core.run_ddl(game.core, config, 5)
 
     once, continued = run(0), run(250)
     assert once["identifications"] == 1 and continued["identifications"] == 1 + 1000 // 250

@@ -6,7 +6,8 @@ import pytest
 
 import sparsecoord
 from sparsecoord import _core
-from sparsecoord_learners.mtga import mtga_config, similarities, PARAMETERS
+from sparsecoord.identification import similarities
+from sparsecoord_learners.mtga import mtga_config, PARAMETERS
 from sparsecoord.params import resolve
 
 

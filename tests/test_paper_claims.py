@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import sparsecoord
-from sparsecoord_learners.mtga import similarities
+from sparsecoord.identification import similarities
 
 SEEDS = tuple(int(s) for s in __import__("os").environ.get("CLAIM_SEEDS", "0,1,2").split(","))
 BUDGET = {"episodes": 500, "eval_episodes": 20}

@@ -4,6 +4,7 @@ both reach every command and every record."""
 
 import json
 
+import numpy as np
 import pytest
 
 import sparsecoord
@@ -127,3 +128,67 @@ def test_a_stored_run_of_the_paper_preset_replays_as_it_was_evaluated(tmp_path, 
     per_agent = record["summary"]["steps"]
     assert len(lengths) == 5 and max(per_agent) <= sum(lengths) / 5 <= sum(per_agent)
     assert record["config"]["preset"] == "paper"
+
+
+# -- the C++ presets are the Python defaults ----------------------------------------------
+#: what an embedder calls for each learner (docs/cpp.md): the run and its two named presets
+CORE_RUNS = {
+    "ddl": ("run_ddl", "DdlConfig", "defaults", "paper"),
+    "ddl-ni": ("run_ddl", "DdlConfig", "ni_defaults", "ni_paper"),
+    "cq": ("run_cq", "CqConfig", "defaults", "paper"),
+    "mtga": ("run_mtga", "MtgaConfig", "defaults", "paper"),
+    "iql": ("run_independent", "BaselineConfig", "independent_defaults", "independent_paper"),
+    "jsq": ("run_joint", "BaselineConfig", "joint_defaults", "joint_paper"),
+}
+
+
+def core_preset_run(learner, preset, game, seed, episodes, eval_episodes):
+    from sparsecoord import core
+
+    run, config_type, defaults, paper = CORE_RUNS[learner]
+    config = getattr(getattr(core, config_type), paper if preset == "paper" else defaults)()
+    learning = config.learning
+    learning.episodes, learning.eval_episodes = episodes, eval_episodes
+    config.learning = learning
+    return getattr(core, run)(game.core, config, seed)
+
+
+@pytest.mark.parametrize("preset", ["default", "paper"])
+@pytest.mark.parametrize("learner", sorted(CORE_RUNS))
+def test_a_core_preset_runs_what_train_runs_under_the_same_name(learner, preset):
+    from sparsecoord.results import episode_table, evaluation_summary
+
+    game = sparsecoord.make_game("TTG", rho=0.8, sigma=-10.0, preset=preset)
+    raw = core_preset_run(learner, preset, game, 11, 300, 20)
+    trained = sparsecoord.train(learner, game, seed=11, episodes=300, eval_episodes=20, preset=preset)
+    for table, records in ((trained.curves, raw["learning"]), (trained.evaluation, raw["evaluation"])):
+        direct = episode_table(records)
+        assert set(direct) == set(table)
+        for key in direct:
+            np.testing.assert_array_equal(direct[key], table[key], err_msg=f"{learner}/{preset}: {key}")
+    summary = evaluation_summary(episode_table(raw["evaluation"]))
+    assert summary == {key: trained.summary[key] for key in summary}
+
+
+def test_a_default_constructed_core_config_is_the_default_preset():
+    from sparsecoord import core
+
+    assert _fields(core.DdlConfig()) == _fields(core.DdlConfig.defaults())
+    for config_type in ("CqConfig", "MtgaConfig"):
+        cls = getattr(core, config_type)
+        assert _fields(cls()) == _fields(cls.defaults())
+    assert _fields(core.BaselineConfig()) == _fields(core.BaselineConfig.independent_defaults())
+
+
+def _fields(config):
+    """Every field of a core configuration, nested structs flattened ('learning.alpha')."""
+    out = {}
+    for name in dir(config):
+        value = getattr(config, name)
+        if name.startswith("_") or callable(value):
+            continue
+        if type(value).__module__.endswith("_core") and not hasattr(value, "name"):
+            out.update({f"{name}.{k}": v for k, v in _fields(value).items()})
+        else:
+            out[name] = value
+    return out

@@ -416,12 +416,12 @@ def test_hitting_the_pivot_cap_is_an_error_not_a_wrong_answer():
     p, q = rng.random(30), rng.random(30)
     q *= p.sum() / q.sum()
     cost = rng.random((30, 30))
-    distance, *_, pivots = _core.transport(p, q, cost)
+    distance, *_, pivots = _core.transport(p, q, cost, 0)
     assert pivots > 1
     with pytest.raises(RuntimeError, match="pivot"):
         _core.transport(p, q, cost, max_pivots=1)
     # the cap does not leak into later solves on the same thread
-    assert _core.transport(p, q, cost)[0] == pytest.approx(distance, rel=1e-12)
+    assert _core.transport(p, q, cost, 0)[0] == pytest.approx(distance, rel=1e-12)
     with pytest.raises(ValueError, match="max_pivots must be >= 0"):
         _core.transport(p, q, cost, max_pivots=-1)
 

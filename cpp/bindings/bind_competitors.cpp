@@ -129,7 +129,7 @@ void bind_student_t(nb::module_& m) {
       .def_prop_ro("constant", &RewardWindow::constant)
       .def("mean", &RewardWindow::mean)
       .def("variance", &RewardWindow::variance)
-      .def("t_statistic", &RewardWindow::t_statistic, "expected"_a, "variance_floor"_a = 0.0);
+      .def("t_statistic", &RewardWindow::t_statistic, "expected"_a, "variance_floor"_a);
   nb::class_<OneSampleTTest>(m, "OneSampleTTest", "Two-sided one-sample t-test for a fixed sample size.")
       .def(nb::init<int, double>(), "samples"_a, "significance"_a)
       .def("rejects", &OneSampleTTest::rejects, "t"_a)
@@ -153,6 +153,8 @@ void bind_competitors(nb::module_& m) {
 
   nb::class_<CqConfig>(m, "CqConfig")
       .def(nb::init<>())
+      .def_static("defaults", &CqConfig::defaults)
+      .def_static("paper", &CqConfig::paper)
       .def_rw("knowledge", &CqConfig::knowledge)
       .def_rw("solo_episodes", &CqConfig::solo_episodes)
       .def_rw("window", &CqConfig::window)
@@ -162,6 +164,8 @@ void bind_competitors(nb::module_& m) {
       .def_rw("learning", &CqConfig::learning);
   nb::class_<MtgaConfig>(m, "MtgaConfig")
       .def(nb::init<>())
+      .def_static("defaults", &MtgaConfig::defaults)
+      .def_static("paper", &MtgaConfig::paper)
       .def_rw("knowledge", &MtgaConfig::knowledge)
       .def_rw("solo_episodes", &MtgaConfig::solo_episodes)
       .def_rw("sampling", &MtgaConfig::sampling)
@@ -175,6 +179,10 @@ void bind_competitors(nb::module_& m) {
       .def_rw("learning", &MtgaConfig::learning);
   nb::class_<BaselineConfig>(m, "BaselineConfig")
       .def(nb::init<>())
+      .def_static("independent_defaults", &BaselineConfig::independent_defaults)
+      .def_static("independent_paper", &BaselineConfig::independent_paper)
+      .def_static("joint_defaults", &BaselineConfig::joint_defaults)
+      .def_static("joint_paper", &BaselineConfig::joint_paper)
       .def_rw("from_scratch", &BaselineConfig::from_scratch)
       .def_rw("knowledge", &BaselineConfig::knowledge)
       .def_rw("solo_episodes", &BaselineConfig::solo_episodes)

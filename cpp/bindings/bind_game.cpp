@@ -10,7 +10,6 @@
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
-#include <cmath>
 #include <memory>
 #include <string>
 
@@ -105,10 +104,10 @@ nb::dict rollouts(Game& game, std::int64_t episodes, std::uint64_t seed) {
 
 void bind_game(nb::module_& m) {
   nb::class_<Game>(m, "Game", "The grid-world Markov game (C++ engine). Use sparsecoord.make_game.")
-      .def(nb::new_(&make_game), "layout"_a, "rho"_a = 1.0, "sigma"_a = -10.0, "goal_reward"_a = NAN,
-           "reward_model"_a = "action", "collisions"_a = "default", "reset"_a = "previous",
-           "swap_collisions"_a = true, "standing_collisions"_a = false, "unilateral"_a = false,
-           "max_steps"_a = 50000, "reward_noise"_a = 0.0)
+      // Every option explicit: sparsecoord.make_game owns the defaults and the checks.
+      .def(nb::new_(&make_game), "layout"_a, "rho"_a, "sigma"_a, "goal_reward"_a, "reward_model"_a,
+           "collisions"_a, "reset"_a, "swap_collisions"_a, "standing_collisions"_a, "unilateral"_a,
+           "max_steps"_a, "reward_noise"_a)
       .def("reset", &Game::reset, "seed"_a, "Starts a new episode; the seed fixes all its random draws.")
       .def("step", &step, "actions"_a,
            "One step; returns (states, rewards, collided, done, truncated).")

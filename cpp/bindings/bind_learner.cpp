@@ -96,7 +96,10 @@ void bind_learner(nb::module_& m) {
       .def_rw("augmented_tie_scale", &LearningConfig::augmented_tie_scale);
   nb::class_<DdlConfig>(m, "DdlConfig")
       .def(nb::init<>())
-      .def_static("ddl_ni", &ddl_ni_defaults)
+      .def_static("defaults", &DdlConfig::defaults)
+      .def_static("paper", &DdlConfig::paper)
+      .def_static("ni_defaults", &DdlConfig::ni_defaults)
+      .def_static("ni_paper", &DdlConfig::ni_paper)
       .def_rw("knowledge", &DdlConfig::knowledge)
       .def_rw("solo_episodes", &DdlConfig::solo_episodes)
       .def_rw("sampling", &DdlConfig::sampling)
@@ -113,6 +116,6 @@ void bind_learner(nb::module_& m) {
         "Algorithm 1: sampling, model difference degrees and coordinated states.");
   m.def("run_ddl", &run_ddl_binding, "game"_a, "config"_a, "seed"_a,
         "Algorithms 1 and 2: identification, coordinated learning and greedy evaluation.");
-  m.def("value_iteration", &value_iteration_binding, "game"_a, "agent"_a, "gamma"_a = 0.9,
+  m.def("value_iteration", &value_iteration_binding, "game"_a, "agent"_a, "gamma"_a,
         "The agent's optimal Q alone (S, 4), by value iteration on its solo model.");
 }

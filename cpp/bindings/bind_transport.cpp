@@ -145,9 +145,9 @@ void bind_transport(nb::module_& m) {
   m.attr("MASS_BALANCE_TOLERANCE") = kMassBalanceTolerance;
   m.def("kantorovich", &py_kantorovich, "p"_a, "q"_a, "cost"_a,
         "Exact Kantorovich distance between histograms p (n) and q (m) under cost (n, m).");
-  m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a, "max_pivots"_a = 0,
+  m.def("transport", &py_transport, "p"_a, "q"_a, "cost"_a, "max_pivots"_a,
         "Exact transport: (distance, plan, u, v, pivots); max_pivots caps the simplex (0: automatic).");
-  m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a, "metric"_a.none() = nb::none(),
+  m.def("kantorovich_batch", &py_kantorovich_batch, "P"_a, "Q"_a, "cost"_a, "metric"_a.none(),
         "Kantorovich distance of each row pair (P[r], Q[r]) under one cost matrix; runs without the GIL.");
   m.def("bisimulation_metric", &py_bisimulation_metric, "transition"_a, "reward"_a, "terminal"_a.none(), "c_r"_a,
         "c_t"_a, "tol"_a, "max_iter"_a,

@@ -8,16 +8,6 @@
 
 namespace sparsecoord {
 
-DdlConfig ddl_ni_defaults() {
-  DdlConfig config;
-  config.knowledge = IndividualKnowledge::Sampling;
-  config.sampling.epsilon = 0.9999;
-  config.sampling.epsilon_decay = 0.99;
-  config.sampling.epsilon_min = 0.1;
-  config.sampling.learn = true;
-  return config;
-}
-
 std::vector<SoloModel> solo_models(const Game& game) {
   std::vector<SoloModel> models;
   for (int i = 0; i < game.n_agents(); ++i)

@@ -3,44 +3,54 @@ Q-learning (the others are part of the environment) and Q-learning on the full j
 
 from __future__ import annotations
 
-from typing import Any, Dict, Mapping
+from typing import Any, Callable, ClassVar, Dict, Mapping
 
-from sparsecoord import _core
+from sparsecoord import core
+from sparsecoord.configuration import Field, build, declare
 from sparsecoord.game import Game
-from sparsecoord.learner import CoreLearner
+from sparsecoord.learner import KNOWLEDGE, LEARNING_FIELDS, CoreLearner, learning_parameter
 from sparsecoord.params import Param
 
-from sparsecoord_learners._common import KNOWLEDGE, ddl_parameter, learning_config
-
-SOLO_EPISODES = ddl_parameter("solo_episodes", doc="episodes of solo Q-learning (prior=solo_q_learning)")
-PRIOR = Param("prior", "value_iteration", "choice",
-              "initial local Q: the individual optimum (value iteration or solo Q-learning) or zero",
-              choices=KNOWLEDGE + ("zero",))
+PRIORS = KNOWLEDGE + ("zero",)
 
 
-def baseline_config(params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.BaselineConfig":
-    config = _core.BaselineConfig()
-    config.from_scratch = params["prior"] == "zero"
-    if not config.from_scratch:
-        config.knowledge = getattr(_core.IndividualKnowledge, params["prior"])
-    config.solo_episodes = params["solo_episodes"]
-    config.learning = learning_config(config.learning, params, episodes=episodes, eval_episodes=eval_episodes)
-    return config
+class PriorField(Field):
+    """``prior``: the individual knowledge the local Q starts from, or 'zero' (from scratch)."""
+
+    def read(self, config: Any) -> Any:
+        return "zero" if config.from_scratch else config.knowledge.name
+
+    def write(self, config: Any, value: Any) -> None:
+        config.from_scratch = value == "zero"
+        if not config.from_scratch:
+            config.knowledge = getattr(core.IndividualKnowledge, value)
+
+
+BASELINE_FIELDS = {**LEARNING_FIELDS, "prior": PriorField(("knowledge",))}
+
+PRIOR = Param("prior", PRIORS[0], "choice",
+              "initial local Q: the individual optimum (value iteration or solo Q-learning) or zero", choices=PRIORS)
+SOLO_EPISODES = learning_parameter("solo_episodes", doc="episodes of solo Q-learning (prior=solo_q_learning)")
 
 
 class _Baseline(CoreLearner):
+    preset: ClassVar[Callable[[], Any]]
+
     def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> Any:
-        return baseline_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        return build(self.preset(), BASELINE_FIELDS, params, episodes=episodes, eval_episodes=eval_episodes)
 
 
 class IQL(_Baseline):
     """Independent Q-learning: each agent learns on its own local state only."""
 
     name = "iql"
-    parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
-                  ddl_parameter("epsilon"), ddl_parameter("average_last"))
+    parameters = declare((PRIOR, SOLO_EPISODES, learning_parameter("alpha"), learning_parameter("gamma"),
+                          learning_parameter("epsilon"), learning_parameter("average_last")),
+                         BASELINE_FIELDS, core.BaselineConfig.independent_defaults(),
+                         core.BaselineConfig.independent_paper())
     counts = "always 0: independent learners never augment a state"
-    core_run = staticmethod(_core.run_independent)
+    preset = staticmethod(core.BaselineConfig.independent_defaults)
+    core_run = staticmethod(core.run_independent)
 
     def augmented_states(self, raw: Mapping[str, Any], game: Game) -> Any:
         return [0] * game.n_agents
@@ -51,10 +61,13 @@ class JSQ(_Baseline):
 
     name = "jsq"
     coordination = "full_joint"
-    parameters = (PRIOR, SOLO_EPISODES, ddl_parameter("alpha"), ddl_parameter("gamma"),
-                  ddl_parameter("epsilon"),
-                  ddl_parameter("augmented_init", default="local", paper="local",
-                                doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
-                  ddl_parameter("unvisited"), ddl_parameter("average_last"), ddl_parameter("max_entries"))
+    parameters = declare((PRIOR, SOLO_EPISODES, learning_parameter("alpha"), learning_parameter("gamma"),
+                          learning_parameter("epsilon"),
+                          learning_parameter("augmented_init",
+                                             doc="initial value of a new joint entry: the local Q(s_i, .) or zero"),
+                          learning_parameter("unvisited"), learning_parameter("average_last"),
+                          learning_parameter("max_entries")),
+                         BASELINE_FIELDS, core.BaselineConfig.joint_defaults(), core.BaselineConfig.joint_paper())
     counts = "joint states entered during learning (entries of the joint-state table), per agent"
-    core_run = staticmethod(_core.run_joint)
+    preset = staticmethod(core.BaselineConfig.joint_defaults)
+    core_run = staticmethod(core.run_joint)

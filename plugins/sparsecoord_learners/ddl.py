@@ -1,13 +1,101 @@
 """DDL and DDL-NI (paper §3): coordinated states from model difference degrees of grouped
-samples, then coordinated Q-learning by rules (5)-(8). All of it runs in the C++ core."""
+samples, then coordinated Q-learning by rules (5)-(8). All of it runs in the C++ core.
+
+The parameters' values come from the core's presets (``DdlConfig.defaults()``,
+``DdlConfig.paper()`` and DDL-NI's ``ni_defaults()``, ``ni_paper()``); MTGA shares the sampling
+and identification parameters declared here."""
 
 from __future__ import annotations
 
-from typing import Any, Dict, Mapping
+from typing import Any, Dict, Mapping, Tuple
 
-from sparsecoord import _core
-from sparsecoord.identification import ddl_config, ddl_parameters
-from sparsecoord.learner import CoreLearner
+from sparsecoord import core
+from sparsecoord.configuration import Field, build, declare, enum_field, field, flag_field
+from sparsecoord.identification import METRICS
+from sparsecoord.learner import LEARNING_FIELDS, CoreLearner, learning_parameter
+from sparsecoord.limits import PEAK_BYTES_PER_GROUP
+from sparsecoord.params import Param
+
+_DEFAULTS = core.DdlConfig.defaults()
+
+#: the parameters of Monte Carlo sampling and Algorithm 1 (templates; DDL, DDL-NI and MTGA)
+SAMPLING_PARAMETERS: Dict[str, Param] = {p.name: p for p in (
+    Param("sampling_episodes", _DEFAULTS.sampling.episodes, "int", "L, Monte Carlo sampling episodes", low=0),
+    Param("sampling_epsilon", _DEFAULTS.sampling.epsilon, "float", "exploration while sampling", low=0.0, high=1.0),
+    Param("epsilon_decay", _DEFAULTS.sampling.epsilon_decay, "float", "d_eps, per sampling episode",
+          low=0.0, high=1.0),
+    Param("epsilon_min", _DEFAULTS.sampling.epsilon_min, "float",
+          "m_eps, floor of the decayed sampling exploration", low=0.0, high=1.0),
+    Param("max_groups", _DEFAULTS.sampling.max_groups, "int",
+          "the most grouped sample statistics (s_i, a_i, j, s_j), summed over the agents, that sampling "
+          "and continued identification may keep; past it the run stops with EntryLimitExceeded (each "
+          f"costs about {PEAK_BYTES_PER_GROUP} bytes of peak memory)", low=1),
+    Param("metric", _DEFAULTS.metric.name, "choice", "ground metric of the Kantorovich term", choices=METRICS),
+    Param("min_samples", _DEFAULTS.degree.min_samples, "int",
+          "samples an action needs under a group to count in eq. (4)", low=1),
+    Param("tau", _DEFAULTS.tau, "float", "threshold as a fraction of the largest degree", low=0.0, high=1.0),
+    Param("threshold_scope", _DEFAULTS.scope.name, "choice", "largest degree of the agent itself or of all agents",
+          choices=("agent", "global")),
+)}
+
+#: where the sampling parameters go in a DdlConfig (MTGA's table moves some of them)
+SAMPLING_FIELDS: Dict[str, Field] = {
+    "sampling_episodes": field("sampling.episodes"),
+    "sampling_epsilon": field("sampling.epsilon"),
+    "epsilon_decay": field("sampling.epsilon_decay"),
+    "epsilon_min": field("sampling.epsilon_min"),
+    "max_groups": field("sampling.max_groups"),
+    "metric": enum_field(core.GroundMetric, "metric"),
+    "min_samples": field("degree.min_samples"),
+    "tau": field("tau"),
+    "threshold_scope": enum_field(core.ThresholdScope, "scope", names={"global": "global_"}),
+}
+
+_DDL_ONLY = (
+    Param("reidentify_every", _DEFAULTS.reidentify_every, "int", "run Algorithm 1 again every this many learning "
+          "episodes, on all samples so far including the learning steps (0: once, before learning, as the paper)",
+          low=0,
+          why="identified once, the greedy agents collide in state pairs that sampling never visited",
+          effect="once only: DDL collides 0.10 times per greedy episode on CIT and 0.018 on CMU, DDL-NI 0.04 "
+                 "and 0.03; continued: none in these cells (root seed 0, 10 runs; docs/fidelity.md)"),
+    Param("local_target", "local", "choice",
+          "what rule (7) bootstraps an agent's local Q from when it acts alone and its next state is "
+          "coordinated: that augmented entry (the paper) or its own local Q, as rule (8); DDL's default "
+          "is 'local', DDL-NI's the paper's 'augmented' (docs/scaling.md, docs/fidelity.md)",
+          choices=("augmented", "local"),
+          why="rule (7) lets a wall bump whose next state is coordinated bootstrap from an augmented entry of "
+              "the same cell, which can lift it above the move into the goal; needed with "
+              "coordinate_collisions on large maps",
+          effect="DDL on CIT 13.79 -> 14.34-14.37 steps, TR 12.71-12.78 -> 13.33-13.41 (60 seeds x 3 blocks); "
+                 "with coordinate_collisions it brings every agent to its goal on 100x100 rooms maps with "
+                 "8 agents (docs/scaling.md)"),
+    Param("coordinate_collisions", _DEFAULTS.coordinate_collisions, "bool",
+          "make (s_i, j, s_j) coordinated for both agents as soon as they collide there while learning, so "
+          "that the local Q never pays for a collision (not in the paper; docs/scaling.md, docs/fidelity.md)",
+          why="with Algorithm 1 alone, agents that meet where sampling never saw them learn nothing joint",
+          effect="without it DDL deadlocks at the doors of large maps with 4 or more agents "
+                 "(docs/scaling.md); on the paper's maps it changes DDL's cells by under 5%"),
+)
+
+DDL_FIELDS: Dict[str, Field] = {
+    **LEARNING_FIELDS, **SAMPLING_FIELDS,
+    "alpha": field("sampling.alpha", "learning.alpha"),
+    "gamma": field("sampling.gamma", "degree.gamma", "learning.gamma"),
+    "reidentify_every": field("reidentify_every"),
+    "local_target": flag_field("learning.local_from_augmented", "augmented", "local"),
+    "coordinate_collisions": field("coordinate_collisions"),
+}
+
+
+def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
+    """DDL's parameters (``no_prior=False``) or DDL-NI's, valued from their core presets."""
+    knowledge = () if no_prior else (learning_parameter("knowledge"), learning_parameter("solo_episodes"))
+    templates = knowledge + tuple(SAMPLING_PARAMETERS.values()) + _DDL_ONLY + tuple(
+        learning_parameter(name) for name in ("alpha", "gamma", "epsilon", "augmented_init", "unvisited",
+                                              "average_last", "max_entries"))
+    presets = (core.DdlConfig.ni_defaults(), core.DdlConfig.ni_paper()) if no_prior else (
+        core.DdlConfig.defaults(), core.DdlConfig.paper())
+    return declare(templates, DDL_FIELDS, *presets)
 
 
 class DDL(CoreLearner):
@@ -17,13 +105,13 @@ class DDL(CoreLearner):
     coordination = "pairwise"
     parameters = ddl_parameters(no_prior=False)
     counts = "coordinated states (s_i, j, s_j) identified by Algorithm 1, per agent"
-    no_prior = False
+    preset = staticmethod(core.DdlConfig.defaults)
 
-    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "_core.DdlConfig":
-        return ddl_config(params, no_prior=self.no_prior, episodes=episodes, eval_episodes=eval_episodes)
+    def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> "core.DdlConfig":
+        return build(self.preset(), DDL_FIELDS, params, episodes=episodes, eval_episodes=eval_episodes)
 
-    def core_run(self, core_game: Any, config: "_core.DdlConfig", seed: int) -> Dict[str, Any]:
-        return _core.run_ddl(core_game, config, seed)
+    def core_run(self, core_game: Any, config: "core.DdlConfig", seed: int) -> Dict[str, Any]:
+        return core.run_ddl(core_game, config, seed)
 
     def augmented_states(self, raw: Mapping[str, Any], game: Any) -> Any:
         return raw["coordinated_states"]
@@ -34,4 +122,4 @@ class DDLNI(DDL):
 
     name = "ddl-ni"
     parameters = ddl_parameters(no_prior=True)
-    no_prior = True
+    preset = staticmethod(core.DdlConfig.ni_defaults)

@@ -1,13 +1,13 @@
 """sparsecoord: coordinated multi-agent reinforcement learning for sparse interactions.
 
 The data flow is one way: layout -> game -> samples -> model difference -> coordinated
-learner -> results -> report. The hot loops run in the C++ core (``sparsecoord._core``).
+learner -> results -> report. The hot loops run in the C++ core (``sparsecoord.core``).
 """
 
 from sparsecoord import _core
 from sparsecoord.game import Game, SoloModel, StepResult, make_game
 from sparsecoord.hookspecs import hookimpl
-from sparsecoord.identification import DegreeTable, degrees
+from sparsecoord.identification import DegreeTable, degrees, similarities
 from sparsecoord.learner import Learner, get_learner, train
 from sparsecoord.layout import Layout, load_layout, parse_layout
 from sparsecoord.params import Param
@@ -40,6 +40,7 @@ __all__ = [
     "cmake_dir",
     "RunResult",
     "degrees",
+    "similarities",
     "get_learner",
     "train",
     "Layout",

@@ -63,6 +63,11 @@ class Game:
         self._core = core
         self.name = name
 
+    @property
+    def core(self) -> _core.Game:
+        """The C++ engine (``sparsecoord.core.Game``) that core runs take."""
+        return self._core
+
     # -- the episode -------------------------------------------------------------------
     def reset(self, seed: int) -> npt.NDArray[np.int64]:
         """Starts an episode at the start cells; ``seed`` fixes every random draw in it."""

@@ -8,11 +8,15 @@ from typing import Any, ClassVar, Dict, Literal, Mapping, Optional, Tuple, Type,
 
 import numpy as np
 
+from dataclasses import replace
+
+from sparsecoord import _core
 from sparsecoord.budget import EntryLimitExceeded, check_time_limit
 from sparsecoord.budget import time_limit as budget_of
+from sparsecoord.configuration import Field, enum_field, field
 from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
-from sparsecoord.limits import MAX_COUNT
+from sparsecoord.limits import MAX_COUNT, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, check_preset, resolve
 from sparsecoord.policy import CoordinationKind, policy_from_core
 from sparsecoord.results import RunResult, episode_table, evaluation_summary
@@ -62,7 +66,7 @@ class CoreLearner(Learner):
         config = self.core_config(params, episodes=episodes, eval_episodes=eval_episodes)
         with Stopwatch() as clock:
             try:
-                raw = self.core_run(game._core, config, seed)
+                raw = self.core_run(game.core, config, seed)
             except EntryLimitExceeded as exc:  # the core does not know whose run it was
                 raise EntryLimitExceeded(f"{self.name} on {game.name}: {exc}") from None
         result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
@@ -70,6 +74,72 @@ class CoreLearner(Learner):
         result.policy = policy_from_core(self.name, game, raw, self.coordination,
                                          params.get("unvisited", "local"))
         return result
+
+
+# -- the parameters every core learner shares ------------------------------------------
+# Templates: each learner reads their values from its own C++ presets (configuration.declare).
+_LEARNING, _PRIOR = _core.LearningConfig(), _core.BaselineConfig()
+#: where a prior individual Q comes from (the learners that have one)
+KNOWLEDGE = ("value_iteration", "solo_q_learning")
+AUGMENTED_INITS = ("local", "zero", "partners")
+
+LEARNING_PARAMETERS: Dict[str, Param] = {p.name: p for p in (
+    Param("knowledge", _PRIOR.knowledge.name, "choice", "where the prior individual Q comes from",
+          choices=KNOWLEDGE),
+    Param("solo_episodes", _PRIOR.solo_episodes, "int", "episodes of solo Q-learning (knowledge=solo_q_learning)", low=1),
+    Param("alpha", _LEARNING.alpha, "float", "learning rate", low=0.0, high=1.0, low_open=True),
+    Param("gamma", _LEARNING.gamma, "float", "discount factor", low=0.0, high=1.0, high_open=True),
+    Param("epsilon", _LEARNING.epsilon, "float", "exploration while learning", low=0.0, high=1.0),
+    Param("augmented_init", _LEARNING.init.name, "choice",
+          "initial value of a new augmented entry: the agent's own Q(s_i, .), zero (Algorithm 2, "
+          "line 16; docs/fidelity.md says why 'local'), or with several partners the elementwise "
+          "minimum of the agent's entries with each partner alone ('partners', its own Q without any)",
+          choices=AUGMENTED_INITS,
+          why="a new entry at 0 beside the goal lets a wall bump there and the joint state next to it lift "
+              "each other above the move into the goal",
+          effect="DDL over 60 seeds on each 2-agent game: zero gives TR 17.97 steps (+41%), CIT 21.37 (+33%), "
+                 "CMU 47.40 (+21%) and 3 runs short of 99% reach; local none (docs/fidelity.md)"),
+    Param("unvisited", _LEARNING.unvisited.name, "choice",
+          "what the greedy policy acts on in a coordinated state that learning never entered: the "
+          "agent's own Q ('local'), all-zero values, a tie broken at random ('zero'), or with several "
+          "partners the elementwise minimum of its entries with each partner alone ('partners', its "
+          "own Q without any)",
+          choices=AUGMENTED_INITS,
+          why="Algorithm 2 creates a missing entry at 0 (line 16), so greedy play there is a random tie",
+          effect="zero: 4 of 240 DDL runs collided 0.06-0.14 times per greedy episode, every collision in "
+                 "such a state; local: none of the 4 (seeds 5000-5039, docs/fidelity.md)"),
+    Param("average_last", _LEARNING.average_last, "float",
+          "the evaluated greedy policy acts on the Q-values averaged over the ends of the last this "
+          "fraction of learning episodes (Polyak-Ruppert averaging: a constant alpha leaves noise that "
+          "can make the last episode's greedy policy push against a wall for ever, docs/fidelity.md); "
+          "0: the values the last episode left, as the paper", low=0.0, high=1.0,
+          why="a constant alpha leaves the last episode's values noisy: now and then the move into the goal "
+              "has just dipped below a wall bump, and the greedy policy pushes against the wall for good",
+          effect="last episode's values: about 1 run in 450 is stuck although the policies 50 episodes "
+                 "before and after reach the goal; averaged: 1 in 5,760 (docs/fidelity.md)"),
+    Param("max_entries", _LEARNING.max_entries, "int",
+          "the most augmented entries, summed over the agents, learning may create; past it the run "
+          f"stops with EntryLimitExceeded (each entry costs about {PEAK_BYTES_PER_ENTRY} bytes of peak "
+          "memory)", low=1),
+)}
+
+#: where the shared parameters go in a core configuration (a learner's table may move them)
+LEARNING_FIELDS: Dict[str, Field] = {
+    "knowledge": enum_field(_core.IndividualKnowledge, "knowledge"),
+    "solo_episodes": field("solo_episodes"),
+    "alpha": field("learning.alpha"),
+    "gamma": field("learning.gamma"),
+    "epsilon": field("learning.epsilon"),
+    "augmented_init": enum_field(_core.AugmentedInit, "learning.init"),
+    "unvisited": enum_field(_core.AugmentedInit, "learning.unvisited"),
+    "average_last": field("learning.average_last"),
+    "max_entries": field("learning.max_entries"),
+}
+
+
+def learning_parameter(name: str, **changes: Any) -> Param:
+    """The shared parameter ``name``'s template, with ``changes`` (e.g. another doc) applied."""
+    return replace(LEARNING_PARAMETERS[name], **changes)
 
 
 #: The built-in learners' names (plugins may register more: any name is a ``str``).

@@ -99,7 +99,7 @@ def kantorovich(p: Any, q: Any, cost: Any, *, return_plan: bool = False) -> Unio
     """
     if return_plan:
         args = (_float_array(p, "p", 1), _float_array(q, "q", 1), _float_array(cost, "cost", 2))
-        distance, plan, u, v, pivots = _core.transport(*args)
+        distance, plan, u, v, pivots = _core.transport(*args, 0)  # 0: the automatic pivot cap
         return TransportResult(distance, plan, u, v, pivots)
     try:  # fast path: float64 contiguous arrays go straight to C++
         return _core.kantorovich(p, q, cost)

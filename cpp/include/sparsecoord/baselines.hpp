@@ -19,6 +19,15 @@ struct BaselineConfig {
   IndividualKnowledge knowledge = IndividualKnowledge::ValueIteration;  // not Sampling
   std::int64_t solo_episodes = 1000;
   LearningConfig learning;  // UpdateRule::Paper; its init says where a joint entry starts
+
+  // The presets of the two baselines (presets.cpp): independent Q-learning (a
+  // default-constructed BaselineConfig) and joint-state Q-learning, whose joint entries start
+  // from the local Q; "paper" evaluates the last episode's values, as the paper does for its
+  // learners.
+  static BaselineConfig independent_defaults();
+  static BaselineConfig independent_paper();
+  static BaselineConfig joint_defaults();
+  static BaselineConfig joint_paper();
 };
 
 void validate(const BaselineConfig& config);

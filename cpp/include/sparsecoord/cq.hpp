@@ -93,6 +93,10 @@ struct CqConfig {
   JointSampling joint_sampling = JointSampling::OnRejection;
   VarianceFloor variance_floor = VarianceFloor::Solo;
   LearningConfig learning = cq_learning_defaults();
+
+  // The library's CQ-learning (a default-constructed CqConfig) and the paper preset's (presets.cpp).
+  static CqConfig defaults();
+  static CqConfig paper();
 };
 
 void validate(const CqConfig& config);

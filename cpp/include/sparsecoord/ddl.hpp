@@ -37,6 +37,10 @@ inline LearningConfig with_tie_scale(LearningConfig config, IndividualKnowledge 
   return config;
 }
 
+// The learning part of DDL's default configuration: new augmented entries copy the local Q,
+// unvisited ones act on it, and rule (7) bootstraps from the local Q (presets.cpp says why).
+LearningConfig ddl_learning_defaults();
+
 struct DdlConfig {
   IndividualKnowledge knowledge = IndividualKnowledge::ValueIteration;
   std::int64_t solo_episodes = 1000;  // for SoloQLearning
@@ -50,17 +54,21 @@ struct DdlConfig {
   // before learning, as the paper does); continued_identification.hpp.
   std::int64_t reidentify_every = 500;
   // Make (s_i, j, s_j) coordinated as soon as the agents collide there while learning
-  // (collision_coordination.hpp): for large maps with many agents; off on the paper's maps,
-  // where it adds states to CIT that leave some greedy runs stuck (docs/scaling.md).
-  bool coordinate_collisions = false;
-  LearningConfig learning;
+  // (collision_coordination.hpp; not in the paper).
+  bool coordinate_collisions = true;
+  LearningConfig learning = ddl_learning_defaults();
 
   IdentificationRule identification_rule() const { return IdentificationRule{degree, tau, scope}; }
-};
 
-// The DDL-NI variant of the defaults: epsilon 0.9999 decaying by 0.99 per episode to 0.1,
-// individual Q learned while sampling.
-DdlConfig ddl_ni_defaults();
+  // The named presets (presets.cpp): the library's DDL, the same as a default-constructed
+  // DdlConfig and as Python's train("ddl"), and DDL with every rule as the paper writes it
+  // (preset "paper"); then the same two for DDL-NI (§3.3: individual Q learned while
+  // sampling, with exploration 0.9999 decaying by 0.99 per episode to 0.1).
+  static DdlConfig defaults();
+  static DdlConfig paper();
+  static DdlConfig ni_defaults();
+  static DdlConfig ni_paper();
+};
 
 struct IdentifiedModel {
   std::vector<MatrixRM> individual_q;  // after sampling (DDL-NI: what was learned)

@@ -49,6 +49,10 @@ struct MtgaConfig {
   double tau = 0.05;  // the paper: 0.2; 0.05 fits its Table 1 (docs/fidelity.md)
   ThresholdScope scope = ThresholdScope::Agent;
   LearningConfig learning;
+
+  // The library's MTGA (a default-constructed MtgaConfig) and the paper preset's (presets.cpp).
+  static MtgaConfig defaults();
+  static MtgaConfig paper();
 };
 
 void validate(const MtgaConfig& config);

@@ -254,7 +254,7 @@ def similarity_peaks(protocol: Protocol, games: Sequence[str] = FIGURE_GAMES) ->
 
     if "mtga" not in registry().learners:
         return {}
-    from sparsecoord_learners.mtga import similarities
+    from sparsecoord.identification import similarities
 
     scenario = SCENARIOS["no-penalty"]
     peaks: Dict[str, List[float]] = {}
