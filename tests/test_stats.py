@@ -52,6 +52,33 @@ def test_stratified_iqm_keeps_each_task_and_is_seeded():
     assert (point, low, high) == stratified_iqm(scores, resamples=500, seed=3)
 
 
+def _looped_stratified_iqm(scores, resamples, seed):
+    """The definition, one resample at a time: every task redrawn in turn, pooled, IQM."""
+    tasks = [np.asarray(v, dtype=float) for v in scores.values()]
+    rng = np.random.default_rng(seed)
+    draws = [interquartile_mean(np.concatenate([t[rng.integers(0, t.size, t.size)] for t in tasks]))
+             for _ in range(resamples)]
+    return (interquartile_mean(np.concatenate(tasks)), *np.quantile(draws, [0.025, 0.975]))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.lists(finite, min_size=1, max_size=12), min_size=1, max_size=5), st.integers(0, 2**32 - 1),
+       st.booleans())
+def test_the_vectorised_stratified_bootstrap_is_the_loop_over_resamples(tasks, seed, equal_sizes):
+    if equal_sizes:
+        tasks = [task[:1] * len(tasks[0]) if len(task) < len(tasks[0]) else task[:len(tasks[0])] for task in tasks]
+    scores = {k: task for k, task in enumerate(tasks)}
+    expected = _looped_stratified_iqm(scores, 200, seed)
+    got = stratified_iqm(scores, resamples=200, seed=seed)
+    scale = max(1.0, max(abs(x) for task in tasks for x in task))
+    if len({len(task) for task in tasks}) == 1:  # one index matrix: the same draws as the loop
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * scale)
+    else:  # task by task: other draws of the same distribution, the same point estimate
+        values = [x for task in tasks for x in task]
+        assert got[0] == pytest.approx(expected[0], abs=1e-12 * scale)
+        assert min(values) - 1e-9 * scale <= got[1] <= got[2] <= max(values) + 1e-9 * scale
+
+
 def test_compare_matches_scipy_and_decides_direction():
     a, b = [5.9, 6.0, 6.1, 5.8, 6.2], [4.0, 4.1, 3.9, 4.2, 3.8]
     result = compare(a, b)

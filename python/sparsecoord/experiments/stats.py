@@ -49,13 +49,22 @@ def bootstrap_ci(values: Sequence[float], *, level: float = LEVEL, resamples: in
 def interquartile_mean(values: Sequence[float]) -> float:
     """The mean of the middle 50% of ``values`` (25% trimmed from each end, fractional
     observations weighted as rliable does)."""
-    array = np.sort(_values(values))
-    n = array.size
-    # Weights of a 25%-trimmed mean with fractional end weights: the mass in [n/4, 3n/4].
+    array = _values(values)
+    return float(_iqm_rows(array[np.newaxis, :])[0])
+
+
+def _iqm_weights(n: int) -> np.ndarray:
+    """Weights of a 25%-trimmed mean of n sorted values with fractional end weights: the mass
+    each value has in [n/4, 3n/4]."""
     edges = np.arange(n + 1, dtype=float)
     low, high = n / 4.0, 3.0 * n / 4.0
-    weights = np.clip(np.minimum(edges[1:], high) - np.maximum(edges[:-1], low), 0.0, None)
-    return float(np.dot(weights, array) / weights.sum())
+    return np.clip(np.minimum(edges[1:], high) - np.maximum(edges[:-1], low), 0.0, None)
+
+
+def _iqm_rows(rows: np.ndarray) -> np.ndarray:
+    """The interquartile mean of each row of ``rows``."""
+    weights = _iqm_weights(rows.shape[1])
+    return np.sort(rows, axis=1) @ weights / weights.sum()
 
 
 def stratified_iqm(scores: Mapping[Any, Sequence[float]], *, level: float = LEVEL, resamples: int = RESAMPLES,
@@ -67,13 +76,21 @@ def stratified_iqm(scores: Mapping[Any, Sequence[float]], *, level: float = LEVE
         raise ValueError("scores must hold at least one task")
     _check_level(level)
     point = interquartile_mean(np.concatenate(tasks))
-    rng = np.random.default_rng(seed)
-    draws = np.empty(resamples)
-    for r in range(resamples):
-        draws[r] = interquartile_mean(np.concatenate([t[rng.integers(0, t.size, t.size)] for t in tasks]))
+    draws = _iqm_rows(np.concatenate(_stratified_resamples(tasks, resamples, np.random.default_rng(seed)), axis=1))
     tail = (1.0 - level) / 2.0
     low, high = np.quantile(draws, [tail, 1.0 - tail])
     return point, float(low), float(high)
+
+
+def _stratified_resamples(tasks: Sequence[np.ndarray], resamples: int, rng: np.random.Generator) -> list:
+    """Per task, a (resamples, its runs) matrix of its values redrawn with replacement. Tasks of
+    one size share one index matrix (resample, task, run): the draws come in the order a loop over
+    resamples, then tasks, would take them."""
+    sizes = {t.size for t in tasks}
+    if len(sizes) == 1:
+        index = rng.integers(0, sizes.pop(), size=(resamples, len(tasks), tasks[0].size))
+        return [t[index[:, k, :]] for k, t in enumerate(tasks)]
+    return [t[rng.integers(0, t.size, size=(resamples, t.size))] for t in tasks]
 
 
 @dataclass(frozen=True)
