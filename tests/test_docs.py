@@ -42,3 +42,45 @@ def _in_repository(cited, citing):
     if "/" not in name:  # a bare name: anywhere in the repository
         return any(ROOT.glob(f"**/{name}"))
     return any((base / cited).is_file() for base in (ROOT, citing.parent, ROOT / "docs"))
+
+
+# -- the parameter tables are the declarations ----------------------------------------------
+BLOCK = re.compile(r"<!-- parameters: (\S+) \((sparsecoord params[^)]*)\) -->\n(.*?)<!-- /parameters -->\n", re.S)
+
+
+def declared_parameters(owner):
+    from sparsecoord.game import GAME_OPTIONS
+    from sparsecoord.learner import get_learner
+
+    return GAME_OPTIONS if owner == "game" else get_learner(owner).parameters
+
+
+@pytest.mark.parametrize("doc", ["docs/learners.md", "docs/dynamics.md"])
+def test_every_parameter_table_in_the_docs_is_its_declaration(doc):
+    """Set SPARSECOORD_REGENERATE_DOCS=1 to rewrite the tables from the declarations."""
+    import os
+
+    from sparsecoord.params import markdown_table
+
+    path = ROOT / doc
+    text = path.read_text()
+    blocks = list(BLOCK.finditer(text))
+    assert blocks, f"{doc} has no parameter table"
+    if os.environ.get("SPARSECOORD_REGENERATE_DOCS"):
+        text = BLOCK.sub(lambda m: m.group(0).replace(m.group(3), markdown_table(declared_parameters(m.group(1)))),
+                         text)
+        path.write_text(text)
+        blocks = list(BLOCK.finditer(text))
+    for block in blocks:
+        owner, command, table = block.groups()
+        assert table == markdown_table(declared_parameters(owner)), (
+            f"{doc}: the table of {owner} differs from its declaration; `{command}` prints it "
+            "(or rerun with SPARSECOORD_REGENERATE_DOCS=1)")
+
+
+def test_every_learner_has_its_table():
+    from sparsecoord.plugins import registry
+
+    documented = {m.group(1) for m in BLOCK.finditer((ROOT / "docs/learners.md").read_text())}
+    builtin = {e.name for e in registry().learners.values() if e.source.plugin == "learners"}
+    assert builtin <= documented

@@ -254,20 +254,22 @@ def test_solo_model_is_the_agent_alone(reward_model, paid):
 
 
 @pytest.mark.parametrize("option, value, error, words", [
-    ("rho", 1.5, ValueError, "rho must be a finite number in [0, 1]"),
-    ("rho", 10**400, ValueError, "rho must be a finite number in [0, 1], got an integer of 401 digits"),
-    ("goal_reward", 1e308, ValueError, "goal_reward must be a finite number in [-1e+12, 1e+12], got 1e+308"),
-    ("reward_noise", 1e308, ValueError, "reward_noise must be a finite number in [0, 1e+12], got 1e+308"),
-    ("rho", "high", TypeError, "rho must be a real number"),
-    ("sigma", math.inf, ValueError, "sigma must be a finite number"),
-    ("goal_reward", math.nan, ValueError, "goal_reward must be a finite number"),
+    ("rho", 1.5, ValueError, "rho must be a number in [0, 1], got 1.5"),
+    ("rho", 10**400, ValueError, "rho must be a number in [0, 1], got an integer of 401 digits"),
+    ("goal_reward", 1e308, ValueError,
+     "goal_reward must be a number in [-1e+12, 1e+12], or None (the layout's), got 1e+308"),
+    ("reward_noise", 1e308, ValueError, "reward_noise must be a number in [0, 1e+12], got 1e+308"),
+    ("rho", "high", TypeError, "rho must be a number in [0, 1], got 'high'"),
+    ("sigma", math.inf, ValueError, "sigma must be a number in [-1e+12, 1e+12], got inf"),
+    ("goal_reward", math.nan, ValueError, "goal_reward must be a number in"),
     ("collisions", "sometimes", ValueError, "collisions must be one of"),
     ("reset", "home", ValueError, "reset must be one of 'previous', 'start'"),
-    ("unilateral", "yes", TypeError, "unilateral must be True or False"),
+    ("unilateral", "yes", TypeError, "unilateral must be true or false, got 'yes'"),
     ("max_steps", 0, ValueError, "max_steps must be an integer in [1, 1000000000]"),
-    ("reward_noise", -0.5, ValueError, "reward_noise must be a finite number in [0, 1e+12], got -0.5"),
-    ("reward_noise", math.inf, ValueError, "reward_noise must be a finite number in [0, 1e+12]"),
-    ("reward_noise", True, TypeError, "reward_noise must be a real number"),
+    ("max_steps", 2.0, TypeError, "max_steps must be an integer in [1, 1000000000], got 2.0"),
+    ("reward_noise", -0.5, ValueError, "reward_noise must be a number in [0, 1e+12], got -0.5"),
+    ("reward_noise", math.inf, ValueError, "reward_noise must be a number in [0, 1e+12]"),
+    ("reward_noise", True, TypeError, "reward_noise must be a number in [0, 1e+12], got True"),
     ("speed", 3, ValueError, "unknown game option(s) speed"),
 ])
 def test_options_are_validated(option, value, error, words):

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import sparsecoord
 from sparsecoord.budget import EntryLimitExceeded
-from sparsecoord.game import OPTION_DEFAULTS
+from sparsecoord.game import GAME_OPTIONS
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import Param
 from sparsecoord.plugins import registry
@@ -58,7 +58,7 @@ def test_any_value_of_any_parameter_runs_or_is_refused_naming_it(tiny_game, lear
 
 
 @settings(max_examples=200, deadline=None)
-@given(option=st.sampled_from(["rho", "sigma", *OPTION_DEFAULTS]), value=hostile_values())
+@given(option=st.sampled_from([option.name for option in GAME_OPTIONS]), value=hostile_values())
 def test_any_value_of_any_game_option_builds_a_game_or_is_refused_naming_it(option, value):
     try:
         game = sparsecoord.make_game("TTG", **{option: value})

@@ -12,7 +12,7 @@ from sparsecoord.cli import main
 from sparsecoord.experiments.store import ResultsStore
 from sparsecoord.params import SAME, Param, resolve
 from sparsecoord.plugins import registry
-from sparsecoord.presets import GAME_RULES, departures, game_options
+from sparsecoord.presets import GAME_OPTIONS, departures, game_options
 
 PAPER_LEARNERS = ("ddl", "ddl-ni", "cq", "mtga")
 
@@ -56,10 +56,12 @@ def test_a_preset_is_checked_and_given_values_win():
 
 
 def test_game_options_have_both_readings():
-    assert set(game_options("paper")) == {r.option for r in GAME_RULES}
+    assert set(game_options("paper")) == {option.name for option in GAME_OPTIONS}
     game = sparsecoord.make_game("ISR", preset="paper", rho=0.8)
+    assert game.options["rho"] == 0.8
     layouts = ("goal_reward", "collisions")  # "the layout's": the game reports what the layout gives
-    assert all(game.options[r.option] == r.value("paper") for r in GAME_RULES if r.option not in layouts)
+    assert all(game.options[option.name] == option.value("paper")
+               for option in GAME_OPTIONS if option.name not in layouts + ("rho",))
     with pytest.raises(ValueError, match="preset must be one of"):
         sparsecoord.make_game("ISR", preset="nope")
 

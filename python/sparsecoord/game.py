@@ -15,6 +15,7 @@ import numpy.typing as npt
 from sparsecoord import _core
 from sparsecoord.layout import Layout, load_layout
 from sparsecoord.limits import DEFAULT_MAX_STEPS, MAX_COUNT, MAX_REWARD, MAX_SEED
+from sparsecoord.params import Param
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -29,8 +30,10 @@ GameSource = Union[str, "PathLike[str]", Layout]
 
 
 class GameOptions(TypedDict, total=False):
-    """The keyword options of ``make_game`` besides ``rho`` and ``sigma`` (for type checkers)."""
+    """The keyword options of ``make_game`` (for type checkers; ``GAME_OPTIONS`` declares them)."""
 
+    rho: float
+    sigma: float
     goal_reward: Optional[float]
     reward_model: Literal["action", "arrival"]
     collisions: Literal["default", "anywhere", "shaded"]
@@ -166,28 +169,64 @@ class Game:
 
 
 # -- building a game -------------------------------------------------------------------
-OPTION_DEFAULTS: Dict[str, Any] = {
-    "goal_reward": None,  # None: the layout's default
-    "reward_model": "action",  # or "arrival"
-    "collisions": "default",  # or "anywhere", "shaded"
-    "reset": "previous",  # or "start"
-    "swap_collisions": True,
-    "standing_collisions": False,
-    "unilateral": False,
-    "max_steps": DEFAULT_MAX_STEPS,
-    "reward_noise": 0.0,  # std of normal noise on every reward
-}
-
+#: every option of the game, declared once: its default, range and meaning, and the paper's
+#: rule (``reading``; ``paper`` where it would differ). ``make_game``, the command line,
+#: ``sparsecoord params`` and the docs' table derive from it.
+GAME_OPTIONS: Tuple[Param, ...] = (
+    Param("rho", 1.0, "float", "probability that a move succeeds (else the agent stays)", low=0.0, high=1.0,
+          reading="the paper: 1 in the deterministic scenario, 0.8 in the stochastic ones"),
+    Param("sigma", -10.0, "float", "the collision reward", low=-MAX_REWARD, high=MAX_REWARD,
+          reading="the paper: -10, 0 in the no-penalty scenario"),
+    Param("goal_reward", None, "float", "the reward for reaching the goal", low=-MAX_REWARD, high=MAX_REWARD,
+          none="the layout's",
+          reading="the paper: +20 for reaching the goal, +200 on CMU (the layout's; None)"),
+    Param("reward_model", "action", "choice",
+          "'action': the solo MDP's R(s, a), paid for every attempted move into the goal or a wall, whether "
+          "it succeeded or not; 'arrival': the goal reward when the goal is entered and -1 for a wall bump "
+          "that happened", choices=("action", "arrival"),
+          reading="open: the paper gives 'expected' rewards of +20 (+200 on CMU) and -1; only a reward paid for "
+                  "every attempted move, as the solo MDP's R(s, a), can give its Table 1 rewards above the goal "
+                  "reward (docs/fidelity.md)"),
+    Param("collisions", "default", "choice",
+          "where collisions count: the layout's default, anywhere, or only in its shaded cells",
+          choices=("default", "anywhere", "shaded"),
+          reading="the paper: anywhere in the 2-agent games, only in the shaded cells of NJU and NTU (the "
+                  "layout's)"),
+    Param("reset", "previous", "choice", "where a colliding agent goes: the cell it came from, or its start",
+          choices=("previous", "start"),
+          reading="ambiguous: 'transferred back to their original states' reads as the cell moved from (ours) or "
+                  "as the start cell (reset=start); docs/fidelity.md measures both"),
+    Param("swap_collisions", True, "bool", "agents that swap cells collide",
+          reading="open: without swap collisions CIT's agents pass through each other"),
+    Param("standing_collisions", False, "bool",
+          "moving into the cell of an agent that stays collides (off: only two movers collide)",
+          reading="open: whether moving into an agent that stays collides; on, following another agent at rho 0.8 "
+                  "risks a collision at every step (docs/fidelity.md)"),
+    Param("unilateral", False, "bool", "only agent 1 is affected by collisions; the others move as if alone",
+          reading="the paper: Figure 5's scenario only"),
+    Param("max_steps", DEFAULT_MAX_STEPS, "int", "the step limit per episode", low=1, high=MAX_COUNT,
+          reading="the paper: a time limit of 50,000 steps per episode"),
+    Param("reward_noise", 0.0, "float",
+          "the standard deviation of normal noise added to every reward an acting agent receives, drawn from "
+          "the episode's seed (0: the nominal rewards)", low=0.0, high=MAX_REWARD,
+          reading="the paper's rewards are its expected values; no noise is mentioned"),
+)
+_OPTIONS: Dict[str, Param] = {option.name: option for option in GAME_OPTIONS}
 
 #: the options a command line sets with ``--game-option NAME=VALUE`` (rho, sigma, unilateral and
 #: max_steps have flags of their own)
-COMMAND_LINE_OPTIONS = ("goal_reward", "reward_model", "collisions", "reset", "swap_collisions",
-                        "standing_collisions", "reward_noise")
+FLAG_OPTIONS = ("rho", "sigma", "unilateral", "max_steps")
+COMMAND_LINE_OPTIONS = tuple(option.name for option in GAME_OPTIONS if option.name not in FLAG_OPTIONS)
+
+
+def game_option(name: str) -> Param:
+    """The declaration of the game option ``name``."""
+    return _OPTIONS[name]
 
 
 def parse_game_options(assignments: Iterable[str]) -> Dict[str, Any]:
     """``["reward_model=arrival", "standing_collisions=true"]`` as ``make_game``'s keyword
-    options; ``make_game`` checks their ranges and choices."""
+    options, each checked against its declaration."""
     options: Dict[str, Any] = {}
     for item in assignments:
         name, sep, text = item.partition("=")
@@ -196,66 +235,30 @@ def parse_game_options(assignments: Iterable[str]) -> Dict[str, Any]:
             raise ValueError(f"--game-option expects name=value, got {item!r}")
         if name not in COMMAND_LINE_OPTIONS:
             raise ValueError(f"unknown game option {name!r}; allowed: {', '.join(COMMAND_LINE_OPTIONS)} "
-                             "(rho, sigma, unilateral and max_steps have flags of their own)")
-        options[name] = _option_value(name, text)
+                             f"({', '.join(FLAG_OPTIONS[:-1])} and {FLAG_OPTIONS[-1]} have flags of their own)")
+        options[name] = _OPTIONS[name].parse(text)
     return options
 
 
-def _option_value(name: str, text: str) -> Any:
-    from sparsecoord.params import parse_bool
-
-    default = OPTION_DEFAULTS[name]
-    if isinstance(default, bool):
-        return parse_bool(text, f"game option {name}")
-    if name in ("goal_reward", "reward_noise"):
-        try:
-            return float(text)
-        except ValueError:
-            raise ValueError(f"game option {name} must be a number, got {text!r}") from None
-    return text
-
-
-def make_game(name_or_path: GameSource, *, rho: float = 1.0, sigma: float = -10.0, preset: str = "default",
-              **options: Unpack[GameOptions]) -> Game:
-    """A game from a registered name (``sparsecoord list``) or a layout file's path.
-
-    Options: ``goal_reward`` (finite; default the layout's), ``reward_model`` ('arrival': the
-    goal reward when the goal is entered and -1 for a wall bump that happened; 'action': the
-    solo MDP's R(s, a), paid for every attempted move into the goal or a wall, whether it
-    succeeded or not), ``collisions`` ('default', 'anywhere', 'shaded'), ``reset``
-    ('previous' or 'start': where a colliding agent goes), ``swap_collisions`` (agents that
-    swap cells collide), ``standing_collisions`` (moving into the cell of an agent that stays
-    collides; if False only two movers collide), ``unilateral`` (only agent 1 is affected by
-    collisions), ``max_steps`` (1..10**9, ``limits.MAX_COUNT``), ``reward_noise`` (a finite
-    number >= 0: the standard deviation of normal noise added to every reward an acting agent
-    receives, drawn from the episode's seed; 0, the default, pays the nominal rewards).
-    ``preset`` ('default' or 'paper', ``sparsecoord.presets``) sets the options not given.
-    """
+def make_game(name_or_path: GameSource, *, preset: str = "default", **options: Unpack[GameOptions]) -> Game:
+    """A game from a registered name (``sparsecoord list``), a generated map's name or a layout
+    file's path. Each option is declared in ``GAME_OPTIONS`` (``sparsecoord params`` lists
+    them): ``rho``, ``sigma``, ``goal_reward`` (None: the layout's), ``reward_model``,
+    ``collisions``, ``reset``, ``swap_collisions``, ``standing_collisions``, ``unilateral``,
+    ``max_steps``, ``reward_noise``; docs/dynamics.md has the rules. ``preset`` ('default' or
+    'paper', ``sparsecoord.presets``) gives the options not set. A bad value raises
+    ValueError/TypeError naming the option and its allowed range."""
     from sparsecoord.presets import game_options
 
-    unknown = sorted(set(options) - set(OPTION_DEFAULTS))
+    unknown = sorted(set(options) - set(_OPTIONS))
     if unknown:
-        raise ValueError(f"unknown game option(s) {', '.join(unknown)}; allowed: rho, sigma, "
-                         f"{', '.join(OPTION_DEFAULTS)}")
-    opts = {**OPTION_DEFAULTS, **game_options(preset), **options}
-    goal_reward = opts["goal_reward"]
+        raise ValueError(f"unknown game option(s) {', '.join(unknown)}; allowed: {', '.join(_OPTIONS)}")
+    chosen = {**game_options(preset), **options}
+    checked = {name: _OPTIONS[name].check(chosen[name]) for name in _OPTIONS}
     name, layout = resolve_layout(name_or_path)
-    core = _core.Game(
-        layout,
-        rho=check_real("rho", rho, low=0.0, high=1.0),
-        sigma=check_real("sigma", sigma, low=-MAX_REWARD, high=MAX_REWARD),
-        goal_reward=math.nan if goal_reward is None else check_real("goal_reward", goal_reward, low=-MAX_REWARD,
-                                                                    high=MAX_REWARD),
-        reward_model=check_choice("reward_model", opts["reward_model"], ("arrival", "action")),
-        collisions=check_choice("collisions", opts["collisions"], ("default", "anywhere", "shaded")),
-        reset=check_choice("reset", opts["reset"], ("previous", "start")),
-        swap_collisions=check_bool("swap_collisions", opts["swap_collisions"]),
-        standing_collisions=check_bool("standing_collisions", opts["standing_collisions"]),
-        unilateral=check_bool("unilateral", opts["unilateral"]),
-        max_steps=check_int("max_steps", opts["max_steps"], minimum=1, maximum=MAX_COUNT),
-        reward_noise=check_real("reward_noise", opts["reward_noise"], low=0.0, high=MAX_REWARD),
-    )
-    return Game(core, name)
+    if checked["goal_reward"] is None:
+        checked["goal_reward"] = math.nan  # the core's word for the layout's
+    return Game(_core.Game(layout, **checked), name)
 
 
 def resolve_layout(name_or_path: GameSource) -> "tuple[str, Layout]":
@@ -310,12 +313,6 @@ def check_int(name: str, value: Any, *, minimum: Optional[int] = None, maximum: 
         high = maximum if maximum is not None else "inf"
         raise ValueError(f"{name} must be an integer in [{low}, {high}], got {x}")
     return x
-
-
-def check_bool(name: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
 
 
 def check_choice(name: str, value: Any, allowed: "tuple[str, ...]") -> str:

@@ -55,11 +55,14 @@ def check_preset(preset: Any) -> str:
 
 @dataclass(frozen=True)
 class Param:
-    """One named parameter: ``kind`` is 'int', 'float', 'bool' or 'choice'. An 'int' without
-    an upper bound gets ``limits.MAX_COUNT``: every count the core receives is bounded.
+    """One named parameter (of a learner, or an option of the game): ``kind`` is 'int',
+    'float', 'bool' or 'choice'. An 'int' without an upper bound gets ``limits.MAX_COUNT``:
+    every count the core receives is bounded. With ``none`` (what None means, e.g. "the
+    layout's"), None is allowed too.
 
     ``paper`` is the value of the ``paper`` preset when the default departs from the paper;
-    such a departure must say ``why`` and what it was measured to change (``effect``)."""
+    such a departure must say ``why`` and what it was measured to change (``effect``).
+    ``reading`` says where the paper's value comes from: its words, or why it is open."""
 
     name: str
     default: Any
@@ -73,6 +76,8 @@ class Param:
     paper: Any = SAME
     why: str = ""  # why the default departs from the paper
     effect: str = ""  # what the departure was measured to change
+    none: str = ""  # what None means, when None is allowed
+    reading: str = ""  # the paper's rule: its words, or why it is open
 
     @property
     def departs(self) -> bool:
@@ -114,6 +119,10 @@ class Param:
         return ""
 
     def allowed(self) -> str:
+        text = self._allowed_values()
+        return f"{text}, or None ({self.none})" if self.none else text
+
+    def _allowed_values(self) -> str:
         if self.kind == "choice":
             return "one of " + ", ".join(map(repr, self.choices))
         if self.kind == "bool":
@@ -126,6 +135,8 @@ class Param:
 
     def check(self, value: Any) -> Any:
         """The value converted to its kind; ValueError/TypeError naming this parameter."""
+        if value is None and self.none:
+            return None
         if self.kind == "choice":
             if value not in self.choices:
                 raise ValueError(f"{self.name} must be {self.allowed()}, got {value!r}")
@@ -139,7 +150,11 @@ class Param:
             raise TypeError(f"{self.name} must be {self.allowed()}, got {value!r}")
         if self.kind == "float" and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
             raise TypeError(f"{self.name} must be {self.allowed()}, got {value!r}")
-        x = int(value) if self.kind == "int" else float(value)
+        try:
+            x = int(value) if self.kind == "int" else float(value)
+        except OverflowError:  # an integer beyond any float (10**400)
+            raise ValueError(f"{self.name} must be {self.allowed()}, got an integer of "
+                             f"{len(str(abs(int(value))))} digits") from None
         if not math.isfinite(x) or not self._in_range(x):
             raise ValueError(f"{self.name} must be {self.allowed()}, got {value!r}")
         return x
@@ -152,7 +167,9 @@ class Param:
         return True
 
     def parse(self, text: str) -> Any:
-        """A value from command-line text (``--set name=value``)."""
+        """A value from command-line text (``--set name=value``); 'none' is None where allowed."""
+        if self.none and text.strip().lower() == "none":
+            return None
         if self.kind == "int":
             try:
                 return self.check(int(text))
@@ -210,3 +227,21 @@ def parse_assignments(learner: str, declared: Iterable[Param], assignments: Iter
             resolve(learner, declared, {name: None})  # raises, listing the parameters
         out[name] = params[name].parse(text.strip())
     return out
+
+
+def markdown_table(declared: Iterable[Param]) -> str:
+    """The parameters as a Markdown table (the docs' tables are these, checked by the tests):
+    name, default, the paper preset's value where it departs, allowed values, meaning, and the
+    paper's rule where one is declared."""
+    declared = list(declared)
+    readings = any(p.reading for p in declared)
+    header = ["parameter", "default", "paper", "allowed", "meaning"] + (["the paper's rule"] if readings else [])
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    for p in declared:
+        cells = [f"`{p.name}`", f"`{p.default!r}`", f"`{p.paper!r}`" if p.departs else "same", p.allowed(), p.doc]
+        lines.append("| " + " | ".join(_cell(c) for c in cells + ([p.reading] if readings else [])) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
