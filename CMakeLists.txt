@@ -32,45 +32,28 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   # one is what gets preloaded into Python and its children, and a process may hold only one.
   list(APPEND SPARSECOORD_SANITIZE_LINK_FLAGS -shared-libasan)
 endif()
-if(SPARSECOORD_SANITIZE)
-  # What Python needs preloaded to import the instrumented module (for the stub, below): the
-  # ASan runtime, and the C++ runtime, without which ASan cannot intercept the first throw.
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    set(_asan_names "libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so" libclang_rt.asan.so)
-  else()
-    set(_asan_names libasan.so)
-  endif()
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-runtime-dir
-                  OUTPUT_VARIABLE _runtime_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  set(SPARSECOORD_SANITIZE_PRELOAD "")
-  foreach(_name IN LISTS _asan_names)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_name}
-                    OUTPUT_VARIABLE _path OUTPUT_STRIP_TRAILING_WHITESPACE)
-    if(NOT IS_ABSOLUTE "${_path}" AND EXISTS "${_runtime_dir}/${_name}")
-      set(_path "${_runtime_dir}/${_name}")
-    endif()
-    if(IS_ABSOLUTE "${_path}" AND EXISTS "${_path}")
-      list(APPEND SPARSECOORD_SANITIZE_PRELOAD "${_path}")
-      break()
-    endif()
-  endforeach()
-  if(NOT SPARSECOORD_SANITIZE_PRELOAD)
-    message(WARNING "No ASan runtime found for ${CMAKE_CXX_COMPILER}: the stub step will fail")
-  endif()
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
-                  OUTPUT_VARIABLE _path OUTPUT_STRIP_TRAILING_WHITESPACE)
-  if(IS_ABSOLUTE "${_path}" AND EXISTS "${_path}")
-    list(APPEND SPARSECOORD_SANITIZE_PRELOAD "${_path}")
-  endif()
-  list(JOIN SPARSECOORD_SANITIZE_PRELOAD ":" SPARSECOORD_SANITIZE_PRELOAD)
-  message(STATUS "Sanitizers on; runtime preloaded for the stub: ${SPARSECOORD_SANITIZE_PRELOAD}")
-endif()
-
 # In a wheel, the C++ package goes under site-packages/sparsecoord/ (headers, library, config).
 if(SKBUILD)
   set(SPARSECOORD_INSTALL_ROOT sparsecoord/)
 else()
   set(SPARSECOORD_INSTALL_ROOT "")
+endif()
+
+# Warnings (GCC and Clang): the core is compiled with -Wall -Wextra -Wpedantic -Wconversion, and
+# with -Werror unless SPARSECOORD_WERROR is OFF (a compiler newer than the ones the code was
+# checked with, GCC 12 and Clang 14, may warn about more: turn it off to build anyway). Clang's
+# -Wconversion also covers sign conversions (int indices into std::vector and the like), which
+# GCC's leaves out in C++: -Wno-sign-conversion keeps the two compilers' sets the same. Eigen's
+# headers come from an imported target, so they are system headers and their warnings are not
+# reported. The module gets the same warnings except -Wpedantic, and never -Werror: its warnings
+# may come from nanobind's headers, whose version the build does not pin (docs/cpp.md).
+option(SPARSECOORD_WERROR "Treat compiler warnings in the C++ core as errors" ON)
+set(SPARSECOORD_WARNINGS "")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(SPARSECOORD_WARNINGS -Wall -Wextra -Wconversion)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    list(APPEND SPARSECOORD_WARNINGS -Wno-sign-conversion)
+  endif()
 endif()
 
 # --- the core: a plain C++ library, usable without Python -----------------------------
@@ -89,7 +72,6 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/difference.cpp
   cpp/src/ground_metric.cpp
   cpp/src/transport.cpp
-  cpp/src/metric.cpp
   cpp/src/continued_identification.cpp
   cpp/src/coordination.cpp
   cpp/src/policy.cpp
@@ -112,7 +94,10 @@ target_include_directories(sparsecoord_core PUBLIC
   $<INSTALL_INTERFACE:${SPARSECOORD_INSTALL_ROOT}include>)
 target_link_libraries(sparsecoord_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(sparsecoord_core PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_options(sparsecoord_core PRIVATE ${SPARSECOORD_WARNINGS} -Wpedantic)
+  if(SPARSECOORD_WERROR)
+    target_compile_options(sparsecoord_core PRIVATE -Werror)
+  endif()
 endif()
 if(SPARSECOORD_SANITIZE)
   target_compile_options(sparsecoord_core PUBLIC ${SPARSECOORD_SANITIZE_FLAGS})
@@ -136,34 +121,19 @@ if(SKBUILD)
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(_core PRIVATE -Wall -Wextra)
-  endif()
+  target_compile_options(_core PRIVATE ${SPARSECOORD_WARNINGS})
   if(SPARSECOORD_SANITIZE)
     target_compile_options(_core PRIVATE ${SPARSECOORD_SANITIZE_FLAGS})
     target_link_options(_core PRIVATE ${SPARSECOORD_SANITIZE_LINK_FLAGS})
   endif()
   install(TARGETS _core LIBRARY DESTINATION sparsecoord)
-  if(NOT SPARSECOORD_SANITIZE)
-    nanobind_add_stub(_core_stub
-      MODULE _core
-      OUTPUT _core.pyi
-      PYTHON_PATH $<TARGET_FILE_DIR:_core>
-      DEPENDS _core
-      MARKER_FILE py.typed)
-  else()
-    # The same stub, generated with the sanitizer runtimes preloaded (nanobind_add_stub finds
-    # them only for some compilers and nanobind versions: not for Clang 14, for one).
-    add_custom_command(
-      OUTPUT _core.pyi py.typed
-      COMMAND ${CMAKE_COMMAND} -E env "LD_PRELOAD=${SPARSECOORD_SANITIZE_PRELOAD}" ASAN_OPTIONS=detect_leaks=0
-              "${Python_EXECUTABLE}" -m nanobind.stubgen -q -i $<TARGET_FILE_DIR:_core> -M py.typed -m _core -o _core.pyi
-      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-      DEPENDS _core)
-    add_custom_target(_core_stub ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi)
-  endif()
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed
-          DESTINATION sparsecoord)
+  # The module's type stub is a committed file, python/sparsecoord/_core.pyi, which the wheel
+  # takes from wheel.packages like the Python sources; it is not generated here (so the build
+  # never imports the module it builds), and tests/test_stubs.py fails when it differs from what
+  # nanobind.stubgen makes of the built module (regenerating it: docs/cpp.md). Only the PEP 561
+  # marker is written here.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/py.typed "")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION sparsecoord)
 endif()
 
 # --- a CMake package, so C++ tools can find_package(sparsecoord) and link the core ------

@@ -2,7 +2,6 @@
 #include "support.hpp"
 
 #include "sparsecoord/ground_metric.hpp"
-#include "sparsecoord/metric.hpp"
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/transport.hpp"
 
@@ -127,7 +126,7 @@ std::tuple<MatrixRM, int> py_bisimulation_metric(Array3 transition, Array2 rewar
   set_dense_transition(model, transition.data());
   model.reward = Eigen::Map<const MatrixRM>(reward.data(), model.n_states, model.n_actions);
   if (terminal) model.terminal.assign(terminal->data(), terminal->data() + S);
-  BisimulationOptions options;
+  GroundMetricOptions options;
   options.c_reward = c_r;
   options.c_transition = c_t;
   options.tolerance = tol;

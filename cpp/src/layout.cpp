@@ -96,7 +96,9 @@ std::string stem_of(const std::string& source) {
 // Length of the well-formed UTF-8 sequence at `at` (Unicode's table 3-7: no overlong forms,
 // no surrogates, nothing above U+10FFFF), or 0 when the bytes there are not one.
 std::size_t utf8_sequence_length(const std::string& text, std::size_t at) {
-  const auto byte = [&](std::size_t k) { return at + k < text.size() ? static_cast<unsigned char>(text[at + k]) : 0; };
+  const auto byte = [&](std::size_t k) {
+    return at + k < text.size() ? static_cast<unsigned char>(text[at + k]) : static_cast<unsigned char>(0);
+  };
   const unsigned char lead = byte(0);
   if (lead < 0x80) return 1;
   std::size_t length = 0;

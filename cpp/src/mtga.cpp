@@ -1,7 +1,6 @@
 #include "sparsecoord/mtga.hpp"
 
 #include "sparsecoord/errors.hpp"
-#include "sparsecoord/metric.hpp"
 #include "sparsecoord/progress.hpp"
 #include "sparsecoord/stopwatch.hpp"
 #include "sparsecoord/transport.hpp"
@@ -86,7 +85,7 @@ MatrixRM one_step_distances(const SoloModel& model, const MatrixRM& metric, doub
 MatrixRM state_distances(const SoloModel& model, const MatrixRM& metric, const MtgaConfig& config,
                          const InterruptCheck& interrupted) {
   if (config.distance == StateDistance::OneStep) return one_step_distances(model, metric, config.gamma, interrupted);
-  BisimulationOptions options;
+  GroundMetricOptions options;
   options.c_reward = 1.0;
   options.c_transition = config.gamma;
   options.tolerance = config.metric_options.tolerance;

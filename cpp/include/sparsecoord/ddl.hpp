@@ -81,7 +81,7 @@ struct IdentifiedModel {
   std::int64_t identifications = 1;  // 1 + the times Algorithm 1 ran again while learning
   // D(s_i) with every sample of (s_i, a_i) pooled, whoever was where (identify() only: what a
   // reader of Figure 3 may take the paper's degree to be; identification does not use it)
-  std::vector<DegreeEntry> ungrouped;
+  std::vector<DegreeEntry> ungrouped{};  // {}: initialisers may leave it out (-Wmissing-field-initializers)
 };
 
 struct DdlResult {

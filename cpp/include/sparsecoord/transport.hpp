@@ -1,7 +1,7 @@
 // Exact Kantorovich (earth mover's) distance between two histograms under a ground cost:
 // the transport LP  min <C, X>  s.t.  X 1 = p,  X^T 1 = q,  X >= 0,  solved exactly by a
 // network simplex restricted to the positive-mass supports. It is the K_d term of the model
-// difference degree (paper eq. 4) and of the Ferns et al. bisimulation metric (metric.hpp).
+// difference degree (paper eq. 4) and of the Ferns et al. bisimulation metric (ground_metric.hpp).
 //
 // Exactness: masses are quantised to integers summing to 2^b per side (b = 57 for up to 16
 // support points, 51 for up to 1024), so every flow update, tie and degeneracy test in the
