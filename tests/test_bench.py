@@ -124,13 +124,14 @@ def test_a_directory_holds_one_protocol(tmp_path, capsys):
 
 def test_quick_preset_and_paper_defaults():
     from sparsecoord.cli import build_parser
+    from sparsecoord.commands.bench import sweep_from_args
 
-    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench", "--quick"]))
+    sweep, _ = sweep_from_args(build_parser().parse_args(["bench", "--quick"]))
     assert [g.name for g in sweep.games] == ["TTG", "ISR"] and [s.name for s in sweep.scenarios] == ["stochastic"]
     assert sweep.protocol == bench.Protocol(episodes=1_000, eval_episodes=200, runs=2)
-    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench", "--quick", "--runs", "1", "--games", "HG"]))
+    sweep, _ = sweep_from_args(build_parser().parse_args(["bench", "--quick", "--runs", "1", "--games", "HG"]))
     assert [g.name for g in sweep.games] == ["HG"] and sweep.protocol.runs == 1
-    sweep, _ = bench.sweep_from_args(build_parser().parse_args(["bench"]))
+    sweep, _ = sweep_from_args(build_parser().parse_args(["bench"]))
     assert sweep.protocol == bench.Protocol(episodes=10_000, eval_episodes=1_000, runs=10, seed=0)
     assert [g.name for g in sweep.games] == ["TTG", "TR", "HG", "ISR", "CIT", "CMU"]
 

@@ -51,7 +51,7 @@ import sys
 
 import pytest
 
-from sparsecoord import cli
+from sparsecoord.commands import listing
 
 
 def one_error(capsys, *names):
@@ -134,7 +134,7 @@ def test_any_exception_is_one_line_with_its_status(monkeypatch, capsys, exc, sta
     def failing(args):
         raise exc
 
-    monkeypatch.setattr(cli, "cmd_list", failing)
+    monkeypatch.setattr(listing, "handle", failing)
     assert main(["list"]) == status
     one_error(capsys, *words)
 
@@ -143,7 +143,7 @@ def test_ctrl_c_is_status_130(monkeypatch, capsys):
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "cmd_list", interrupted)
+    monkeypatch.setattr(listing, "handle", interrupted)
     assert main(["list"]) == 130
     assert capsys.readouterr().err == "sparsecoord: interrupted\n"
 

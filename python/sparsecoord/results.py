@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
+from sparsecoord._files import json_default, write_error
 from sparsecoord.limits import MAX_SEED
 
 if TYPE_CHECKING:
@@ -137,7 +138,7 @@ def save_run(result: RunResult, path: Union[str, "os.PathLike[str]"]) -> Path:
     target = Path(path)
     meta = {"format": RUN_FORMAT, "learner": result.learner, "game": result.game, "seed": result.seed,
             "params": result.params, "summary": result.summary}
-    arrays: Dict[str, Any] = {"meta": json.dumps(meta, default=_json_value)}
+    arrays: Dict[str, Any] = {"meta": json.dumps(meta, default=json_default)}
     for prefix, table in (("curves", result.curves), ("evaluation", result.evaluation),
                           ("degrees", result.degrees or {})):
         arrays.update({f"{prefix}/{k}": np.asarray(v) for k, v in table.items()})
@@ -147,7 +148,7 @@ def save_run(result: RunResult, path: Union[str, "os.PathLike[str]"]) -> Path:
         with open(target, "wb") as handle:
             np.savez_compressed(handle, **arrays)
     except OSError as exc:
-        raise OSError(f"cannot write {target}: {exc.strerror or exc}") from exc
+        raise write_error(target, exc) from exc
     return target
 
 
@@ -200,10 +201,3 @@ def _meta(raw: Any, source: Path) -> Dict[str, Any]:
 def _scalar(value: np.ndarray) -> Any:
     return value.item() if value.ndim == 0 else value
 
-
-def _json_value(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"cannot save a value of type {type(value).__name__} in a run's summary")

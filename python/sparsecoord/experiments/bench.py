@@ -1,4 +1,4 @@
-"""Benchmark sweeps: registered learners x games x scenarios x runs, as one command.
+"""Benchmark sweeps: registered learners x games x scenarios x runs (``sparsecoord bench``).
 
 A sweep is plain data: a list of RunSpec, one per (learner, game, scenario, run index).
 ``execute_run`` (top level, picklable) trains one of them in whatever process an executor
@@ -11,13 +11,10 @@ same random streams and the results do not depend on the executor that ran them.
 
 from __future__ import annotations
 
-import argparse
 import json
-import math
 import platform
 import re
 import socket
-import sys
 import time
 import traceback
 import zlib
@@ -25,15 +22,14 @@ from concurrent.futures import FIRST_COMPLETED, Future, wait
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from datetime import datetime, timezone
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from sparsecoord.game import MAX_SEED
-from sparsecoord.experiments.protocol import PAPER_GAMES, PAPER_LEARNERS, SCENARIOS, Protocol, Scenario
-from sparsecoord.limits import MAX_COUNT
+from sparsecoord.experiments.protocol import PAPER_LEARNERS, SCENARIOS, Protocol, Scenario
 from sparsecoord.text import printable
-from sparsecoord.watch import DEFAULT_INTERVAL, check_interval, line_writer, watching
+from sparsecoord.watch import line_writer, watching
 
 if TYPE_CHECKING:
     from sparsecoord.experiments.executors import Pool
@@ -347,7 +343,7 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
 def json_problem(record: Mapping[str, Any]) -> str:
     """Why ``record`` cannot be one line of runs.jsonl ('' when it can): a value that is not
     JSON (an object of its own class) or not finite (NaN and infinity are not JSON)."""
-    from sparsecoord.experiments.store import json_default
+    from sparsecoord._files import json_default
 
     try:
         json.dumps(record, default=json_default, allow_nan=False)
@@ -560,192 +556,7 @@ def _difference(stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> str:
     return "; ".join(f"{k}: stored {stored.get(k)!r}, now {wanted.get(k)!r}" for k in keys)
 
 
-# -- the command ------------------------------------------------------------------------------
-def add_bench_command(commands: Any, add_game_option_argument: Callable[[argparse.ArgumentParser], None]) -> None:
-    bench = commands.add_parser(
-        "bench", help="run learners x games x scenarios x seeds and store the results",
-        description="Runs registered learners on games over scenarios and seeds (the paper's protocol "
-                    "by default), appending each finished run to --out; re-running resumes.")
-    bench.add_argument("--learners", type=_names, default=None,
-                       help=f"comma-separated registered learners (default: {','.join(PAPER_LEARNERS)}, "
-                            "those registered)")
-    bench.add_argument("--games", type=_names, default=None,
-                       help="comma-separated registered games or layout files (default: TTG,TR,HG,ISR,CIT,CMU)")
-    bench.add_argument("--scenario", type=_names, default=None,
-                       help=f"comma-separated: {', '.join(SCENARIOS)} or all (default: stochastic)")
-    bench.add_argument("--rho", type=float, default=None, help="override the scenarios' move success probability")
-    bench.add_argument("--sigma", type=float, default=None, help="override the scenarios' collision reward")
-    bench.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
-    bench.add_argument("--runs", type=int, default=None, help="runs per (learner, game, scenario) (default 10)")
-    bench.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
-    bench.add_argument("--eval-episodes", type=int, default=None,
-                       help="greedy evaluation episodes per run (default 1,000)")
-    bench.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
-    bench.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
-                       help="stop a run after this long and record it as failed (TimeLimitExceeded)")
-    bench.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
-                       help=f"seconds between a slow run's progress lines on stderr (episode counters; "
-                            f"default {DEFAULT_INTERVAL:g}; 0: none)")
-    bench.add_argument("--keep-policies", action="store_true",
-                       help="store each run's learned policy beside its record (policies/*.npz; "
-                            "sparsecoord replay DIR KEY plays it)")
-    add_game_option_argument(bench)
-    bench.add_argument("--preset", type=_names, default=["default"],
-                       help="the reading of the paper runs start from, comma-separated for several: default "
-                            "(our departures, each named in sparsecoord params) or paper (every rule as the paper "
-                            "writes it); --set and --game-option apply on top (default: default)")
-    bench.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
-                       help="a learner parameter, applied to the selected learners that declare it (repeatable)")
-    bench.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
-    bench.add_argument("--workers", type=int, default=None,
-                       help="parallel runs (default: the CPU count; 1 runs in this process)")
-    bench.add_argument("--dask", default=None, metavar="ADDRESS",
-                       help="run on a Dask cluster (scheduler address, or 'local' for a LocalCluster)")
-    bench.add_argument("--out", default=None, help="results directory (default results/bench; --quick: results/quick)")
-    bench.add_argument("--quick", action="store_true",
-                       help="small preset: TTG,ISR, 2 runs, 1,000 episodes, 200 evaluation episodes, stochastic")
-    bench.add_argument("--no-report", action="store_true", help="do not write and print the tables at the end")
-    bench.add_argument("--keep-failed", action="store_true",
-                       help="do not retry the runs recorded as failed (by default a rerun retries them, and only them)")
-    bench.set_defaults(handler=cmd_bench)
-
-
-def _names(text: str) -> List[str]:
-    names = [part.strip() for part in text.split(",") if part.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError("expects a comma-separated list of names")
-    return names
-
-
-def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
-    """The sweep an invocation asks for (--quick fills what is not given explicitly)."""
-    preset = QUICK if args.quick else {}
-    protocol = Protocol(
-        episodes=_pick(args.episodes, preset.get("episodes"), Protocol.episodes, "--episodes", 0),
-        eval_episodes=_pick(args.eval_episodes, preset.get("eval_episodes"), Protocol.eval_episodes,
-                            "--eval-episodes", 0),
-        runs=_pick(args.runs, preset.get("runs"), Protocol.runs, "--runs", 1),
-        seed=args.seed,
-        max_steps=_pick(args.max_steps, None, Protocol.max_steps, "--max-steps", 1))
-    learners, missing = select_learners(args.learners)
-    games = select_games(args.games or list(preset.get("games", PAPER_GAMES[:6])))
-    scenarios = select_scenarios(args.scenario or list(preset.get("scenario", ("stochastic",))),
-                                 args.rho, args.sigma, args.unilateral)
-    derive_seed(protocol.seed, "", "", 0)  # checks the root seed's range
-    if args.time_limit is not None and args.dask:
-        raise ValueError("--time-limit needs local workers (a timer in each run's process), not --dask")
-    time_limit = None if args.time_limit is None else _positive_seconds(args.time_limit)
-    game_options = checked_game_options(args.game_options, games)
-    return Sweep(learners, games, scenarios, protocol, split_overrides(learners, args.assignments), game_options,
-                 time_limit, check_interval(args.progress), args.keep_policies,
-                 checked_presets(args.preset)), missing
-
-
-def checked_presets(names: Sequence[str]) -> Tuple[str, ...]:
-    """--preset's names, each once, in the order given."""
-    from sparsecoord.params import PRESETS
-
-    unknown = [n for n in names if n not in PRESETS]
-    if unknown:
-        raise ValueError(f"--preset must be among {', '.join(PRESETS)}, got {', '.join(unknown)}")
-    return tuple(_unique(names))
-
-
-def checked_game_options(assignments: Sequence[str], games: Sequence[GameChoice]) -> Dict[str, Any]:
-    """--game-option's options, refused before the sweep if a game would refuse them."""
-    from sparsecoord.game import make_game, parse_game_options
-
-    options = parse_game_options(assignments)
-    for game in games:
-        make_game(game.source, **options)
-    return options
-
-
-def _positive_seconds(value: float) -> float:
-    if not (math.isfinite(value) and 0 < value <= MAX_COUNT):
-        raise ValueError(f"--time-limit must be a number of seconds in (0, {MAX_COUNT}], got {value}")
-    return value
-
-
-def _pick(explicit: Optional[int], preset: Optional[int], default: int, option: str, minimum: int) -> int:
-    value = explicit if explicit is not None else preset if preset is not None else default
-    if not minimum <= value <= MAX_COUNT:
-        raise ValueError(f"{option} must be an integer in [{minimum}, {MAX_COUNT}], got {value}")
-    return value
-
-
-def cmd_bench(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from sparsecoord.experiments.store import ResultsStore, prepare_directory
-
-    sweep, missing = sweep_from_args(args)
-    out = Path(args.out or (QUICK["out"] if args.quick else "results/bench"))
-    prepare_directory(out, "--out")  # a file in the way is an error naming --out
-    specs = sweep.runs()
-    with ResultsStore(out).writing() as store:
-        store.check_protocol(sweep.protocol.identity())
-        done = {**store.failed(), **store.finished()} if args.keep_failed else store.finished()
-        todo = pending_runs(specs, done, out)
-        _announce(sweep, missing, len(specs), len(todo), out)
-        try:
-            tally = _execute(sweep, todo, store, args)
-        except ImportError as exc:
-            print(f"sparsecoord: error: {exc}", file=sys.stderr)
-            return 2
-        tally.skipped = len(specs) - len(todo)
-        store.record_invocation(_invocation(tally, args))
-    _conclude(tally, out)
-    if tally.interrupted:
-        return 130
-    if not args.no_report:
-        from sparsecoord.experiments.report import print_and_write_reports
-
-        print_and_write_reports(out)
-    return 0
-
-
-def _execute(sweep: Sweep, todo: List[RunSpec], store: "ResultsStore", args: argparse.Namespace) -> Tally:
-    from sparsecoord.experiments.executors import open_pool
-    from sparsecoord.experiments.progress import Progress
-
-    manifest = build_manifest(sweep)
-    if not todo:
-        store.update_manifest(manifest)
-        return Tally()
-    with open_pool(workers=args.workers, dask=args.dask, runs=len(todo)) as pool:
-        print(f"executor: {pool.description}", flush=True)
-        store.update_manifest({**manifest, "executor": pool.description})
-        return run_sweep(todo, store, pool, Progress(len(todo)))
-
-
-def _announce(sweep: Sweep, missing: List[str], total: int, todo: int, out: Any) -> None:
-    skipped = f" (not registered, skipped: {', '.join(missing)})" if missing else ""
-    p = sweep.protocol
-    print(f"learners: {', '.join(sweep.learners)}{skipped}; presets: {', '.join(sweep.presets)}")
-    print(f"games: {', '.join(g.name for g in sweep.games)}; scenarios: "
-          f"{'; '.join(s.describe() for s in sweep.scenarios)}")
-    print(f"protocol: {p.runs} runs, {p.episodes} learning + {p.eval_episodes} greedy evaluation episodes, "
-          f"max {p.max_steps} steps, root seed {p.seed}")
-    for learner, values in sweep.overrides.items():
-        print(f"  {learner}: " + ", ".join(f"{k}={v}" for k, v in values.items()))
-    print(f"runs: {total} in total, {total - todo} already in {out}, {todo} to run", flush=True)
-
-
-def _conclude(tally: Tally, out: Any) -> None:
-    if tally.interrupted:
-        print(f"interrupted: {tally.finished} runs finished and {tally.failed} failed in this session are kept "
-              f"in {out}; re-run the same command to resume", flush=True)
-        return
-    print(f"done in {tally.seconds:.1f} s: {tally.finished} finished, {tally.failed} failed, "
-          f"{tally.skipped} skipped (already in {out})", flush=True)
-    for line in tally.failures:
-        print(f"  failed: {line}")
-    if tally.failed:
-        print("  (failed runs are recorded with their tracebacks in runs.jsonl; re-running retries them, "
-              "--keep-failed does not)")
-
-
+# -- the manifest of a sweep ------------------------------------------------------------------
 def build_manifest(sweep: Sweep) -> Dict[str, Any]:
     import sparsecoord
 
@@ -764,8 +575,8 @@ def build_manifest(sweep: Sweep) -> Dict[str, Any]:
     }
 
 
-def _invocation(tally: Tally, args: argparse.Namespace) -> Dict[str, Any]:
-    options = {k: v for k, v in vars(args).items() if k != "handler"}
-    return {"finished_at": _now(), "options": options, "planned": tally.planned,
+def invocation_record(tally: Tally, options: Mapping[str, Any]) -> Dict[str, Any]:
+    """What the manifest keeps of one sweep's invocation: its options and how it went."""
+    return {"finished_at": _now(), "options": dict(options), "planned": tally.planned,
             "skipped": tally.skipped, "finished": tally.finished, "failed": tally.failed,
             "interrupted": tally.interrupted, "seconds": round(tally.seconds, 3)}

@@ -15,11 +15,10 @@ computed afresh (a second or so). The report (``report.md``, a self-contained
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
@@ -37,7 +36,6 @@ from sparsecoord.experiments.protocol import (ALPHA, CONVERGED, DEGREE_GAMES, FI
                                               TABLE_ORDER, TOLERANCE, TWO_AGENT_GAMES, Protocol, Scenario)
 from sparsecoord.params import PRESETS
 from sparsecoord.experiments.stats import LEVEL, RESAMPLES, interquartile_mean, stratified_iqm
-from sparsecoord.limits import MAX_COUNT
 
 
 @dataclass(frozen=True)
@@ -110,7 +108,8 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
     interrupted (what finished is kept)."""
     from sparsecoord.experiments.executors import open_pool
     from sparsecoord.experiments.progress import Progress
-    from sparsecoord.experiments.store import ResultsStore, prepare_directory
+    from sparsecoord._files import prepare_directory
+    from sparsecoord.experiments.store import ResultsStore
 
     learners, missing = select_learners(None)
     if missing:
@@ -296,7 +295,7 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
     """Every figure of §4 as PNG files in ``figures`` (names ending in ``suffix``), by part:
     (path, caption). Figure 3 only with ``tables``."""
     from sparsecoord.experiments.plot import arps_learning_curves, degree_heatmap
-    from sparsecoord.experiments.store import prepare_directory
+    from sparsecoord._files import prepare_directory
 
     prepare_directory(figures, "figures directory")
     drawn: Dict[str, List[Tuple[Path, str]]] = {}
@@ -658,7 +657,7 @@ def _timing(doc: Document, timing: Timing, evidence: RunEvidence) -> None:
     doc.table(["part", "wall seconds", "runs made"], rows)
 
 
-# -- the command ------------------------------------------------------------------------------
+# -- writing the report -----------------------------------------------------------------------
 def reference_arps() -> Dict[str, float]:
     """Per 2-agent game: goal reward / shortest path, averaged over agents."""
     from sparsecoord.game import make_game
@@ -722,102 +721,3 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     json_path = report.parent / f"{report.stem}.json"
     write_text(json_path, json.dumps(summary, indent=1) + "\n")
     return {"counts": counts, "splits": splits, "paths": [report, html_path, json_path, figures_dir]}
-
-
-def add_paper_command(commands: Any) -> None:
-    from sparsecoord.watch import DEFAULT_INTERVAL
-
-    paper = commands.add_parser(
-        "paper", help="every experiment of the paper's §4 and one report with verdicts (extra 'paper')",
-        description="Runs Figures 3-8 and Tables 1-2 of the paper's §4 with its protocol into --out (resumable; "
-                    "shares runs with bench calls of the same protocol) and writes report.md, report.html and "
-                    "the figures, every claim of the paper next to ours with a verdict.")
-    paper.add_argument("--out", default="results/paper", help="results directory (default results/paper)")
-    paper.add_argument("--report", default=None, metavar="PATH",
-                       help="the Markdown report (default OUT/report.md); the HTML, JSON and figures go beside it")
-    paper.add_argument("--runs", type=int, default=None, help="runs per cell (default 10; --quick: 2)")
-    paper.add_argument("--quick", action="store_true",
-                       help="2 runs of 1,000 learning and 100 greedy episodes (about 40 s on 2 cores; the "
-                            "verdicts then say little about the paper)")
-    paper.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
-    paper.add_argument("--eval-episodes", type=int, default=None, help="greedy episodes per run (default 1,000)")
-    paper.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
-    paper.add_argument("--seed", type=int, default=0, help="root seed of every run's seed (default 0)")
-    paper.add_argument("--preset", type=_preset_names, default=SHOWN, metavar="PRESETS",
-                       help="the readings to run and judge, comma-separated: paper (every rule as the paper writes "
-                            "it) and default (our departures, each named); default: paper,default")
-    paper.add_argument("--workers", type=int, default=None, help="parallel runs (default: the CPU count)")
-    paper.add_argument("--dask", default=None, metavar="ADDRESS",
-                       help="run on a Dask cluster (an address, or 'local'; extra 'dask')")
-    paper.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
-                       help=f"seconds between a slow run's progress lines on stderr (default {DEFAULT_INTERVAL:g}; 0: none)")
-    paper.set_defaults(handler=cmd_paper)
-
-
-def _preset_names(text: str) -> Tuple[str, ...]:
-    from sparsecoord.experiments.bench import checked_presets
-
-    try:
-        return checked_presets([part.strip() for part in text.split(",") if part.strip()] or [text])
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-def protocol_from_args(args: argparse.Namespace) -> Protocol:
-    base = QUICK if args.quick else Protocol()
-    chosen = replace(base, seed=args.seed)
-    for option, name, minimum in (("--runs", "runs", 1), ("--episodes", "episodes", 0),
-                                  ("--eval-episodes", "eval_episodes", 0), ("--max-steps", "max_steps", 1)):
-        value = getattr(args, name)
-        if value is None:
-            continue
-        if not minimum <= value <= MAX_COUNT:
-            raise ValueError(f"{option} must be an integer in [{minimum}, {MAX_COUNT}], got {value}")
-        chosen = replace(chosen, **{name: value})
-    derive_seed(chosen.seed, "", "", 0)  # checks the root seed's range
-    return chosen
-
-
-def command_line(out: Path, report: Optional[str], protocol: Protocol, presets: Sequence[str] = SHOWN) -> str:
-    """The command that makes this protocol's report again (executor options left out: they
-    do not change the numbers)."""
-    parts = ["sparsecoord paper", f"--out {out}"] + ([f"--report {report}"] if report else [])
-    if tuple(presets) != SHOWN:
-        parts.append(f"--preset {','.join(presets)}")
-    defaults = Protocol()
-    for option, name in (("--runs", "runs"), ("--episodes", "episodes"), ("--eval-episodes", "eval_episodes"),
-                         ("--max-steps", "max_steps"), ("--seed", "seed")):
-        if getattr(protocol, name) != getattr(defaults, name):
-            parts.append(f"{option} {getattr(protocol, name)}")
-    return " ".join(parts)
-
-
-def cmd_paper(args: argparse.Namespace) -> int:
-    from sparsecoord.experiments.stats import _scipy_stats
-    from sparsecoord.experiments.plot import _pyplot
-    from sparsecoord.watch import check_interval
-
-    protocol = protocol_from_args(args)
-    progress = check_interval(args.progress)
-    _scipy_stats(), _pyplot()  # a missing extra fails before any run
-    out = Path(args.out)
-    report = Path(args.report) if args.report else out / "report.md"
-    timing = Timing()
-    presets = args.preset
-    if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
-                           presets=presets):
-        print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
-        return 130
-    written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
-                                 presets)
-    for preset in presets:
-        faithful = written["splits"][preset]["faithful maps: values"]
-        counts = written["counts"][preset]
-        print(f"{preset} preset: {sum(counts.values())} claims; values on faithful maps (trivial zeros aside): "
-              f"{faithful['matches']} match, {faithful['close']} close, {faithful['differs']} differ; "
-              f"orders and convergence: {counts['holds']} hold; in all {counts['differs']} differ, "
-              f"{counts['not comparable']} not comparable")
-    if protocol.runs < 10 or protocol.episodes < 10_000:
-        print("caution: a smaller budget than the paper's; the verdicts say little about the paper")
-    print("wrote " + ", ".join(str(p) for p in written["paths"]))
-    return 0

@@ -27,7 +27,7 @@ def _pyplot():
 
 def _save(plt, fig, path: Union[str, PathLike]) -> None:
     """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``."""
-    from sparsecoord.experiments.store import write_error
+    from sparsecoord._files import write_error
 
     try:
         if str(path).lower().endswith(".png"):

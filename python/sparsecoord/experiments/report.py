@@ -9,19 +9,17 @@ table cell is then the mean ± sample standard deviation over the runs.
 
 from __future__ import annotations
 
-import argparse
 import csv
-import re
-import sys
 from collections import defaultdict
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from sparsecoord._files import file_part, prepare_directory, write_error
 from sparsecoord.experiments.protocol import PAPER_GAMES, SCENARIOS, TABLE_ORDER
+from sparsecoord.experiments.store import ResultsStore
 from sparsecoord.game import ACTIONS
-from sparsecoord.experiments.store import ResultsStore, prepare_directory, write_error
 from sparsecoord.text import printable
 
 #: Table 1's measures: (column, CSV name, decimals)
@@ -212,7 +210,7 @@ def results_directory(directory: PathLike) -> Path:
     return root
 
 
-# -- the report command -----------------------------------------------------------------------
+# -- the report -------------------------------------------------------------------------------
 def write_reports(directory: PathLike) -> Dict[str, Any]:
     """Writes table1.md/.csv and table2.md/.csv into ``directory``; returns their text."""
     root = results_directory(directory)
@@ -244,18 +242,7 @@ def print_and_write_reports(directory: PathLike) -> None:
     print("wrote " + ", ".join(str(p) for p in report["paths"]))
 
 
-def add_report_command(commands: Any) -> None:
-    report = commands.add_parser("report", help="Tables 1 and 2 of a results directory (Markdown and CSV)")
-    report.add_argument("directory", help="a results directory written by sparsecoord bench")
-    report.set_defaults(handler=cmd_report)
-
-
-def cmd_report(args: argparse.Namespace) -> int:
-    print_and_write_reports(args.directory)
-    return 0
-
-
-# -- the plot command -------------------------------------------------------------------------
+# -- the plots --------------------------------------------------------------------------------
 def curve_groups(store: ResultsStore) -> Dict[Tuple[str, str], Dict[str, List[np.ndarray]]]:
     """ARPS learning curves (episodes, agents) of every successful run, by (scenario, game),
     then learner. A run whose curves file is missing or unreadable is skipped with a warning
@@ -306,33 +293,3 @@ def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = N
         arps_learning_curves(series, path, title=f"{game}, {scenario}: ARPS ({who})", window=window, agent=agent)
         paths.append(path)
     return paths
-
-
-def file_part(name: str) -> str:
-    """``name`` made safe as part of a file name."""
-    return re.sub(r"[^A-Za-z0-9.+@-]+", "-", name)
-
-
-def add_plot_command(commands: Any) -> None:
-    plot = commands.add_parser("plot", help="ARPS learning curves of a results directory (PNG; extra 'plot')")
-    plot.add_argument("directory", help="a results directory written by sparsecoord bench")
-    plot.add_argument("--window", type=int, default=100, help="moving-average window in episodes (default 100)")
-    plot.add_argument("--agent", type=int, default=None,
-                      help="plot this agent (1-based) instead of the mean over agents")
-    plot.set_defaults(handler=cmd_plot)
-
-
-def cmd_plot(args: argparse.Namespace) -> int:
-    agent = None
-    if args.agent is not None:
-        if args.agent < 1:
-            raise ValueError(f"--agent must be an integer >= 1, got {args.agent}")
-        agent = args.agent - 1
-    try:
-        paths = write_plots(args.directory, window=args.window, agent=agent)
-    except ImportError as exc:
-        print(f"sparsecoord: error: {exc}", file=sys.stderr)
-        return 2
-    for path in paths:
-        print(f"wrote {path}")
-    return 0

@@ -32,6 +32,8 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, 
 
 import numpy as np
 
+from sparsecoord._files import json_default, prepare_directory, read_error, write_error
+
 if TYPE_CHECKING:
     from sparsecoord.policy import Policy
 
@@ -299,32 +301,6 @@ def record_problem(record: Any) -> Optional[str]:
     return None
 
 
-def prepare_directory(path: Union[str, os.PathLike], what: str = "directory") -> Path:
-    """Creates ``path`` and its missing parents; ValueError naming ``what`` and the path if it,
-    or the first existing one of its parents, is not a directory (a file is in the way)."""
-    path = Path(path)
-    for candidate in (path, *path.parents):
-        if candidate.exists() or candidate.is_symlink():
-            if not candidate.is_dir():
-                where = "is" if candidate == path else f"is under {candidate}, which is"
-                raise ValueError(f"{what} {path} {where} a file, not a directory")
-            break
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OSError(exc.errno, f"cannot create {what} {path}: {exc.strerror or exc}") from exc
-    return path
-
-
-def write_error(path: Union[str, os.PathLike], exc: OSError) -> OSError:
-    """``exc`` as an OSError whose message names ``path``: ``cannot write PATH: REASON``."""
-    return OSError(exc.errno, f"cannot write {path}: {exc.strerror or exc}")
-
-
-def read_error(path: Union[str, os.PathLike], exc: OSError) -> OSError:
-    return OSError(exc.errno, f"cannot read {path}: {exc.strerror or exc}")
-
-
 def _is(value: Any, kind: Any) -> bool:
     return isinstance(value, kind) and not (isinstance(value, bool) and kind in (int, numbers.Real))
 
@@ -392,17 +368,6 @@ def _union(old: List[Any], new: List[Any]) -> List[Any]:
         if item not in out:
             out.append(item)
     return out
-
-
-def json_default(value: Any) -> Any:
-    """What json.dumps cannot write by itself: numpy scalars and arrays, paths."""
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 def _now() -> str:

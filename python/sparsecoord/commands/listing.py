@@ -1,0 +1,74 @@
+"""``sparsecoord list``: the registered games, map families and learners, and the plugins
+that failed or were disabled."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any, List
+
+from sparsecoord.commands.options import add_json
+from sparsecoord.commands.params import parameter_row
+from sparsecoord.layout import load_layout
+from sparsecoord.plugins import registry
+from sparsecoord.text import printable
+
+
+def add_command(commands: Any) -> argparse.ArgumentParser:
+    listing = commands.add_parser("list", help="registered games and learners")
+    add_json(listing)
+    return listing
+
+
+def games_table() -> List[dict]:
+    rows = []
+    for entry in sorted(registry().games.values(), key=lambda e: e.name):
+        layout = load_layout(entry.path)
+        rows.append({"name": entry.name, "agents": layout.n_agents, "cells": layout.n_states,
+                     "rows": layout.rows, "cols": layout.cols, "collisions": layout.collisions,
+                     "goal_reward": layout.goal_reward, "faithful": layout.faithful,
+                     "provenance": layout.provenance, "plugin": entry.source.plugin,
+                     "distribution": entry.source.distribution, "path": str(entry.path)})
+    return rows
+
+
+def learners_table() -> List[dict]:
+    rows = []
+    for entry in sorted(registry().learners.values(), key=lambda e: e.name):
+        doc = (getattr(entry.learner, "__doc__", None) or "").strip().splitlines()
+        rows.append({"name": entry.name, "description": doc[0] if doc else "",
+                     "plugin": entry.source.plugin, "distribution": entry.source.distribution,
+                     "counts": getattr(entry.learner, "counts", ""),
+                     "parameters": [parameter_row(p) for p in entry.learner.parameters]})
+    return rows
+
+
+def handle(args: argparse.Namespace) -> int:
+    games, learners = games_table(), learners_table()
+    failures = [str(f) for f in registry().failures]
+    disabled = registry().disabled
+    families = [{"name": f.name, "crossing": f.crossing, "plugin": f.source.plugin,
+                 "distribution": f.source.distribution} for f in sorted(registry().families.values(), key=lambda f: f.name)]
+    if args.json:
+        print(json.dumps({"games": games, "families": families, "learners": learners, "failures": failures,
+                          "disabled": disabled}, indent=2))
+        return 0
+    print("games:")
+    for g in games:
+        kind = "faithful" if g["faithful"] else "stand-in"
+        print(printable(f"  {g['name']:<10} {g['agents']} agents  {g['cells']:>4} cells  {kind:<9} "
+                        f"collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})"))
+    if families:
+        print("generated maps (FAMILY-ROWSxCOLS-aAGENTS[-wWIDTH]-sSEED, e.g. rooms-40x40-a6-s3):")
+        for f in families:
+            print(printable(f"  {f['name']:<10} plugin {f['plugin']} ({f['distribution']})"))
+    print("learners:")
+    for lrn in learners:
+        print(printable(f"  {lrn['name']:<10} {lrn['description']}  plugin {lrn['plugin']} ({lrn['distribution']})"))
+    if not learners:
+        print("  (none registered)")
+    for failure in failures:
+        print(f"failed plugin: {printable(failure)}")
+    if disabled:
+        print(printable(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(disabled)}"))
+    return 0

@@ -1,0 +1,90 @@
+"""Options several commands share, and the checks of their values."""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING, List, Optional, Sequence, Tuple
+
+from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
+from sparsecoord.limits import DEFAULT_MAX_STEPS, MAX_COUNT
+from sparsecoord.params import PRESETS
+from sparsecoord.watch import DEFAULT_INTERVAL
+
+if TYPE_CHECKING:
+    from sparsecoord.game import Game
+
+
+# -- adding options ---------------------------------------------------------------------------
+def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: float = -10.0) -> None:
+    """The options of one game: --rho, --sigma, --unilateral, --max-steps, --game-option, --preset."""
+    parser.add_argument("--rho", type=float, default=rho, help=f"move success probability (default {rho})")
+    parser.add_argument("--sigma", type=float, default=sigma, help=f"collision reward (default {sigma})")
+    parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
+    parser.add_argument("--max-steps", type=int, default=DEFAULT_MAX_STEPS,
+                        help=f"step limit per episode (default {DEFAULT_MAX_STEPS:,}, the paper's)")
+    add_game_option_argument(parser)
+    parser.add_argument("--preset", choices=PRESETS, default="default",
+                        help="the reading of the paper the learner's parameters and the game options start from: "
+                             "default (our departures, each named in sparsecoord params) or paper (every rule as "
+                             "the paper writes it); --set and --game-option apply on top (default: default)")
+
+
+def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--game-option", dest="game_options", action="append", default=[], metavar="NAME=VALUE",
+                        help=f"a game option (repeatable): {', '.join(COMMAND_LINE_OPTIONS)}; docs/dynamics.md")
+
+
+def add_assignments(parser: argparse.ArgumentParser, help: Optional[str] = None) -> None:
+    """--set KEY=VALUE, repeatable, into ``args.assignments``."""
+    parser.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE", help=help)
+
+
+def add_seed(parser: argparse.ArgumentParser, help: Optional[str] = None) -> None:
+    parser.add_argument("--seed", type=int, default=0, help=help)
+
+
+def add_json(parser: argparse.ArgumentParser, help: str = "print JSON") -> None:
+    parser.add_argument("--json", action="store_true", help=help)
+
+
+def add_progress(parser: argparse.ArgumentParser, lines: str, note: str = "") -> None:
+    """--progress SECONDS between ``lines`` (0: none); ``note`` opens the bracket of its help."""
+    parser.add_argument("--progress", type=float, default=DEFAULT_INTERVAL, metavar="SECONDS",
+                        help=f"seconds between {lines} ({note}default {DEFAULT_INTERVAL:g}; 0: none)")
+
+
+def add_executor(parser: argparse.ArgumentParser, workers: str, dask: str) -> None:
+    """--workers and --dask, with these help texts."""
+    parser.add_argument("--workers", type=int, default=None, help=workers)
+    parser.add_argument("--dask", default=None, metavar="ADDRESS", help=dask)
+
+
+# -- reading them -----------------------------------------------------------------------------
+def names(text: str) -> List[str]:
+    """An argparse type: a comma-separated list of names, at least one."""
+    found = [part.strip() for part in text.split(",") if part.strip()]
+    if not found:
+        raise argparse.ArgumentTypeError("expects a comma-separated list of names")
+    return found
+
+
+def checked_presets(chosen: Sequence[str]) -> Tuple[str, ...]:
+    """--preset's names, each once, in the order given."""
+    unknown = [n for n in chosen if n not in PRESETS]
+    if unknown:
+        raise ValueError(f"--preset must be among {', '.join(PRESETS)}, got {', '.join(unknown)}")
+    return tuple(dict.fromkeys(chosen))
+
+
+def check_count(option: str, value: int, minimum: int = 0) -> int:
+    """A count of the command line (episodes, runs, steps): an integer in minimum..MAX_COUNT
+    (sparsecoord.limits)."""
+    if not minimum <= value <= MAX_COUNT:
+        raise ValueError(f"{option} must be an integer in [{minimum}, {MAX_COUNT}], got {value}")
+    return value
+
+
+def game_from_args(args: argparse.Namespace, source: Optional[str] = None) -> "Game":
+    """The game ``args.game`` (or ``source``) as add_game_options' options make it."""
+    return make_game(args.game if source is None else source, rho=args.rho, sigma=args.sigma, preset=args.preset,
+                     unilateral=args.unilateral, max_steps=args.max_steps, **parse_game_options(args.game_options))
