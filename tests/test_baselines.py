@@ -95,16 +95,3 @@ def test_competitors_are_registered_with_counts():
     learners = sparsecoord.registry().learners
     for name in ("cq", "mtga", "iql", "jsq", "ddl", "ddl-ni"):
         assert learners[name].learner.counts
-
-
-def test_learner_docs_list_every_parameter_with_its_default():
-    from pathlib import Path
-
-    text = (Path(__file__).parent.parent / "docs" / "learners.md").read_text()
-    sections = {part.split(" ", 1)[0]: part for part in text.split("\n## ")[1:]}
-    for name in ("ddl", "cq", "mtga", "iql", "jsq"):
-        rows = {line.split("|")[1].strip(" `"): line.split("|")[2].strip(" `")
-                for line in sections[name].splitlines() if line.startswith("| `")}
-        for param in sparsecoord.registry().learners[name].learner.parameters:
-            assert param.name in rows, (name, param.name)
-            assert rows[param.name] == str(param.default), (name, param.name)

@@ -24,7 +24,7 @@ from typing import Any, Dict, Mapping
 
 import numpy as np
 
-from sparsecoord.results import BEHAVIOUR_FIELDS, RunResult, evaluation_summary, process_peak_rss_mb
+from sparsecoord.results import BEHAVIOUR_FIELDS, RunResult, arps, evaluation_summary, process_peak_rss_mb
 
 INTEGER_FIELDS = ("steps", "collisions")
 TABLE_FIELDS = ("length", "steps", "reward", "collisions", "reached")
@@ -46,7 +46,8 @@ def conform(result: Any, *, learner: str, game: Any, seed: int, params: Mapping[
     summary = dict(result.summary) if isinstance(result.summary, Mapping) else None
     if summary is None:
         raise ContractError(f"learner {learner!r}: summary must be a dict, got {type(result.summary).__name__}")
-    summary.update(common_summary(summary, evaluation, learner, agents, wall_seconds))
+    common = common_summary(summary, evaluation, learner, agents, wall_seconds)
+    summary = {**common, **{key: value for key, value in summary.items() if key not in common}}
     return RunResult(learner=learner, game=game.name, seed=seed, params=dict(params), curves=curves,
                      evaluation=evaluation, summary=summary, degrees=result.degrees, policy=result.policy)
 
@@ -78,8 +79,7 @@ def checked_table(table: Any, where: str, learner: str, episodes: int, agents: i
     out["reward"] = out["reward"].astype(np.float64)
     out["reached"] = out["reached"].astype(bool)
     if "arps" not in out:
-        steps = out["steps"]
-        out["arps"] = np.where(steps > 0, out["reward"] / np.maximum(steps, 1), 0.0)
+        out["arps"] = arps(out["reward"], out["steps"])
     return out
 
 

@@ -455,7 +455,7 @@ def _pillow() -> Any:
 
 
 def _write(path: Union[str, "PathLike[str]"], save: Any) -> None:
-    from sparsecoord.experiments.store import write_error
+    from sparsecoord._files import write_error
 
     try:
         save()

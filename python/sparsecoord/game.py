@@ -236,7 +236,10 @@ def parse_game_options(assignments: Iterable[str]) -> Dict[str, Any]:
         if name not in COMMAND_LINE_OPTIONS:
             raise ValueError(f"unknown game option {name!r}; allowed: {', '.join(COMMAND_LINE_OPTIONS)} "
                              f"({', '.join(FLAG_OPTIONS[:-1])} and {FLAG_OPTIONS[-1]} have flags of their own)")
-        options[name] = _OPTIONS[name].parse(text)
+        try:
+            options[name] = _OPTIONS[name].parse(text)
+        except ValueError as exc:  # "swap_collisions must be ...": say where the name came from
+            raise ValueError(f"game option {exc}") from None
     return options
 
 

@@ -4,11 +4,8 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Any, ClassVar, Dict, Literal, Mapping, Optional, Tuple, Type, Union
-
-import numpy as np
-
 from dataclasses import replace
+from typing import Any, ClassVar, Dict, Literal, Mapping, Optional, Tuple, Type, Union
 
 from sparsecoord import _core
 from sparsecoord.budget import EntryLimitExceeded, check_time_limit
@@ -19,7 +16,7 @@ from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, check_preset, resolve
 from sparsecoord.policy import CoordinationKind, policy_from_core
-from sparsecoord.results import RunResult, episode_table, evaluation_summary
+from sparsecoord.results import RunResult, episode_table
 
 
 class Learner:
@@ -64,12 +61,11 @@ class CoreLearner(Learner):
     def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
             params: Dict[str, Any]) -> RunResult:
         config = self.core_config(params, episodes=episodes, eval_episodes=eval_episodes)
-        with Stopwatch() as clock:
-            try:
-                raw = self.core_run(game.core, config, seed)
-            except EntryLimitExceeded as exc:  # the core does not know whose run it was
-                raise EntryLimitExceeded(f"{self.name} on {game.name}: {exc}") from None
-        result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game), clock.seconds)
+        try:
+            raw = self.core_run(game.core, config, seed)
+        except EntryLimitExceeded as exc:  # the core does not know whose run it was
+            raise EntryLimitExceeded(f"{self.name} on {game.name}: {exc}") from None
+        result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game))
         self.extend_summary(result.summary, raw, game)
         result.policy = policy_from_core(self.name, game, raw, self.coordination,
                                          params.get("unvisited", "local"))
@@ -200,26 +196,23 @@ def learner_instance(learner: LearnerSpec) -> Learner:
 
 
 def result_from_core(learner: Learner, game: Game, seed: int, params: Mapping[str, Any],
-                     raw: Mapping[str, Any], augmented_states: Any, wall_seconds: float) -> RunResult:
-    """A RunResult from the dictionary a core run returns."""
-    curves = episode_table(raw["learning"])
-    evaluation = episode_table(raw["evaluation"])
-    summary: Dict[str, Any] = dict(evaluation_summary(evaluation))
-    summary["augmented_states"] = [int(x) for x in augmented_states]
-    counts = summary["augmented_states"]
-    summary["augmented_states_total"] = int(sum(counts))
-    summary["augmented_states_mean"] = float(np.mean(counts)) if counts else 0.0
-    summary["augmented_entries"] = [int(x) for x in raw.get("augmented_entries", [])]
+                     raw: Mapping[str, Any], augmented_states: Any) -> RunResult:
+    """A RunResult from the dictionary a core run returns: its tables and what only the core
+    knows (entries, sampled groups, phase timings, learning speed). ``train`` writes the
+    summary keys every learner shares (``sparsecoord.contract``)."""
+    summary: Dict[str, Any] = {"augmented_states": [int(x) for x in augmented_states],
+                               "augmented_entries": [int(x) for x in raw.get("augmented_entries", [])]}
     if "sampled_groups" in raw:  # learners that sample (DDL, DDL-NI, MTGA): what max_groups bounds
         summary["sampled_groups"] = int(raw["sampled_groups"])
     timings = {key: float(raw[key]) for key in ("sampling_seconds", "identification_seconds",
                                                 "learning_seconds", "evaluation_seconds") if key in raw}
-    summary["seconds"] = {**timings, "total": wall_seconds}
-    agent_steps = int(raw.get("agent_steps", 0))
+    summary["seconds"] = timings
     learning_seconds = timings.get("learning_seconds", 0.0)
+    agent_steps = int(raw.get("agent_steps", 0))
     summary["learning_agent_steps_per_second"] = agent_steps / learning_seconds if learning_seconds > 0 else 0.0
-    return RunResult(learner=learner.name, game=game.name, seed=seed, params=dict(params), curves=curves,
-                     evaluation=evaluation, summary=summary, degrees=raw.get("degrees"))
+    return RunResult(learner=learner.name, game=game.name, seed=seed, params=dict(params),
+                     curves=episode_table(raw["learning"]), evaluation=episode_table(raw["evaluation"]),
+                     summary=summary, degrees=raw.get("degrees"))
 
 
 class Stopwatch:

@@ -101,15 +101,20 @@ def _same(a: Any, b: Any) -> bool:
     return bool(a == b)
 
 
+def arps(reward: Any, steps: Any) -> np.ndarray:
+    """Average reward per step, elementwise: ``reward / steps``, 0 where no step was taken (an
+    episode's or a mean's)."""
+    reward, steps = np.asarray(reward, dtype=np.float64), np.asarray(steps)
+    return np.divide(reward, steps, out=np.zeros(np.broadcast(reward, steps).shape), where=steps > 0)
+
+
 def episode_table(records: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
     """Per-episode arrays from the core's records, with ARPS added."""
     steps = np.asarray(records["steps"], dtype=np.int64)
     reward = np.asarray(records["reward"], dtype=np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        arps = np.where(steps > 0, reward / np.maximum(steps, 1), 0.0)
     table = {"length": np.asarray(records["length"], dtype=np.int64), "steps": steps, "reward": reward,
              "collisions": np.asarray(records["collisions"], dtype=np.int64),
-             "reached": np.asarray(records["reached"], dtype=bool), "arps": arps}
+             "reached": np.asarray(records["reached"], dtype=bool), "arps": arps(reward, steps)}
     table.update({name: np.asarray(records[name], dtype=np.int64) for name in BEHAVIOUR_FIELDS if name in records})
     return table
 
@@ -125,9 +130,8 @@ def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[f
         return {"steps": [], "reward": [], "collisions": [], "arps": [], "reached": []}
     steps = evaluation["steps"].mean(axis=0)
     reward = evaluation["reward"].mean(axis=0)
-    arps = np.where(steps > 0, reward / np.maximum(steps, 1e-300), 0.0)
     summary = {"steps": steps.tolist(), "reward": reward.tolist(),
-               "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps.tolist(),
+               "collisions": evaluation["collisions"].mean(axis=0).tolist(), "arps": arps(reward, steps).tolist(),
                "reached": evaluation["reached"].mean(axis=0).tolist()}
     summary.update({name: evaluation[name].mean(axis=0).tolist() for name in BEHAVIOUR_FIELDS if name in evaluation})
     return summary
