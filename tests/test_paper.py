@@ -261,7 +261,7 @@ def test_the_figures_are_written_linked_and_embedded(tiny_paper):
 
 def test_bench_runs_are_shared_and_a_second_call_runs_nothing(tiny_paper, capsys):
     assert "326 runs in 9 experiments, 324 to run" in (tiny_paper / "printed.txt").read_text()
-    assert main(["paper", "--out", str(tiny_paper), *TINY]) == 0
+    assert main(["paper", "--out", str(tiny_paper), *TINY, "--no-figures"]) == 0
     assert "326 runs in 9 experiments, 0 to run" in capsys.readouterr().out
 
 
@@ -273,8 +273,9 @@ def test_bad_options_are_one_line_errors(tmp_path, capsys):
 
 
 def test_one_preset_alone_runs_and_judges_only_that_reading(tmp_path, capsys):
-    assert main(["paper", "--out", str(tmp_path), *TINY, "--preset", "default"]) == 0
+    assert main(["paper", "--out", str(tmp_path), *TINY, "--preset", "default", "--no-figures"]) == 0
     out = capsys.readouterr().out
+    assert not (tmp_path / "report-figures").exists() and "](report-figures/" not in (tmp_path / "report.md").read_text()
     assert "128 runs in 3 experiments" in out and "default preset:" in out and "paper preset:" not in out
     text = (tmp_path / "report.md").read_text()
     assert "ours, paper preset" not in text and "ours, default preset" in text

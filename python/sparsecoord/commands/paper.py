@@ -27,6 +27,8 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     paper.add_argument("--out", default="results/paper", help="results directory (default results/paper)")
     paper.add_argument("--report", default=None, metavar="PATH",
                        help="the Markdown report (default OUT/report.md); the HTML, JSON and figures go beside it")
+    paper.add_argument("--no-figures", action="store_true",
+                       help="the report and its verdicts without the figures (faster; no matplotlib needed)")
     paper.add_argument("--runs", type=int, default=None, help="runs per cell (default 10; --quick: 2)")
     paper.add_argument("--quick", action="store_true",
                        help="2 runs of 1,000 learning and 100 greedy episodes (about 40 s on 2 cores; the "
@@ -83,7 +85,9 @@ def handle(args: argparse.Namespace) -> int:
 
     protocol = protocol_from_args(args)
     progress = check_interval(args.progress)
-    _scipy_stats(), _pyplot()  # a missing extra fails before any run
+    _scipy_stats()  # a missing extra fails before any run
+    if not args.no_figures:
+        _pyplot()
     out = Path(args.out)
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
@@ -93,7 +97,7 @@ def handle(args: argparse.Namespace) -> int:
         print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
         return 130
     written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
-                                 presets)
+                                 presets, with_figures=not args.no_figures)
     print_verdicts(written, presets)
     if protocol.runs < 10 or protocol.episodes < 10_000:
         print("caution: a smaller budget than the paper's; the verdicts say little about the paper")

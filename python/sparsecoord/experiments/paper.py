@@ -684,10 +684,11 @@ def stand_ins() -> Dict[str, bool]:
 
 
 def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timing,
-                       command: str = "sparsecoord paper", presets: Sequence[str] = SHOWN) -> Dict[str, Any]:
+                       command: str = "sparsecoord paper", presets: Sequence[str] = SHOWN,
+                       with_figures: bool = True) -> Dict[str, Any]:
     """Judges every claim under both presets against the runs in ``out`` and writes ``report``
-    (Markdown), the HTML beside it and the figures in ``<report stem>-figures``; returns the
-    verdict counts per preset."""
+    (Markdown), the HTML beside it and (``with_figures``) the figures in ``<report
+    stem>-figures``; returns the verdict counts per preset."""
     from sparsecoord.experiments.report import write_text
     from sparsecoord.experiments.store import ResultsStore
 
@@ -701,7 +702,7 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     figures_dir = report.parent / f"{report.stem}-figures"
     window = max(1, min(100, protocol.episodes // 20))
     figures: Dict[str, List[Tuple[Path, str]]] = {}
-    for preset in presets:
+    for preset in presets if with_figures else ():
         drawn = draw_figures(judgements[preset].evidence, tables if preset == presets[0] else {}, figures_dir, window,
                              "" if preset == "default" else f"_{preset}")
         for part, items in drawn.items():
@@ -720,4 +721,5 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
                "timing": timing.parts, "runs_made": timing.runs, "verdicts": verdicts}
     json_path = report.parent / f"{report.stem}.json"
     write_text(json_path, json.dumps(summary, indent=1) + "\n")
-    return {"counts": counts, "splits": splits, "paths": [report, html_path, json_path, figures_dir]}
+    paths = [report, html_path, json_path] + ([figures_dir] if with_figures else [])
+    return {"counts": counts, "splits": splits, "paths": paths}

@@ -30,28 +30,11 @@ def _save(plt, fig, path: Union[str, PathLike]) -> None:
     from sparsecoord._files import write_error
 
     try:
-        if str(path).lower().endswith(".png"):
-            _save_png(fig, path)
-        else:
-            fig.savefig(path, dpi=120)
+        fig.savefig(path, dpi=120)  # rendered once; no palette pass (it cost more than the drawing)
     except OSError as exc:
         raise write_error(path, exc) from exc
     finally:
         plt.close(fig)
-
-
-def _save_png(fig, path: Union[str, PathLike]) -> None:
-    """A PNG with a 256-colour palette: a quarter of the size of matplotlib's RGBA file and
-    no visible difference for line plots and heatmaps (Pillow comes with matplotlib)."""
-    import io
-
-    from PIL import Image
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120)
-    buffer.seek(0)
-    with Image.open(buffer) as image:
-        image.convert("RGB").quantize(256).save(path, format="PNG", optimize=True)
 
 
 def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], title: str = "") -> None:
@@ -233,5 +216,6 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
+    # fixed margins that fit the labels: tight_layout would draw the figure once more to measure them
+    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
     _save(plt, fig, path)
