@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Literal, NamedTuple, Optional, Tuple, TypedDict, Union
@@ -262,6 +263,20 @@ def make_game(name_or_path: GameSource, *, preset: str = "default", **options: U
     if checked["goal_reward"] is None:
         checked["goal_reward"] = math.nan  # the core's word for the layout's
     return Game(_core.Game(layout, **checked), name)
+
+
+@dataclass(frozen=True)
+class GameSpec:
+    """A game as plain, picklable data: the source ``make_game`` gets (a registered name, a
+    generated map's name or a layout file's path), the preset and the options set. Bench runs,
+    replays of stored runs and the command line all build their games from one."""
+
+    source: str
+    preset: str = "default"
+    options: Tuple[Tuple[str, Any], ...] = ()
+
+    def make(self) -> Game:
+        return make_game(self.source, preset=self.preset, **dict(self.options))
 
 
 def resolve_layout(name_or_path: GameSource) -> "tuple[str, Layout]":

@@ -78,12 +78,9 @@ def stored_policy(directory: Path, key: str) -> Tuple[Policy, Game]:
         raise ValueError(f"{directory} holds no successful run {key!r} (keys look like learner/game/scenario/run: "
                          f"{known or 'none'})")
     record = runs[key]
-    config = checked_config(record)
-    scenario = config["scenario"]
-    game = make_game(config.get("game_source", config["game"]), rho=scenario["rho"], sigma=scenario["sigma"],
-                     unilateral=scenario["unilateral"], max_steps=config["max_steps"],
-                     preset=config.get("preset", "default"),
-                     **config.get("game_options", {}))
+    from sparsecoord.experiments.bench import run_game_spec
+
+    game = run_game_spec(checked_config(record)).make()
     return store.load_policy(record), game
 
 

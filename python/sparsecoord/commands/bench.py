@@ -16,6 +16,7 @@ from sparsecoord.experiments.bench import (QUICK, GameChoice, RunSpec, Sweep, Ta
                                            invocation_record, pending_runs, run_sweep, select_games,
                                            select_learners, select_scenarios, split_overrides)
 from sparsecoord.experiments.protocol import PAPER_GAMES, PAPER_LEARNERS, SCENARIOS, Protocol
+from sparsecoord.game import game_option
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.watch import check_interval
 
@@ -37,12 +38,15 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
                        help=f"comma-separated: {', '.join(SCENARIOS)} or all (default: stochastic)")
     bench.add_argument("--rho", type=float, default=None, help="override the scenarios' move success probability")
     bench.add_argument("--sigma", type=float, default=None, help="override the scenarios' collision reward")
-    bench.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
-    bench.add_argument("--runs", type=int, default=None, help="runs per (learner, game, scenario) (default 10)")
-    bench.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
+    bench.add_argument("--unilateral", action="store_true", help=game_option("unilateral").doc)
+    paper = Protocol()
+    bench.add_argument("--runs", type=int, default=None,
+                       help=f"runs per (learner, game, scenario) (default {paper.runs})")
+    bench.add_argument("--episodes", type=int, default=None,
+                       help=f"learning episodes per run (default {paper.episodes:,})")
     bench.add_argument("--eval-episodes", type=int, default=None,
-                       help="greedy evaluation episodes per run (default 1,000)")
-    bench.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
+                       help=f"greedy evaluation episodes per run (default {paper.eval_episodes:,})")
+    bench.add_argument("--max-steps", type=int, default=None, help=f"step limit per episode (default {paper.max_steps:,})")
     bench.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                        help="stop a run after this long and record it as failed (TimeLimitExceeded)")
     add_progress(bench, "a slow run's progress lines on stderr", note="episode counters; ")
@@ -60,7 +64,8 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
                  dask="run on a Dask cluster (scheduler address, or 'local' for a LocalCluster)")
     bench.add_argument("--out", default=None, help="results directory (default results/bench; --quick: results/quick)")
     bench.add_argument("--quick", action="store_true",
-                       help="small preset: TTG,ISR, 2 runs, 1,000 episodes, 200 evaluation episodes, stochastic")
+                       help=f"small preset: {','.join(QUICK['games'])}, {QUICK['runs']} runs, {QUICK['episodes']:,} "
+                            f"episodes, {QUICK['eval_episodes']:,} evaluation episodes, {','.join(QUICK['scenario'])}")
     bench.add_argument("--no-report", action="store_true", help="do not write and print the tables at the end")
     bench.add_argument("--keep-failed", action="store_true",
                        help="do not retry the runs recorded as failed (by default a rerun retries them, and only them)")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, List, Optional, Sequence, Tuple
 
-from sparsecoord.game import COMMAND_LINE_OPTIONS, make_game, parse_game_options
-from sparsecoord.limits import DEFAULT_MAX_STEPS, MAX_COUNT
+from sparsecoord.game import COMMAND_LINE_OPTIONS, GameSpec, game_option, parse_game_options
+from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import PRESETS
 from sparsecoord.watch import DEFAULT_INTERVAL
 
@@ -15,13 +15,19 @@ if TYPE_CHECKING:
 
 
 # -- adding options ---------------------------------------------------------------------------
-def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: float = -10.0) -> None:
-    """The options of one game: --rho, --sigma, --unilateral, --max-steps, --game-option, --preset."""
-    parser.add_argument("--rho", type=float, default=rho, help=f"move success probability (default {rho})")
-    parser.add_argument("--sigma", type=float, default=sigma, help=f"collision reward (default {sigma})")
-    parser.add_argument("--unilateral", action="store_true", help="only agent 1 is affected by collisions")
-    parser.add_argument("--max-steps", type=int, default=DEFAULT_MAX_STEPS,
-                        help=f"step limit per episode (default {DEFAULT_MAX_STEPS:,}, the paper's)")
+def add_game_options(parser: argparse.ArgumentParser, rho: Optional[float] = None,
+                     sigma: Optional[float] = None) -> None:
+    """The options of one game: --rho, --sigma, --unilateral, --max-steps, --game-option, --preset.
+    Their help and defaults come from the declarations (``game.GAME_OPTIONS``); a command may
+    start rho and sigma elsewhere (``degree``: Figure 3's scenario)."""
+    rho_option, sigma_option, steps = game_option("rho"), game_option("sigma"), game_option("max_steps")
+    rho = rho_option.default if rho is None else rho
+    sigma = sigma_option.default if sigma is None else sigma
+    parser.add_argument("--rho", type=float, default=rho, help=f"{rho_option.doc} (default {rho:g})")
+    parser.add_argument("--sigma", type=float, default=sigma, help=f"{sigma_option.doc} (default {sigma:g})")
+    parser.add_argument("--unilateral", action="store_true", help=game_option("unilateral").doc)
+    parser.add_argument("--max-steps", type=int, default=steps.default,
+                        help=f"{steps.doc} (default {steps.default:,}, the paper's)")
     add_game_option_argument(parser)
     parser.add_argument("--preset", choices=PRESETS, default="default",
                         help="the reading of the paper the learner's parameters and the game options start from: "
@@ -31,7 +37,8 @@ def add_game_options(parser: argparse.ArgumentParser, rho: float = 1.0, sigma: f
 
 def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--game-option", dest="game_options", action="append", default=[], metavar="NAME=VALUE",
-                        help=f"a game option (repeatable): {', '.join(COMMAND_LINE_OPTIONS)}; docs/dynamics.md")
+                        help=f"a game option (repeatable): {', '.join(COMMAND_LINE_OPTIONS)}; sparsecoord params lists "
+             "them with their values, docs/dynamics.md their rules")
 
 
 def add_assignments(parser: argparse.ArgumentParser, help: Optional[str] = None) -> None:
@@ -86,5 +93,6 @@ def check_count(option: str, value: int, minimum: int = 0) -> int:
 
 def game_from_args(args: argparse.Namespace, source: Optional[str] = None) -> "Game":
     """The game ``args.game`` (or ``source``) as add_game_options' options make it."""
-    return make_game(args.game if source is None else source, rho=args.rho, sigma=args.sigma, preset=args.preset,
-                     unilateral=args.unilateral, max_steps=args.max_steps, **parse_game_options(args.game_options))
+    options = {"rho": args.rho, "sigma": args.sigma, "unilateral": args.unilateral, "max_steps": args.max_steps,
+               **parse_game_options(args.game_options)}
+    return GameSpec(args.game if source is None else source, args.preset, tuple(options.items())).make()

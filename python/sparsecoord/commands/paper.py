@@ -29,13 +29,17 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
                        help="the Markdown report (default OUT/report.md); the HTML, JSON and figures go beside it")
     paper.add_argument("--no-figures", action="store_true",
                        help="the report and its verdicts without the figures (faster; no matplotlib needed)")
-    paper.add_argument("--runs", type=int, default=None, help="runs per cell (default 10; --quick: 2)")
+    full = Protocol()
+    paper.add_argument("--runs", type=int, default=None, help=f"runs per cell (default {full.runs}; --quick: {QUICK.runs})")
     paper.add_argument("--quick", action="store_true",
-                       help="2 runs of 1,000 learning and 100 greedy episodes (about 40 s on 2 cores; the "
+                       help=f"{QUICK.runs} runs of {QUICK.episodes:,} learning and {QUICK.eval_episodes:,} greedy "
+                            "episodes (about 40 s on 2 cores; the "
                             "verdicts then say little about the paper)")
-    paper.add_argument("--episodes", type=int, default=None, help="learning episodes per run (default 10,000)")
-    paper.add_argument("--eval-episodes", type=int, default=None, help="greedy episodes per run (default 1,000)")
-    paper.add_argument("--max-steps", type=int, default=None, help="step limit per episode (default 50,000)")
+    paper.add_argument("--episodes", type=int, default=None,
+                       help=f"learning episodes per run (default {full.episodes:,})")
+    paper.add_argument("--eval-episodes", type=int, default=None,
+                       help=f"greedy episodes per run (default {full.eval_episodes:,})")
+    paper.add_argument("--max-steps", type=int, default=None, help=f"step limit per episode (default {full.max_steps:,})")
     add_seed(paper, "root seed of every run's seed (default 0)")
     paper.add_argument("--preset", type=preset_names, default=SHOWN, metavar="PRESETS",
                        help="the readings to run and judge, comma-separated: paper (every rule as the paper writes "

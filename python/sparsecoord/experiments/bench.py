@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, 
 
 import numpy as np
 
-from sparsecoord.game import MAX_SEED
+from sparsecoord.game import MAX_SEED, GameSpec
 from sparsecoord.experiments.protocol import PAPER_LEARNERS, SCENARIOS, Protocol, Scenario
 from sparsecoord.text import printable
 from sparsecoord.watch import line_writer, watching
@@ -115,6 +115,11 @@ class RunSpec:
     def label(self) -> str:
         return f"{preset_label(self.learner, self.preset)} {self.game} {self.scenario.name} #{self.run}"
 
+    def game_spec(self) -> GameSpec:
+        """The run's game: the scenario's rho, sigma and unilateral, the step limit, the
+        --game-option values and the preset."""
+        return run_game_spec(self.config())
+
     def config(self) -> Dict[str, Any]:
         """What a stored run must match to count as this one (JSON-native values); a layout
         file's path is recorded too (its content is in the game's name)."""
@@ -129,6 +134,16 @@ class RunSpec:
         if self.preset != "default":  # the same: absent for the default preset
             config["preset"] = self.preset
         return config
+
+
+def run_game_spec(config: Mapping[str, Any]) -> GameSpec:
+    """The game of a run from its stored ``config`` (``RunSpec.config``): how runs and their
+    replays build the same game."""
+    scenario = config["scenario"]
+    options = {"rho": scenario["rho"], "sigma": scenario["sigma"], "unilateral": scenario["unilateral"],
+               "max_steps": config["max_steps"], **config.get("game_options", {})}
+    return GameSpec(config.get("game_source", config["game"]), config.get("preset", "default"),
+                    tuple(options.items()))
 
 
 def preset_label(learner: str, preset: str) -> str:
@@ -315,11 +330,9 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
     started = _now()
     clock, cpu = time.perf_counter(), time.process_time()
     try:
-        from sparsecoord.game import make_game
         from sparsecoord.learner import train
 
-        game = make_game(spec.game_source, rho=spec.scenario.rho, sigma=spec.scenario.sigma, preset=spec.preset,
-                         unilateral=spec.scenario.unilateral, max_steps=spec.max_steps, **dict(spec.game_options))
+        game = spec.game_spec().make()
         with watching(line_writer(spec.label), spec.progress):
             result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
                            eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, preset=spec.preset,
