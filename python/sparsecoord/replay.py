@@ -18,7 +18,7 @@ from typing import Any, Dict, Iterator, Mapping, Sequence, Tuple
 
 import numpy as np
 
-from sparsecoord.game import Game, make_game
+from sparsecoord.game import Game
 from sparsecoord.policy import Episode, Policy
 from sparsecoord.watch import is_terminal
 
