@@ -237,3 +237,15 @@ def test_any_plugin_learner_is_registered_cleanly_or_recorded_as_a_failure(name,
     assert (name.lower() in reg.learners) == valid
     if not valid or outcome in ("raise", "exit", "register twice"):
         assert reg.failures
+
+
+def test_the_built_in_plugins_and_the_example_use_only_the_public_api():
+    """They are written as a third party would write one: no private module or attribute."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    private = re.compile(r"\bsparsecoord\._\w+|\b_core\b|from sparsecoord import _")
+    for path in [*root.glob("plugins/**/*.py"), *root.glob("examples/**/*.py")]:
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            assert not private.search(line.split("#")[0]), f"{path.relative_to(root)}:{number}: {line.strip()}"

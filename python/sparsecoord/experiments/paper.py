@@ -225,10 +225,10 @@ class RunEvidence:
             values = None
             if record.get("curves"):
                 try:
-                    values = np.asarray(self.store.load_curves(record)[name], dtype=float)
-                except (ValueError, KeyError) as exc:
+                    values = self.store.load_curve(record, name)
+                except ValueError as exc:
                     self.store.warn(f"run {record['key']}: no readable {name} curve ({exc})")
-            self._curves[key] = values if values is not None and values.ndim == 2 and len(values) else None
+            self._curves[key] = values
         return self._curves[key]
 
 

@@ -263,15 +263,10 @@ def curve_groups(store: ResultsStore) -> Dict[Tuple[str, str], Dict[str, List[np
 
 def _arps(store: ResultsStore, record: Mapping[str, Any]) -> Optional[np.ndarray]:
     try:
-        arps = store.load_curves(record).get("arps")
-        if arps is None:
-            raise ValueError(f"{store.root / record['curves']}: no 'arps' curve")
-        if arps.ndim != 2 or arps.shape[0] == 0 or arps.dtype.kind not in "fiu":
-            raise ValueError(f"{store.root / record['curves']}: 'arps' is not an (episodes, agents) array of numbers")
+        return store.load_curve(record, "arps")
     except ValueError as exc:
         store.warn(f"{exc}; run {record['key']} not plotted")
         return None
-    return arps
 
 
 def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = None) -> List[Path]:

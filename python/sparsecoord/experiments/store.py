@@ -272,6 +272,17 @@ class ResultsStore:
             raise ValueError(f"run {record.get('key')} has no curves file")
         return read_arrays(self.stored_path(record, "curves"), "curves file")
 
+    def load_curve(self, record: Mapping[str, Any], name: str) -> np.ndarray:
+        """One curve of a successful run (``arps``, ``collisions``, ...) as floats of shape
+        (episodes, agents), episodes >= 1; ValueError naming the file and the curve otherwise."""
+        curve = self.load_curves(record).get(name)
+        where = f"{self.root / str(record.get('curves'))}"
+        if curve is None:
+            raise ValueError(f"{where}: no {name!r} curve")
+        if curve.ndim != 2 or curve.shape[0] == 0 or curve.dtype.kind not in "biuf":
+            raise ValueError(f"{where}: {name!r} is not an (episodes, agents) array of numbers")
+        return curve.astype(np.float64)
+
 
 def record_problem(record: Any) -> Optional[str]:
     """Why ``record`` (parsed JSON) is not a valid record of ``runs.jsonl``, or None."""
