@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     sparsecoord::GameOptions options;
     options.rho = 0.8;
     sparsecoord::Game game(layout, options);
-    sparsecoord::DdlConfig config;
+    sparsecoord::DdlConfig config = sparsecoord::DdlConfig::defaults();  // train("ddl")'s DDL
     config.learning.episodes = std::stoll(argv[2]);
     config.learning.eval_episodes = 100;
     const sparsecoord::DdlResult result = sparsecoord::run_ddl(game, config, 7);
