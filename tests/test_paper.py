@@ -113,7 +113,8 @@ def test_an_order_holds_only_when_significant_after_holms_correction():
     claim = OrderClaim("Figure 6", "stochastic", "CMU", "ddl", "mtga", "arps")
     reverse = OrderClaim("Figure 6", "stochastic", "CMU", "mtga", "ddl", "arps")
     (ahead, behind), tests = corrected([claim, reverse], FakeEvidence(BETTER))
-    assert tests == 2 and ahead.verdict == "holds" and "Holm p = " in ahead.detail and "(2 tests)" in ahead.detail
+    assert tests == 2 and ahead.verdict == "holds" and "Holm p = " in ahead.detail
+    assert "(2 tests of run outcomes)" in ahead.detail
     assert behind.verdict == "differs" and "the claimed side is behind" in behind.detail
     noisy = {("CMU", "ddl", "arps"): [1.0, 2.0, 3.3], ("CMU", "mtga", "arps"): [1.5, 2.5, 2.0]}
     (outcome,), _ = corrected([claim], FakeEvidence(noisy))
@@ -127,6 +128,19 @@ def test_holms_correction_can_undo_a_significant_order():
     assert alone.verdict == "holds" and alone.p < 0.01
     many, tests = corrected([claim] * 10, FakeEvidence(BETTER))
     assert tests == 10 and all(o.verdict == "differs" for o in many)
+
+
+def test_timings_are_corrected_apart_so_their_noise_cannot_move_an_outcomes_verdict():
+    """Run outcomes are fixed by the seeds, timings vary with the machine's load: however many
+    (and however noisy) the timing tests, the outcome's Holm p and verdict stay the same."""
+    claim = OrderClaim("Figure 6", "stochastic", "CMU", "ddl", "mtga", "arps")
+    timing = OrderClaim("Table 2", "stochastic", "CMU", "ddl", "cq", "seconds")
+    values = {**BETTER, ("CMU", "ddl", "seconds"): [0.2, 0.5, 0.3], ("CMU", "cq", "seconds"): [0.3, 0.4, 0.2]}
+    (alone,), _ = corrected([claim], FakeEvidence(values))
+    (beside, *timings), tests = corrected([claim] + [timing] * 8, FakeEvidence(values))
+    assert tests == 9 and beside.verdict == alone.verdict == "holds"
+    assert beside.detail.split(";")[0] == alone.detail.split(";")[0] == f"Holm p = {alone.p:.2g} (1 tests of run outcomes)"
+    assert all("(8 timing tests)" in t.detail for t in timings)
 
 
 def test_fewer_steps_are_better_and_more_states_can_be_claimed():

@@ -351,20 +351,29 @@ def judge_all(claims: Sequence[Claim], evidence: Evidence) -> List[Tuple[Claim, 
     return [(claim, claim.judge(evidence)) for claim in claims]
 
 
+#: measures that vary with the machine and its load, not with the seeds alone
+TIMING_MEASURES = frozenset({"seconds"})
+
+
 def correct_orders(parts: Sequence[Tuple[str, List[Tuple[Claim, Outcome]]]]
                    ) -> Tuple[List[Tuple[str, List[Tuple[Claim, Outcome]]]], int]:
-    """Every order verdict of a report set from its Holm-corrected p-value (over all order
-    tests of the report); also returns how many tests the correction covered."""
+    """Every order verdict of a report set from its Holm-corrected p-value; also returns how
+    many tests the correction covered. The tests form two families, each corrected over
+    itself: the run outcomes, which the seeds fix, and the timings, which vary from one
+    machine (and one load) to the next, so that a timing's noise cannot move a verdict on
+    what the runs did."""
     tested = [(i, j) for i, (_, pairs) in enumerate(parts) for j, (claim, outcome) in enumerate(pairs)
               if isinstance(claim, ORDER_KINDS) and outcome.p is not None]
-    adjusted = holm([parts[i][1][j][1].p for i, j in tested])
     out = [(part, list(pairs)) for part, pairs in parts]
-    for (i, j), p in zip(tested, adjusted):
-        claim, outcome = out[i][1][j]
-        holds = outcome.ahead and p < ALPHA
-        side = "" if holds else ("; the claimed side is behind" if not outcome.ahead else "; not significant")
-        detail = f"Holm p = {p:.2g} ({len(tested)} tests); " + outcome.detail + side
-        out[i][1][j] = (claim, replace(outcome, verdict="holds" if holds else "differs", detail=detail))
+    for timing in (False, True):
+        family = [(i, j) for i, j in tested if (getattr(parts[i][1][j][0], "measure", "") in TIMING_MEASURES) == timing]
+        what = "timing tests" if timing else "tests of run outcomes"
+        for (i, j), p in zip(family, holm([parts[i][1][j][1].p for i, j in family])):
+            claim, outcome = out[i][1][j]
+            holds = outcome.ahead and p < ALPHA
+            side = "" if holds else ("; the claimed side is behind" if not outcome.ahead else "; not significant")
+            detail = f"Holm p = {p:.2g} ({len(family)} {what}); " + outcome.detail + side
+            out[i][1][j] = (claim, replace(outcome, verdict="holds" if holds else "differs", detail=detail))
     return out, len(tested)
 
 

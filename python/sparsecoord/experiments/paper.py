@@ -394,7 +394,8 @@ def build_report(judgements: Mapping[str, PresetJudgement], figures: Mapping[str
                       f"tests have little power, so the verdicts below say little about the paper.")
     for preset, judgement in judgements.items():
         doc.paragraph(f"**{preset} preset**: {len(judgement.outcomes())} claims; order claims Holm-corrected over "
-                      f"{judgement.order_tests} tests.")
+                      f"{judgement.order_tests} tests, in two families: the run outcomes, which the seeds fix, and "
+                      f"the timings, which vary with the machine and its load.")
         doc.table(["claims", "number"] + list(VERDICTS), headline_rows(judgement))
     first = next(iter(judgements.values()))
     _method(doc, [g for g in PAPER_GAMES if first.evidence.stand_in(g)])
