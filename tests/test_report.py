@@ -34,7 +34,7 @@ RECORDS = [
 def test_table1_averages_agents_then_runs_and_sums_states():
     rows = {(r["game"], r["learner"]): r for r in report.table1(RECORDS)}
     ddl = rows[("TTG", "ddl")]
-    assert ddl["runs"] == 2 and ddl["actions"] == 4
+    assert ddl["runs"] == 2 and "actions" not in ddl  # always 4: not a measure
     assert ddl["augmented_states_mean"] == 35.0  # (30 + 40) / 2
     assert ddl["augmented_states_std"] == pytest.approx(np.std([30, 40], ddof=1))
     assert ddl["augmented_states_per_agent_mean"] == 17.5  # each run's per-agent mean, then over runs
@@ -49,14 +49,59 @@ def test_markdown_tables_have_the_papers_shape():
     text = report.markdown_table1(report.table1(RECORDS))
     lines = text.splitlines()
     assert lines[0] == "### Table 1: final greedy policy, scenario stochastic"
-    assert lines[2].startswith("| Env | Alg | runs | # state | # state/agent | # actions | # coll | # step | "
-                               "# reward | # bumps | ARPS |")
-    assert lines[4].startswith("| TTG | cq | 1 | 10.0 ± 0.0 | 5.0 ± 0.0 | 4 | 1.000 ± 0.000 | 25.000 ± 0.000 |")
-    assert lines[5].startswith("|  | ddl | 2 | 35.0 ± 7.1 |")  # the game is named once per group
+    assert lines[2] == ("| Env | Alg | runs | # state | # state/agent | # coll | # step | # reward | # bumps | ARPS | "
+                        "reached | worst reached |")
+    assert lines[4].startswith("| TTG | cq | 1 | 10.0 ± 0.0 | 5.0 ± 0.0 | 1.000 ± 0.000 | 25.000 ± 0.000 |")
+    # runs that differ get their bootstrap interval; the game is named once per group
+    assert lines[5].startswith("|  | ddl | 2 | 35.0 ± 7.1 [30.0, 40.0] |")
     table2 = report.markdown_table2(report.table2(RECORDS)).splitlines()
     assert table2[2] == "| Algorithm | TTG | CMU |"
     assert table2[4] == "| cq | 8.00 ± 0.00 | - |"
     assert table2[5] == "| ddl | 3.00 ± 1.41 | 30.00 ± 0.00 |"
+
+
+def test_every_table_has_a_legend_and_warns_of_stuck_or_colliding_agents():
+    stuck = record("cq", "NJU", 0, states=[3, 4, 5], coll=[0.0, 16539.0, 0.0], steps=[9, 40000, 11],
+                   reward=[20, -3, 20])
+    stuck["summary"]["reached"] = [1.0, 0.669, 1.0]
+    text = report.markdown_table1(report.table1(RECORDS + [stuck]), RECORDS + [stuck])
+    assert "ARPS: average reward per step" in text and "under the reward model action" in text
+    assert "ddl: coordinated states (s_i, j, s_j)" in text and "cq: augmented states" in text
+    assert "fewer than 5 runs per cell (here 1)" in text
+    assert ("warning: cq on NJU: 1 of 1 runs have an agent that reached its goal in fewer than 99% of greedy "
+            "episodes (the least: 66.9%, run 0, agent 2)") in text
+    assert "collided more than 0.05 times per greedy episode (the most: 16,539, run 0, agent 2)" in text
+    assert "warning: cq on TTG" in text  # collides once per episode in RECORDS
+    assert "warning: ddl on CMU" not in text
+    worst = {(r["game"], r["learner"]): r["reached_worst"] for r in report.table1(RECORDS + [stuck])}
+    assert worst[("NJU", "cq")] == 0.669 and worst[("TTG", "ddl")] == 1.0
+
+
+def test_the_aggregate_is_the_iqm_of_runs_scaled_by_the_games_reference():
+    runs = [dict(record("ddl", "TTG", k, states=[1, 1], coll=[0, 0], steps=[10, 10], reward=[20, 20]),
+                 config={"game": "TTG", "scenario": {"rho": 1.0, "sigma": -10.0, "unilateral": False},
+                         "max_steps": 50_000}) for k in range(4)]
+    (row,) = report.aggregate(runs)
+    reference = report._reference_arps(runs[0], {})
+    assert reference == pytest.approx(20 / 10) and row["iqm"] == pytest.approx(2.0 / reference)
+    assert row["games"] == 1 and row["runs"] == 4 and row["iqm_ci_low"] <= row["iqm"] <= row["iqm_ci_high"]
+
+
+def test_vs_tests_every_learner_against_one_with_holms_correction():
+    better = [record("mine", "TTG", k, states=[1, 1], coll=[0, 0], steps=[10 + k % 2, 10], reward=[20, 20])
+              for k in range(6)]
+    worse = [record("ddl", "TTG", k, states=[1, 1], coll=[0, 0], steps=[14 + k % 2, 15], reward=[20, 20])
+             for k in range(6)]
+    (row,) = report.comparison(better + worse, "ddl", "steps")
+    assert row["learner"] == "mine" and row["verdict"] == "better" and row["holm_p"] < 0.05
+    (row,) = report.comparison(better + worse, "mine", "steps")
+    assert row["verdict"] == "worse"
+    text = report.markdown_comparison(report.comparison(better[:2] + worse[:2], "ddl", "steps"))
+    assert "no significant difference" in text and "fewer than 5 runs a side" in text
+    with pytest.raises(ValueError, match="--vs nobody: no successful runs of that learner here"):
+        report.comparison(better, "nobody")
+    with pytest.raises(ValueError, match="--measure must be one of"):
+        report.comparison(better, "mine", "speed")
 
 
 def make_directory(tmp_path):
@@ -85,6 +130,8 @@ def test_report_command_writes_markdown_and_csv(tmp_path, capsys):
         assert len(list(csv.DictReader(handle))) == 3
     assert "Failed runs (1;" in (tmp_path / "table1.md").read_text()
     assert "| ddl | 3.00 ± 1.41 | 30.00 ± 0.00 |" in (tmp_path / "table2.md").read_text()
+    assert main(["report", str(tmp_path), "--vs", "ddl"]) == 0
+    assert "### Against ddl: arps" in capsys.readouterr().out and (tmp_path / "vs.csv").is_file()
 
 
 def test_report_of_an_empty_directory_is_a_clean_error(tmp_path, capsys):

@@ -4,7 +4,10 @@ learner) and Table 2 (runtime per run), as Markdown and CSV; ARPS learning curve
 Per run, the per-agent values are averaged first; augmented states are given both summed over
 the agents (# state) and as the per-agent mean (# state/agent: the paper's DDL counts, with
 standard deviation 0 and halves such as 27.5, fit a per-agent mean better than a sum). Each
-table cell is then the mean ± sample standard deviation over the runs.
+table cell is then the mean ± sample standard deviation over the runs and the 95% bootstrap
+interval of the mean. Under each table: a legend of its columns, and a warning for any run
+with an agent that rarely reached its goal or that collided often. With ``vs``, each learner
+is tested against one of them, game by game (Mann-Whitney, Holm-corrected).
 """
 
 from __future__ import annotations
@@ -18,8 +21,8 @@ import numpy as np
 
 from sparsecoord._files import file_part, prepare_directory, write_error
 from sparsecoord.experiments.protocol import PAPER_GAMES, SCENARIOS, TABLE_ORDER
+from sparsecoord.experiments.stats import LEVEL, RESAMPLES, bootstrap_ci
 from sparsecoord.experiments.store import ResultsStore
-from sparsecoord.game import ACTIONS
 from sparsecoord.text import printable
 
 #: Table 1's measures: (column, CSV name, decimals)
@@ -36,6 +39,13 @@ MEASURES: Tuple[Tuple[str, str, int], ...] = (
 
 PathLike = Union[str, Path]
 
+#: a run whose agent reached its goal in fewer greedy episodes than this gets a warning line
+REACH_WARNING = 0.99
+#: ... and one whose agent collided more often than this per greedy episode
+COLLISION_WARNING = 0.05
+#: below this many runs per cell, intervals and tests say little
+FEW_RUNS = 5
+
 
 # -- numbers ----------------------------------------------------------------------------------
 def run_values(record: Mapping[str, Any]) -> Dict[str, float]:
@@ -48,7 +58,18 @@ def run_values(record: Mapping[str, Any]) -> Dict[str, float]:
     for name in ("collisions", "steps", "reward", "bumps", "arps", "reached"):
         per_agent = summary.get(name, [])
         values[name] = float(np.mean(per_agent)) if len(per_agent) else float("nan")
+    reached = summary.get("reached", [])
+    values["reached_worst"] = float(np.min(reached)) if len(reached) else float("nan")
     return values
+
+
+def interval(values: Sequence[float]) -> Tuple[float, float]:
+    """The 95% bootstrap interval of the mean (NaN, NaN with fewer than two finite values)."""
+    array = np.asarray(values, dtype=float)
+    array = array[np.isfinite(array)]
+    if array.size < 2:
+        return float("nan"), float("nan")
+    return bootstrap_ci(array)
 
 
 def mean_std(values: Sequence[float]) -> Tuple[float, float]:
@@ -86,14 +107,17 @@ def _rank(name: str, preferred: Iterable[str]) -> Tuple[int, str]:
 
 
 def table1(records: Iterable[Mapping[str, Any]]) -> List[Dict[str, Any]]:
-    """One row per (scenario, game, learner): runs, actions, and mean/std of each measure."""
+    """One row per (scenario, game, learner): runs, and the mean, std and 95% bootstrap interval
+    of each measure over the runs; ``reached_worst``, the least any agent of any run reached."""
     rows = []
     for (scenario, game, learner), runs in group_runs(records).items():
-        row: Dict[str, Any] = {"scenario": scenario, "game": game, "learner": learner, "runs": len(runs),
-                               "actions": len(ACTIONS)}
+        row: Dict[str, Any] = {"scenario": scenario, "game": game, "learner": learner, "runs": len(runs)}
         values = [run_values(r) for r in runs]
         for _, name, _ in MEASURES:
-            row[f"{name}_mean"], row[f"{name}_std"] = mean_std([v[name] for v in values])
+            column = [v[name] for v in values]
+            row[f"{name}_mean"], row[f"{name}_std"] = mean_std(column)
+            row[f"{name}_ci_low"], row[f"{name}_ci_high"] = interval(column)
+        row["reached_worst"] = float(np.nanmin([v["reached_worst"] for v in values])) if values else float("nan")
         rows.append(row)
     return rows
 
@@ -112,30 +136,235 @@ def table2(records: Iterable[Mapping[str, Any]]) -> List[Dict[str, Any]]:
 
 
 # -- text -------------------------------------------------------------------------------------
-def pm(mean: float, std: float, decimals: int) -> str:
+def pm(mean: float, std: float, decimals: int, low: float = float("nan"), high: float = float("nan")) -> str:
+    """``mean ± std``, and `` [low, high]`` where the runs vary and the interval is known."""
     if mean != mean:  # not recorded (e.g. wall bumps of runs stored before they were counted)
         return "-"
-    return f"{mean:.{decimals}f} ± {std:.{decimals}f}"
+    text = f"{mean:.{decimals}f} ± {std:.{decimals}f}"
+    return text if low != low or not std > 0 else f"{text} [{low:.{decimals}f}, {high:.{decimals}f}]"
 
 
-def markdown_table1(rows: Sequence[Mapping[str, Any]]) -> str:
-    """Table 1 in the paper's shape, one section per scenario."""
-    header = ["Env", "Alg", "runs"] + [MEASURES[0][0], MEASURES[1][0], "# actions"] + [m[0] for m in MEASURES[2:]]
+def markdown_table1(rows: Sequence[Mapping[str, Any]], records: Sequence[Mapping[str, Any]] = ()) -> str:
+    """Table 1 in the paper's shape, one section per scenario, each with its legend and the
+    warnings of its runs (``records``)."""
+    header = ["Env", "Alg", "runs"] + [m[0] for m in MEASURES] + ["worst reached"]
     sections = []
     for scenario, group in _by_scenario(rows):
         lines = [f"### Table 1: final greedy policy, scenario {scenario}", "", _md_row(header),
                  _md_row(["---"] * len(header))]
         previous = None
         for row in group:
-            cells = [row["game"] if row["game"] != previous else "", row["learner"], str(row["runs"]),
-                     pm(row["augmented_states_mean"], row["augmented_states_std"], 1),
-                     pm(row["augmented_states_per_agent_mean"], row["augmented_states_per_agent_std"], 1),
-                     str(row["actions"])]
-            cells += [pm(row[f"{name}_mean"], row[f"{name}_std"], d) for _, name, d in MEASURES[2:]]
-            lines.append(_md_row(cells))
+            cells = [row["game"] if row["game"] != previous else "", row["learner"], str(row["runs"])]
+            cells += [pm(row[f"{name}_mean"], row[f"{name}_std"], d, row[f"{name}_ci_low"], row[f"{name}_ci_high"])
+                      for _, name, d in MEASURES]
+            lines.append(_md_row(cells + [f"{row['reached_worst']:.3f}"]))
             previous = row["game"]
+        scenario_records = [r for r in records if r.get("scenario") == scenario and r.get("status") == "ok"]
+        lines += ["", legend(group, scenario_records)]
+        lines += warnings(scenario_records)
         sections.append("\n".join(lines))
     return "\n\n".join(sections) + "\n"
+
+
+def legend(rows: Sequence[Mapping[str, Any]], records: Sequence[Mapping[str, Any]]) -> str:
+    """What each column of Table 1 is, in its unit, for the learners and games of ``rows``."""
+    from sparsecoord.game import game_option
+
+    models = sorted({_reward_model(r) for r in records}) or [game_option("reward_model").default]
+    runs = [row["runs"] for row in rows]
+    episodes = sorted({r.get("config", {}).get("eval_episodes") for r in records} - {None})
+    counted = "; ".join(f"{name}: {text}" for name, text in _counts(row["learner"] for row in rows))
+    parts = [
+        "Each cell: the mean ± sample std over the runs and, in brackets where the runs differ, the "
+        f"{LEVEL:.0%} bootstrap interval of the mean ({RESAMPLES:,} resamples); per run, every value is the mean "
+        f"over its {_listing(episodes) or 'N'} greedy episodes after learning, per agent, then averaged over the "
+        "agents.",
+        f"# state: augmented states summed over the agents ({counted}); # state/agent: their mean per agent.",
+        "# coll: collisions per greedy episode; # step: steps until the agent reached its goal (or the episode "
+        "ended); # bumps: attempted moves into a wall.",
+        f"# reward: reward per greedy episode under the reward model {_listing(models)} "
+        "('action': every attempted move into the goal or a wall pays the solo R(s, a), so a greedy episode can "
+        "earn more than the goal reward; 'arrival': only what happened).",
+        "ARPS: average reward per step, an agent's mean reward over its mean steps.",
+        f"reached: the fraction of greedy episodes in which the agent reached its goal; worst reached: the "
+        f"least of any agent in any run.",
+    ]
+    if runs and min(runs) < FEW_RUNS:
+        parts.append(f"With fewer than {FEW_RUNS} runs per cell (here {min(runs)}), the intervals and any test say "
+                     "little.")
+    return "\n".join(f"- {part}" for part in parts)
+
+
+def warnings(records: Sequence[Mapping[str, Any]]) -> List[str]:
+    """One line per (game, learner) whose runs have an agent below REACH_WARNING of greedy
+    episodes reaching its goal, or colliding more than COLLISION_WARNING times per episode."""
+    lines = []
+    for (_, game, learner), runs in group_runs(records).items():
+        stuck = _worst(runs, "reached", lambda v: v < REACH_WARNING, min)
+        crowded = _worst(runs, "collisions", lambda v: v > COLLISION_WARNING, max)
+        problems = []
+        if stuck:
+            problems.append(f"{stuck[0]} of {len(runs)} runs have an agent that reached its goal in fewer than "
+                            f"{REACH_WARNING:.0%} of greedy episodes (the least: {stuck[1]:.1%}, {stuck[2]})")
+        if crowded:
+            problems.append(f"{crowded[0]} of {len(runs)} runs have an agent that collided more than "
+                            f"{COLLISION_WARNING:g} times per greedy episode (the most: {_amount(crowded[1])}, {crowded[2]})")
+        if problems:
+            lines.append(printable(f"warning: {learner} on {game}: " + "; ".join(problems)))
+    return [""] + lines if lines else []
+
+
+def _worst(runs: Sequence[Mapping[str, Any]], measure: str, bad: Any, pick: Any) -> Optional[Tuple[int, float, str]]:
+    """(how many runs have a bad agent, the worst value, where: 'run R, agent K'), or None."""
+    found = [(value, f"run {record['run']}, agent {k + 1}") for record in runs
+             for k, value in enumerate(record.get("summary", {}).get(measure, [])) if bad(value)]
+    if not found:
+        return None
+    runs_hit = len({where.split(",")[0] for _, where in found})
+    value, where = pick(found, key=lambda item: item[0])
+    return runs_hit, float(value), where
+
+
+def _amount(value: float) -> str:
+    """A value in text: whole above 1,000 (49,995), else four significant digits."""
+    return f"{value:,.0f}" if abs(value) >= 1000 else f"{value:.4g}"
+
+
+def _reward_model(record: Mapping[str, Any]) -> str:
+    from sparsecoord.game import game_option
+
+    chosen = record.get("config", {}).get("game_options", {}).get("reward_model")
+    return chosen if isinstance(chosen, str) else str(game_option("reward_model").value(record.get("preset", "default")))
+
+
+def _counts(learners: Iterable[str]) -> List[Tuple[str, str]]:
+    """What ``# state`` counts for each learner (its ``counts``), where it is registered."""
+    from sparsecoord.plugins import registry
+
+    known = registry().learners
+    out = []
+    for name in _unique(learner.split("@")[0] for learner in learners):
+        entry = known.get(name.lower())
+        out.append((name, getattr(entry.learner, "counts", "") if entry else ""))
+    return [(name, text or "not described by the learner") for name, text in out]
+
+
+def _listing(items: Iterable[Any]) -> str:
+    return ", ".join(f"{x:,}" if isinstance(x, int) else str(x) for x in items)
+
+
+# -- statistics across runs ---------------------------------------------------------------------
+def aggregate(records: Sequence[Mapping[str, Any]]) -> List[Dict[str, Any]]:
+    """Per (scenario, learner), rliable's aggregate over games: the interquartile mean of each
+    run's normalised final ARPS (its ARPS over the game's reference: what an agent alone earns
+    per step on its shortest path, the goal reward over its length, averaged over the agents),
+    with a stratified bootstrap interval (runs resampled within each game)."""
+    from sparsecoord.experiments.stats import stratified_iqm
+
+    references: Dict[str, Optional[float]] = {}
+    scores: Dict[Tuple[str, str], Dict[str, List[float]]] = defaultdict(lambda: defaultdict(list))
+    for (scenario, game, learner), runs in group_runs(records).items():
+        for record in runs:
+            reference = _reference_arps(record, references)
+            if reference:
+                scores[(scenario, learner)][game].append(run_values(record)["arps"] / reference)
+    rows = []
+    for (scenario, learner), by_game in scores.items():
+        point, low, high = stratified_iqm(by_game)
+        rows.append({"scenario": scenario, "learner": learner, "games": len(by_game),
+                     "runs": sum(len(v) for v in by_game.values()), "iqm": point, "iqm_ci_low": low,
+                     "iqm_ci_high": high})
+    return rows
+
+
+def _reference_arps(record: Mapping[str, Any], cache: Dict[str, Optional[float]]) -> Optional[float]:
+    """The reference ARPS of a run's game (None when the game cannot be built again)."""
+    from sparsecoord.experiments.bench import run_game_spec
+
+    key = str(record.get("game"))
+    if key not in cache:
+        try:
+            game = run_game_spec(record["config"]).make()
+            cache[key] = float(np.mean([game.options["goal_reward"] / max(1, game.shortest_path(i))
+                                        for i in range(game.n_agents)]))
+        except (KeyError, TypeError, ValueError, OSError):
+            cache[key] = None
+    return cache[key]
+
+
+def markdown_aggregate(rows: Sequence[Mapping[str, Any]]) -> str:
+    if not rows:
+        return ""
+    lines = ["### Aggregate: interquartile mean of the normalised final ARPS over games", "",
+             _md_row(["scenario", "learner", "games", "runs", f"IQM [{LEVEL:.0%} CI]"]), _md_row(["---"] * 5)]
+    for row in rows:
+        lines.append(_md_row([row["scenario"], row["learner"], str(row["games"]), str(row["runs"]),
+                              f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]"]))
+    lines += ["", "A run's normalised score: its final ARPS (mean over agents) over the game's reference, the goal "
+                  "reward over the shortest path averaged over the agents (what an agent alone earns per step on its "
+                  "shortest path; 1: undisturbed by the others). Interquartile mean over every run of every game, "
+                  "with a stratified bootstrap interval (the runs of each game resampled apart), as rliable "
+                  "recommends for few runs per task."]
+    return "\n".join(lines) + "\n"
+
+
+#: the measures --vs can compare, and whether more is better
+COMPARABLE = {"arps": True, "reward": True, "reached": True, "steps": False, "collisions": False, "bumps": False,
+              "augmented_states": False}
+
+
+def comparison(records: Sequence[Mapping[str, Any]], vs: str, measure: str = "arps",
+               alpha: float = 0.05) -> List[Dict[str, Any]]:
+    """Every other learner against ``vs``, game by game: the Mann-Whitney U test of their runs'
+    ``measure`` (two-sided), Holm-corrected over the table; the verdict says which side is
+    significantly better, if either."""
+    from sparsecoord.experiments.stats import compare, holm
+
+    if measure not in COMPARABLE:
+        raise ValueError(f"--measure must be one of {', '.join(COMPARABLE)}, got {measure!r}")
+    groups = group_runs(records)
+    present = {learner for _, _, learner in groups}
+    if vs not in present:
+        raise ValueError(f"--vs {vs}: no successful runs of that learner here (learners: "
+                         f"{', '.join(sorted(present)) or 'none'})")
+    higher = COMPARABLE[measure]
+    rows = []
+    for (scenario, game, learner), runs in groups.items():
+        other = groups.get((scenario, game, vs))
+        if learner == vs or not other:
+            continue
+        ours, theirs = ([run_values(r)[measure] for r in g] for g in (runs, other))
+        test = compare(ours, theirs)
+        rows.append({"scenario": scenario, "game": game, "learner": learner, "vs": vs, "measure": measure,
+                     "runs": len(ours), "vs_runs": len(theirs), "mean": test.mean_a, "vs_mean": test.mean_b,
+                     "p": test.mann_whitney_p, "_test": test})
+    for row, adjusted in zip(rows, holm([row["p"] for row in rows])):
+        test = row.pop("_test")
+        better = test.a_better(1.0, higher) and adjusted < alpha
+        worse = test.b_better(1.0, higher) and adjusted < alpha
+        row["holm_p"] = float(adjusted)
+        row["verdict"] = "better" if better else "worse" if worse else "no significant difference"
+    return rows
+
+
+def markdown_comparison(rows: Sequence[Mapping[str, Any]], alpha: float = 0.05) -> str:
+    if not rows:
+        return ""
+    vs, measure = rows[0]["vs"], rows[0]["measure"]
+    lines = [f"### Against {vs}: {measure}", "",
+             _md_row(["scenario", "game", "learner", "runs", measure, vs, "Mann-Whitney p", "Holm p", "verdict"]),
+             _md_row(["---"] * 9)]
+    for row in rows:
+        lines.append(_md_row([row["scenario"], row["game"], row["learner"], f"{row['runs']} vs {row['vs_runs']}",
+                              _amount(row["mean"]), _amount(row["vs_mean"]), f"{row['p']:.2g}",
+                              f"{row['holm_p']:.2g}", row["verdict"]]))
+    direction = "higher" if COMPARABLE[measure] else "lower"
+    note = (f"Each learner's runs against {vs}'s on the same game and scenario ({direction} {measure} is better): "
+            f"two-sided Mann-Whitney U tests, Holm-corrected over the {len(rows)} tests of this table; a verdict at "
+            f"a family-wise level of {alpha:g}.")
+    if min(min(r["runs"], r["vs_runs"]) for r in rows) < FEW_RUNS:
+        note += f" With fewer than {FEW_RUNS} runs a side, no difference can be significant: the verdicts say little."
+    return "\n".join(lines + ["", note]) + "\n"
 
 
 def markdown_table2(rows: Sequence[Mapping[str, Any]]) -> str:
@@ -211,8 +440,10 @@ def results_directory(directory: PathLike) -> Path:
 
 
 # -- the report -------------------------------------------------------------------------------
-def write_reports(directory: PathLike) -> Dict[str, Any]:
-    """Writes table1.md/.csv and table2.md/.csv into ``directory``; returns their text."""
+def write_reports(directory: PathLike, vs: Optional[str] = None, measure: str = "arps") -> Dict[str, Any]:
+    """Writes table1.md/.csv (with the aggregate over games) and table2.md/.csv into
+    ``directory``, and with ``vs`` the tests of every learner against it (vs.md/.csv);
+    returns their text."""
     root = results_directory(directory)
     store = ResultsStore(root)
     records = store.records()
@@ -221,20 +452,32 @@ def write_reports(directory: PathLike) -> Dict[str, Any]:
         raise ValueError(f"{directory} holds no runs ({store.runs_path} is missing or empty{skipped})")
     rows1, rows2 = table1(records), table2(records)
     failed = store.failed()
-    text1, text2 = markdown_table1(rows1), markdown_table2(rows2)
+    text1, text2 = markdown_table1(rows1, records), markdown_table2(rows2)
+    overall = aggregate(records)
+    text1 += ("\n" + markdown_aggregate(overall)) if overall else ""
     write_text(root / "table1.md", text1 + ("\n" + failures_text(failed) if failed else ""))
     write_text(root / "table2.md", text2)
     write_csv(root / "table1.csv", rows1)
     write_csv(root / "table2.csv", rows2)
-    return {"table1": text1, "table2": text2, "failures": failures_text(failed), "unreadable": store.unreadable,
-            "paths": [root / name for name in ("table1.md", "table1.csv", "table2.md", "table2.csv")]}
+    names = ["table1.md", "table1.csv", "table2.md", "table2.csv"]
+    tests = ""
+    if vs is not None:
+        rows3 = comparison(records, vs, measure)
+        tests = markdown_comparison(rows3)
+        write_text(root / "vs.md", tests)
+        write_csv(root / "vs.csv", rows3)
+        names += ["vs.md", "vs.csv"]
+    return {"table1": text1, "table2": text2, "vs": tests, "failures": failures_text(failed),
+            "unreadable": store.unreadable, "paths": [root / name for name in names]}
 
 
-def print_and_write_reports(directory: PathLike) -> None:
-    report = write_reports(directory)
+def print_and_write_reports(directory: PathLike, vs: Optional[str] = None, measure: str = "arps") -> None:
+    report = write_reports(directory, vs, measure)
     print()
     print(report["table1"])
     print(report["table2"])
+    if report["vs"]:
+        print(report["vs"])
     if report["failures"]:
         print(report["failures"])
     if report["unreadable"]:  # each named on stderr as it was read
