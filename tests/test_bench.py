@@ -94,7 +94,7 @@ def test_sweep_runs_resumes_reports_and_plots(tmp_path, capsys):
     assert "Table 1" in report and "Table 2" in report and "| TTG | ddl | 2 |" in report
     assert (out / "table1.md").is_file() and (out / "table2.md").is_file()
     rows = (out / "table1.csv").read_text().splitlines()
-    assert len(rows) == 5 and rows[0].startswith("scenario,game,learner,runs,actions,augmented_states_mean")
+    assert len(rows) == 5 and rows[0].startswith("scenario,game,learner,runs,augmented_states_mean")
     pytest.importorskip("matplotlib")
     assert main(["plot", str(out), "--window", "10"]) == 0
     assert sorted(p.name for p in (out / "plots").iterdir()) == ["arps_stochastic_ISR.png", "arps_stochastic_TTG.png"]
