@@ -1,6 +1,7 @@
-"""``python -m sparsecoord --cmake-dir | --include-dir | --layouts-dir`` print where this
-installation keeps the C++ package, its headers and the built-in layout files (docs/cpp.md);
-the CMake package sets ``sparsecoord_LAYOUTS_DIR`` when the layouts are installed beside it.
+"""``python -m sparsecoord`` is the ``sparsecoord`` command line; ``sparsecoord config
+--cmake-dir | --include-dir | --layouts-dir`` print where this installation keeps the C++
+package, its headers and the built-in layout files (docs/cpp.md); the CMake package sets
+``sparsecoord_LAYOUTS_DIR`` when the layouts are installed beside it.
 
 A regular install (CI's ``pip install .``) has all of them. An editable one may lack the C++
 package: then the command says so on stderr and exits 2."""
@@ -14,7 +15,7 @@ from typing import Optional
 import pytest
 
 import sparsecoord
-from sparsecoord import __main__ as main_module
+from sparsecoord.cli import main
 from sparsecoord.plugins import registry
 
 REGULAR_INSTALL = len(sparsecoord.__path__) == 1  # an editable install spreads the package out
@@ -33,8 +34,8 @@ def eigen_prefix() -> str:
 
 
 def where(capsys: pytest.CaptureFixture[str], option: str) -> Optional[Path]:
-    """The directory ``python -m sparsecoord OPTION`` prints, or None after its exit-2 error."""
-    status = main_module.main([option])
+    """The directory ``sparsecoord config OPTION`` prints, or None after its exit-2 error."""
+    status = main(["config", option])
     out, err = capsys.readouterr()
     if status == 2:
         assert out == "" and err.startswith("sparsecoord: error: ") and err.count("\n") == 1, err
@@ -45,12 +46,23 @@ def where(capsys: pytest.CaptureFixture[str], option: str) -> Optional[Path]:
     return path
 
 
-def test_python_dash_m_prints_the_layouts_dir():
-    out = subprocess.run([sys.executable, "-m", "sparsecoord", "--layouts-dir"], capture_output=True, text=True)
+def test_python_dash_m_is_the_command_line_and_prints_the_layouts_dir():
+    out = subprocess.run([sys.executable, "-m", "sparsecoord", "config", "--layouts-dir"], capture_output=True,
+                         text=True)
     assert out.returncode == 0, out.stderr
     # The path is the last line: an editable install may print one of its own first, when it rebuilds.
     layouts = Path(out.stdout.splitlines()[-1])
     assert (layouts / "TTG.txt").is_file() and (layouts / "ISR.txt").is_file()
+    listing = subprocess.run([sys.executable, "-m", "sparsecoord", "list", "--json"], capture_output=True, text=True)
+    assert listing.returncode == 0 and '"games"' in listing.stdout, listing.stderr
+    version = subprocess.run([sys.executable, "-m", "sparsecoord", "--version"], capture_output=True, text=True)
+    assert version.returncode == 0 and version.stdout.splitlines()[-1] == f"sparsecoord {sparsecoord.__version__}"
+
+
+def test_the_old_form_names_the_command_it_moved_to(capsys):
+    assert main(["--layouts-dir"]) == 2
+    assert capsys.readouterr().err == ("sparsecoord: error: unrecognized arguments: --layouts-dir "
+                                       "(moved: sparsecoord config --layouts-dir)\n")
 
 
 def test_layouts_dir_holds_the_built_in_maps(capsys):
@@ -72,22 +84,22 @@ def test_cmake_dir_and_include_dir_are_the_installed_package_or_reported_missing
 
 def test_a_missing_directory_is_one_line_on_stderr_and_exit_status_2(monkeypatch, tmp_path, capsys):
     monkeypatch.setattr(sparsecoord, "__path__", [str(tmp_path)])
-    assert main_module.main(["--cmake-dir"]) == 2
+    assert main(["config", "--cmake-dir"]) == 2
     out, err = capsys.readouterr()
     assert out == ""
     assert err == (f"sparsecoord: error: the C++ CMake package (sparsecoordConfig.cmake) is not installed in "
                    f"{tmp_path} (an editable install may lack it; `pip install .` installs it)\n")
-    assert main_module.main(["--include-dir"]) == 2
+    assert main(["config", "--include-dir"]) == 2
     assert "the C++ headers is not installed" in capsys.readouterr().err
 
 
 def test_exactly_one_option_is_required(capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main_module.main([])
-    assert exit_info.value.code == 2 and "one of the arguments" in capsys.readouterr().err
-    with pytest.raises(SystemExit) as exit_info:
-        main_module.main(["--cmake-dir", "--layouts-dir"])
-    assert exit_info.value.code == 2 and "not allowed with" in capsys.readouterr().err
+    assert main(["config"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sparsecoord: error: one of the arguments --cmake-dir --include-dir --layouts-dir is "
+                          "required") and err.count("\n") == 1
+    assert main(["config", "--cmake-dir", "--layouts-dir"]) == 2
+    assert "not allowed with" in capsys.readouterr().err
 
 
 def test_the_cmake_package_sets_the_layouts_dir_when_they_are_installed_beside_it(tmp_path, capsys):

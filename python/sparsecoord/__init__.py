@@ -21,7 +21,7 @@ __version__ = "0.1.0"
 
 def cmake_dir() -> str:
     """Where the core's CMake package lives, for ``find_package(sparsecoord)`` in C++ tools
-    (``python -m sparsecoord --cmake-dir`` prints it). An editable install spreads the package
+    (``sparsecoord config --cmake-dir`` prints it). An editable install spreads the package
     over the sources and the build's install tree: the first directory holding it wins."""
     from pathlib import Path
 

@@ -16,7 +16,7 @@ import traceback
 from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
-from sparsecoord.commands import bench, degree, demo, listing, params, paper, plot, replay, report, run, show
+from sparsecoord.commands import bench, config, degree, demo, listing, params, paper, plot, replay, report, run, show
 from sparsecoord.text import printable
 
 EXIT_ERROR = 2  # the message says what to change
@@ -41,6 +41,9 @@ class Parser(argparse.ArgumentParser):
     """argparse, with its errors as one ``sparsecoord: error:`` line instead of usage text."""
 
     def error(self, message: str) -> NoReturn:
+        moved = [option for option in config.OPTIONS if option in message.split()]
+        if moved and self.prog == "sparsecoord":  # `python -m sparsecoord --cmake-dir`, the form before `config`
+            raise UsageError(f"{message} (moved: sparsecoord config {moved[0]})")
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 
@@ -50,6 +53,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         parser = build_parser()
         args = parser.parse_args(argv)
         debug = bool(getattr(args, "debug", False))
+        if args.version:
+            print(f"sparsecoord {version()}")
+            return 0
         if not hasattr(args, "handler"):
             commands = ", ".join(_commands(parser))
             raise UsageError(f"no command given; commands: {commands} (see sparsecoord --help)")
@@ -146,11 +152,19 @@ def _commands(parser: argparse.ArgumentParser) -> List[str]:
 
 
 #: every command, in the order ``sparsecoord --help`` lists them
-COMMANDS = (listing, params, show, demo, run, degree, bench, report, plot, paper, replay)
+COMMANDS = (listing, params, show, demo, run, degree, bench, report, plot, paper, replay, config)
+
+
+def version() -> str:
+    """The version of the package that runs (``sparsecoord.__version__``, the installed metadata's)."""
+    import sparsecoord
+
+    return sparsecoord.__version__
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="sparsecoord", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="store_true", help="print the version of sparsecoord and exit")
     parser.add_argument("--debug", action="store_true",
                         help="on an error, print the traceback as well (also accepted after the command)")
     commands = parser.add_subparsers(title="commands")
