@@ -222,3 +222,39 @@ def test_game_option_errors_name_the_option_and_what_it_allows(capsys):
     one_error(capsys, "goal_reward", "a number", "plenty")
     assert main(["replay", "ddl", "TTG", "--quiet", "--game-option", "collisions=nowhere"]) == 2
     one_error(capsys, "collisions", "shaded", "nowhere")
+
+
+# -- conventions every command shares (issue 26) ------------------------------------------------
+import argparse
+
+import sparsecoord
+from sparsecoord.cli import build_parser
+
+
+def every_action(parser, path=("sparsecoord",)):
+    """(command path, action) of every option and positional of ``parser`` and its commands."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from every_action(sub, path + (name,))
+        else:
+            yield path, action
+
+
+def test_every_option_and_positional_of_every_command_has_help():
+    found = list(every_action(build_parser()))
+    assert len({path for path, _ in found}) > 10  # every command was walked
+    missing = [f"{' '.join(path)} {'/'.join(action.option_strings) or action.dest}" for path, action in found
+               if not isinstance(action, argparse._HelpAction)
+               and (not (action.help or "").strip() or action.help == argparse.SUPPRESS)]
+    assert not missing, f"options without help: {missing}"
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert all((choice.help or "").strip() for choice in commands._choices_actions)  # sparsecoord --help's list
+
+
+def test_version_prints_the_packages_version(capsys):
+    from importlib.metadata import version
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out == f"sparsecoord {sparsecoord.__version__}\n"
+    assert sparsecoord.__version__ == version("sparsecoord")

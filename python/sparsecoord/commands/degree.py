@@ -35,7 +35,8 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     degree.add_argument("--agent", type=int, default=1, help="whose degrees (1-based, as everywhere in the CLI)")
     degree.add_argument("--partner", type=int, default=None, metavar="K",
                         help="only the degrees grouped by agent K's states (1-based; default: every other agent)")
-    degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl")
+    degree.add_argument("--variant", choices=("ddl", "ddl-ni"), default="ddl",
+                        help="whose identification: ddl (the default) or ddl-ni; --set takes its parameters")
     degree.add_argument("--statistic", choices=("grouped", "ungrouped"), default="grouped",
                         help="grouped: D(s_i | j, s_j), the largest over the partner's states (Algorithm 1, the "
                              "default); ungrouped: eq. (4) with every sample of (s_i, a_i) pooled")

@@ -41,12 +41,13 @@ def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
              "them with their values, docs/dynamics.md their rules")
 
 
-def add_assignments(parser: argparse.ArgumentParser, help: Optional[str] = None) -> None:
+def add_assignments(parser: argparse.ArgumentParser,
+                    help: str = "a learner parameter (repeatable; sparsecoord params LEARNER lists them)") -> None:
     """--set KEY=VALUE, repeatable, into ``args.assignments``."""
     parser.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE", help=help)
 
 
-def add_seed(parser: argparse.ArgumentParser, help: Optional[str] = None) -> None:
+def add_seed(parser: argparse.ArgumentParser, help: str = "the seed of every random draw (default 0)") -> None:
     parser.add_argument("--seed", type=int, default=0, help=help)
 
 
