@@ -41,6 +41,7 @@ def test_demo_plays_episodes(capsys):
     assert main(["demo", "HG", "--episodes", "2", "--seed", "1"]) == 0
     out = capsys.readouterr().out
     assert out.count("episode ") == 2 and "collisions" in out
+    assert "\nepisode 1: steps" in out and "\nepisode 2: steps" in out  # counted from 1, as agents are
 
 
 # -- errors: one line on stderr, a non-zero status, --debug for the traceback (issue 10) ---------

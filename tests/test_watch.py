@@ -136,12 +136,16 @@ def test_interval_zero_watches_nothing():
 
 
 def test_snapshots_read_as_a_progress_line():
-    assert Snapshot("learning", 4200, 10000, 12.2).describe() == "learning, episode 4,200 of 10,000 (12 s)"
+    # the episode or agent under way, counted from 1 (4,200 done: the 4,201st runs)
+    assert Snapshot("learning", 4200, 10000, 12.2).describe() == "learning, episode 4,201 of 10,000 (12 s)"
     assert Snapshot("idle", 0, 0, 3.0).describe() == "running (3 s)"
-    assert Snapshot("identification", 3, 8, 40.0).describe() == "identification, agent 3 of 8 (40 s)"
+    assert Snapshot("identification", 0, 8, 40.0).describe() == "identification, agent 1 of 8 (40 s)"
+    assert Snapshot("identification", 3, 8, 40.0).describe() == "identification, agent 4 of 8 (40 s)"
+    assert Snapshot("learning", 10000, 10000, 50.0).describe() == "learning, episode 10,000 of 10,000 (50 s)"
+    assert Snapshot("evaluation", 0, 0, 2.0).describe() == "evaluation (2 s)"
     out = io.StringIO()
     line_writer("ddl on CMU", out)(Snapshot("evaluation", 7, 1000, 1.0))
-    assert out.getvalue() == "ddl on CMU: evaluation, episode 7 of 1,000 (1 s)\n"
+    assert out.getvalue() == "ddl on CMU: evaluation, episode 8 of 1,000 (1 s)\n"
 
 
 # -- the command line: `run` and `bench` print an episode counter for slow runs (issue 11) -----

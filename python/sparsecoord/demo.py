@@ -34,7 +34,7 @@ def random_episodes(game: Game, episodes: int, seed: int, echo: Callable[[str], 
             collisions += result.collisions
         record = {"episode": e, "steps": game.steps, "rewards": total.tolist(),
                   "collisions": collisions.tolist(), "all_at_goal": bool(result.done)}
-        echo(f"episode {e}: steps {game.steps}, rewards {np.round(total, 2).tolist()}, "
+        echo(f"episode {e + 1}: steps {game.steps}, rewards {np.round(total, 2).tolist()}, "
              f"collisions {collisions.tolist()}, {'all at goal' if result.done else 'step limit'}")
         records.append(record)
     return records

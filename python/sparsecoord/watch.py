@@ -45,13 +45,18 @@ class Snapshot:
     seconds: float  # since the watch began
 
     def describe(self) -> str:
-        """``learning, episode 4,200 of 10,000 (12 s)``, ``identification, agent 3 of 8 (40 s)``
-        (agents done), or ``running (12 s)`` before the run has reported anything."""
+        """``learning, episode 4,201 of 10,000 (12 s)``, ``identification, agent 4 of 8 (40 s)``:
+        the episode or agent under way, counted from 1 as everywhere in the command line's text
+        (``done`` of them are finished; the last one once all are), or ``running (12 s)``
+        before the run has reported anything."""
         elapsed = f"({self.seconds:.0f} s)"
         if self.phase == "idle":
             return f"running {elapsed}"
+        if self.total <= 0:
+            return f"{self.phase} {elapsed}"
         unit = "agent" if self.phase == "identification" else "episode"
-        return f"{self.phase}, {unit} {self.done:,} of {self.total:,} {elapsed}"
+        current = min(max(self.done, 0) + 1, self.total)
+        return f"{self.phase}, {unit} {current:,} of {self.total:,} {elapsed}"
 
 
 def check_interval(value: Any, name: str = "--progress") -> float:
