@@ -259,3 +259,18 @@ def test_version_prints_the_packages_version(capsys):
     assert main(["--version"]) == 0
     assert capsys.readouterr().out == f"sparsecoord {sparsecoord.__version__}\n"
     assert sparsecoord.__version__ == version("sparsecoord")
+
+
+def test_counts_of_one_are_singular(tmp_path, capsys):
+    from sparsecoord.commands.options import plural
+
+    assert [plural(n, "run") for n in (0, 1, 2)] == ["0 runs", "1 run", "2 runs"]
+    assert plural(1000, "augmented entry", "augmented entries", ",") == "1,000 augmented entries"
+    assert main(["run", "iql", "TTG", "--episodes", "5", "--eval-episodes", "1"]) == 0
+    assert "greedy policy over 1 episode, preset default" in capsys.readouterr().out
+    assert main(["bench", "--learners", "iql", "--games", "TTG", "--runs", "1", "--episodes", "5",
+                 "--eval-episodes", "1", "--workers", "1", "--no-report", "--progress", "0",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "protocol: 1 run, 5 learning + 1 greedy evaluation episode, max 50000 steps" in out
+    assert "1 runs" not in out and "1 workers" not in out

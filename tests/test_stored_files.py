@@ -124,3 +124,91 @@ def test_replay_of_a_record_without_config_names_the_field(kept, tmp_path, capsy
     folder, record = rewritten(kept, tmp_path, config={"game": "TTG"})
     assert main(["replay", str(folder), record["key"], "--quiet"]) == 2
     assert "config field 'max_steps' is missing or of the wrong type" in capsys.readouterr().err
+
+
+# -- the files a sweep leaves: any tool's modes, and no lock file (issue 26) ------------------------
+import stat
+import subprocess
+import sys
+import textwrap
+
+
+def folder_files(folder):
+    return sorted(p for p in folder.rglob("*") if p.is_file())
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o002, 0o077])
+def test_a_results_folder_is_written_with_the_umasks_modes_and_no_lock_left(tmp_path, umask):
+    out = tmp_path / "out"
+    previous = os.umask(umask)
+    try:
+        assert main(["bench", "--learners", "cq", "--games", "TTG", "--runs", "1", "--episodes", "20",
+                     "--eval-episodes", "2", "--workers", "1", "--progress", "0", "--keep-policies",
+                     "--out", str(out)]) == 0
+    finally:
+        os.umask(previous)
+    files = folder_files(out)
+    names = {str(p.relative_to(out)).split(os.sep)[0] for p in files}
+    assert {"manifest.json", "runs.jsonl", "curves", "policies"} <= names, names
+    modes = {str(p.relative_to(out)): oct(stat.S_IMODE(p.stat().st_mode)) for p in files}
+    assert set(modes.values()) == {oct(0o666 & ~umask)}, modes
+    directories = [out, out / "curves", out / "policies"]
+    assert {oct(stat.S_IMODE(d.stat().st_mode)) for d in directories} == {oct(0o777 & ~umask)}
+    assert not [p for p in out.rglob(".*")], "a lock or temporary file is left"
+
+
+def test_the_lock_is_removed_however_the_sweep_ends(tmp_path):
+    store = ResultsStore(tmp_path)
+    with store.writing():
+        assert (tmp_path / ".lock").is_file()
+        with pytest.raises(ValueError, match="another sweep is writing to"):
+            with ResultsStore(tmp_path).writing():
+                pass
+    assert not (tmp_path / ".lock").exists()
+    with pytest.raises(KeyboardInterrupt):
+        with store.writing():
+            raise KeyboardInterrupt
+    assert not (tmp_path / ".lock").exists()
+    (tmp_path / ".lock").write_text("")  # left by a sweep that was killed: taken over, then removed
+    with store.writing():
+        pass
+    assert not (tmp_path / ".lock").exists()
+
+
+def test_a_sweep_that_opened_the_lock_before_its_removal_does_not_share_the_directory(tmp_path):
+    import fcntl
+
+    store = ResultsStore(tmp_path)
+    with store.writing():
+        late = open(tmp_path / ".lock", "a")  # a second sweep's open, before the first one ends
+    # the first sweep has removed the file: the late one's flock succeeds on the removed file ...
+    fcntl.flock(late.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    late.close()
+    # ... so a sweep checks that it locked the file the directory holds; here a third one does
+    with store.writing():
+        with pytest.raises(ValueError, match="another sweep is writing to"):
+            with ResultsStore(tmp_path).writing():
+                pass
+
+
+def test_another_process_holding_the_directory_is_refused_until_it_ends(tmp_path):
+    holder = subprocess.Popen(
+        [sys.executable, "-c", textwrap.dedent(f"""
+            import sys
+            from sparsecoord.experiments.store import ResultsStore
+            with ResultsStore({str(tmp_path)!r}).writing():
+                print("held", flush=True)
+                sys.stdin.readline()
+        """)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+        env={**os.environ, "SKBUILD_EDITABLE_VERBOSE": "0"})
+    try:
+        assert holder.stdout.readline().strip().endswith("held")
+        with pytest.raises(ValueError, match="another sweep is writing to"):
+            with ResultsStore(tmp_path).writing():
+                pass
+    finally:
+        holder.communicate("\n", timeout=120)
+    assert holder.returncode == 0 and not (tmp_path / ".lock").exists()
+    with ResultsStore(tmp_path).writing():
+        pass
+    assert not (tmp_path / ".lock").exists()

@@ -1,13 +1,19 @@
 """Files and directories the library writes: errors that name the path, directories made on
-demand, JSON of numpy values, names made safe for a file. Below the experiment layer: the
-core modules and ``sparsecoord.experiments`` both import from here, never the reverse."""
+demand, files replaced atomically, JSON of numpy values, names made safe for a file. Below the
+experiment layer: the core modules and ``sparsecoord.experiments`` both import from here,
+never the reverse.
+
+Every file is created with mode 0666 less the umask, as any other tool's output (0644 under
+the usual umask 022, group-writable under 002): a results folder is readable by whoever may
+read the folder."""
 
 from __future__ import annotations
 
 import os
 import re
+import secrets
 from pathlib import Path
-from typing import Any, Union
+from typing import IO, Any, Callable, Union
 
 import numpy as np
 
@@ -39,6 +45,37 @@ def write_error(path: PathLike, exc: OSError) -> OSError:
 def read_error(path: PathLike, exc: OSError) -> OSError:
     """``exc`` as an OSError whose message names ``path``: ``cannot read PATH: REASON``."""
     return OSError(exc.errno, f"cannot read {path}: {exc.strerror or exc}")
+
+
+def write_atomically(path: PathLike, write: Callable[[IO[bytes]], Any]) -> None:
+    """Calls ``write(handle)`` on a temporary file beside ``path``, flushed to disk, then renames
+    it over ``path``: a reader sees the old file or the new one, never half of one. A failed
+    write (a full disk) leaves ``path`` as it was and no temporary file, and raises OSError
+    ``cannot write PATH: REASON``. The file gets the mode a plain ``open`` gives (0666 less the
+    umask), not the 0600 of ``tempfile.mkstemp``."""
+    path = Path(path)
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    while True:
+        tmp = path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp")
+        try:
+            fd = os.open(tmp, flags, 0o666)
+            break
+        except FileExistsError:  # another writer drew the same name: draw again
+            continue
+        except OSError as exc:
+            raise write_error(path, exc) from exc
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            write(handle)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException as exc:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise write_error(path, exc) from exc
+        raise
 
 
 def json_default(value: Any) -> Any:

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple
 
 from sparsecoord._files import prepare_directory
 from sparsecoord.commands.options import (add_assignments, add_executor, add_game_option_argument, add_progress,
-                                          add_seed, check_count, checked_presets, names)
+                                          add_seed, check_count, checked_presets, names, plural)
 from sparsecoord.experiments.bench import (QUICK, GameChoice, RunSpec, Sweep, Tally, build_manifest, derive_seed,
                                            invocation_record, pending_runs, run_sweep, select_games,
                                            select_learners, select_scenarios, split_overrides)
@@ -60,7 +60,7 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
                             "writes it); --set and --game-option apply on top (default: default)")
     add_assignments(bench, "a learner parameter, applied to the selected learners that declare it (repeatable)")
     add_seed(bench, "root seed of every run's seed (default 0)")
-    add_executor(bench, workers="parallel runs (default: the CPU count; 1 runs in this process)",
+    add_executor(bench, workers="parallel runs (default: the CPU count; 1: in this process)",
                  dask="run on a Dask cluster (scheduler address, or 'local' for a LocalCluster)")
     bench.add_argument("--out", default=None, help="results directory (default results/bench; --quick: results/quick)")
     bench.add_argument("--quick", action="store_true",
@@ -169,8 +169,9 @@ def announce(sweep: Sweep, missing: List[str], total: int, todo: int, out: Any) 
     print(f"learners: {', '.join(sweep.learners)}{skipped}; presets: {', '.join(sweep.presets)}")
     print(f"games: {', '.join(g.name for g in sweep.games)}; scenarios: "
           f"{'; '.join(s.describe() for s in sweep.scenarios)}")
-    print(f"protocol: {p.runs} runs, {p.episodes} learning + {p.eval_episodes} greedy evaluation episodes, "
-          f"max {p.max_steps} steps, root seed {p.seed}")
+    print(f"protocol: {plural(p.runs, 'run')}, {p.episodes} learning + "
+          f"{plural(p.eval_episodes, 'greedy evaluation episode')}, max {plural(p.max_steps, 'step')}, "
+          f"root seed {p.seed}")
     for learner, values in sweep.overrides.items():
         print(f"  {learner}: " + ", ".join(f"{k}={v}" for k, v in values.items()))
     print(f"runs: {total} in total, {total - todo} already in {out}, {todo} to run", flush=True)
@@ -178,8 +179,9 @@ def announce(sweep: Sweep, missing: List[str], total: int, todo: int, out: Any) 
 
 def conclude(tally: Tally, out: Any) -> None:
     if tally.interrupted:
-        print(f"interrupted: {tally.finished} runs finished and {tally.failed} failed in this session are kept "
-              f"in {out}; re-run the same command to resume", flush=True)
+        print(f"interrupted: {plural(tally.finished, 'run')} finished and {tally.failed} failed in this session "
+              f"{'is' if tally.finished + tally.failed == 1 else 'are'} kept in {out}; re-run the same command to "
+              "resume", flush=True)
         return
     print(f"done in {tally.seconds:.1f} s: {tally.finished} finished, {tally.failed} failed, "
           f"{tally.skipped} skipped (already in {out})", flush=True)

@@ -7,7 +7,7 @@ import argparse
 import json
 from typing import Any, List
 
-from sparsecoord.commands.options import add_json
+from sparsecoord.commands.options import add_json, plural
 from sparsecoord.commands.params import parameter_row
 from sparsecoord.layout import load_layout
 from sparsecoord.plugins import registry
@@ -56,8 +56,8 @@ def handle(args: argparse.Namespace) -> int:
     print("games:")
     for g in games:
         kind = "faithful" if g["faithful"] else "stand-in"
-        print(printable(f"  {g['name']:<10} {g['agents']} agents  {g['cells']:>4} cells  {kind:<9} "
-                        f"collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})"))
+        print(printable(f"  {g['name']:<10} {plural(g['agents'], 'agent'):<8}  {plural(g['cells'], 'cell', spec='>4')}  "
+                        f"{kind:<9} collisions {g['collisions']:<9} plugin {g['plugin']} ({g['distribution']})"))
     if families:
         print("generated maps (FAMILY-ROWSxCOLS-aAGENTS[-wWIDTH]-sSEED, e.g. rooms-40x40-a6-s3):")
         for f in families:

@@ -67,6 +67,13 @@ def add_executor(parser: argparse.ArgumentParser, workers: str, dask: str) -> No
     parser.add_argument("--dask", default=None, metavar="ADDRESS", help=dask)
 
 
+# -- writing for people -----------------------------------------------------------------------
+def plural(count: int, noun: str, many: Optional[str] = None, spec: str = "") -> str:
+    """``1 run``, ``2 runs``, ``0 runs``; ``many`` when the plural is not ``noun + 's'``,
+    ``spec`` the count's format (``","``: 1,000)."""
+    return f"{count:{spec}} {noun if count == 1 else many or noun + 's'}"
+
+
 # -- reading them -----------------------------------------------------------------------------
 def names(text: str) -> List[str]:
     """An argparse type: a comma-separated list of names, at least one."""

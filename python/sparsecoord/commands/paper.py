@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, Optional, Sequence, Tuple
 
-from sparsecoord.commands.options import add_executor, add_progress, add_seed, check_count, checked_presets
+from sparsecoord.commands.options import add_executor, add_progress, add_seed, check_count, checked_presets, plural
 from sparsecoord.experiments.bench import derive_seed
 from sparsecoord.experiments.paper import QUICK, SHOWN, Timing, run_experiments, write_paper_report
 from sparsecoord.experiments.protocol import Protocol
@@ -114,7 +114,7 @@ def print_verdicts(written: dict, presets: Sequence[str]) -> None:
     for preset in presets:
         faithful = written["splits"][preset]["faithful maps: values"]
         counts = written["counts"][preset]
-        print(f"{preset} preset: {sum(counts.values())} claims; values on faithful maps (trivial zeros aside): "
+        print(f"{preset} preset: {plural(sum(counts.values()), 'claim')}; values on faithful maps (trivial zeros aside): "
               f"{faithful['matches']} match, {faithful['close']} close, {faithful['differs']} differ; "
               f"orders and convergence: {counts['holds']} hold; in all {counts['differs']} differ, "
               f"{counts['not comparable']} not comparable")

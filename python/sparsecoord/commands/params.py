@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any, List
 
-from sparsecoord.commands.options import add_json
+from sparsecoord.commands.options import add_json, plural
 from sparsecoord.text import printable
 
 
@@ -30,8 +30,8 @@ def handle(args: argparse.Namespace) -> int:
         print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
         return 0
     departing = sum(row["departs"] for row in rows)
-    print(f"{printable(learner.name)}: {len(rows)} parameters (set with --set NAME=VALUE), {departing} of them with a "
-          f"default that departs from the paper (--preset paper takes the paper's)")
+    print(f"{printable(learner.name)}: {plural(len(rows), 'parameter')} (set with --set NAME=VALUE), {departing} of "
+          f"them with a default that departs from the paper (--preset paper takes the paper's)")
     print_presets_table(rows, "name", "doc", "allowed")
     return 0
 
@@ -55,8 +55,8 @@ def print_game_rules(as_json: bool) -> int:
         print(json.dumps({"game_rules": rows}, indent=2))
         return 0
     departing = sum(row["departs"] for row in rows)
-    print(f"game rules: {len(rows)} options of make_game as each preset reads the paper, {departing} departing "
-          f"(set with --game-option NAME=VALUE)")
+    print(f"game rules: {plural(len(rows), 'option')} of make_game as each preset reads the paper, {departing} "
+          f"departing (set with --game-option NAME=VALUE)")
     print_presets_table(rows, "option", "reading")
     return 0
 

@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, List
 
-from sparsecoord.commands.options import add_assignments, add_game_options, add_seed, game_from_args
+from sparsecoord.commands.options import add_assignments, add_game_options, add_seed, game_from_args, plural
 from sparsecoord.replay import (DEFAULT_MAX_FRAMES, animate, describe, stored_policy, trained_policy,
                                 write_picture)
 
@@ -70,5 +70,5 @@ def handle(args: argparse.Namespace) -> int:
     if args.out:
         path = Path(args.out)
         count = write_picture(path, game, policy, episodes, fps=fps, max_frames=args.max_frames, cell=args.cell)
-        print(f"wrote {path} ({count} frames)")
+        print(f"wrote {path} ({plural(count, 'frame')})")
     return 0

@@ -7,7 +7,7 @@ import json
 from typing import TYPE_CHECKING, Any
 
 from sparsecoord.commands.options import (add_assignments, add_game_options, add_json, add_progress, add_seed,
-                                          check_count, game_from_args)
+                                          check_count, game_from_args, plural)
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.watch import check_interval, line_writer, watching
 
@@ -64,8 +64,8 @@ def print_json(result: "RunResult", preset: str) -> None:
 
 def print_summary(result: "RunResult", eval_episodes: int, preset: str) -> None:
     s = result.summary
-    print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over {eval_episodes} "
-          f"episodes, preset {preset}")
+    print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over "
+          f"{plural(eval_episodes, 'episode')}, preset {preset}")
     for i in range(len(s["steps"])):
         behaviour = "".join(f"  {label} {s[key][i]:.3f}" for key, label in (("bumps", "wall bumps"),
                                                                               ("failed_moves", "failed moves"))
@@ -83,9 +83,9 @@ def memory_line(summary: dict) -> str:
     sample) and the process's peak resident memory."""
     parts = []
     if "augmented_entries" in summary:
-        parts.append(f"{sum(summary['augmented_entries']):,} augmented entries")
+        parts.append(plural(sum(summary["augmented_entries"]), "augmented entry", "augmented entries", ","))
     if "sampled_groups" in summary:
-        parts.append(f"{summary['sampled_groups']:,} grouped samples")
+        parts.append(plural(summary["sampled_groups"], "grouped sample", spec=","))
     peak = summary.get("process_peak_rss_mb")
     parts.append("process peak unknown" if peak is None else f"process peak {peak:,.0f} MB resident")
     return ", ".join(parts)

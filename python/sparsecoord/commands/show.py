@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from sparsecoord.commands.options import plural
 from sparsecoord.game import make_game
 
 
@@ -20,7 +21,7 @@ def handle(args: argparse.Namespace) -> int:
     game = make_game(args.game)
     layout = game.layout
     kind = "faithful" if layout.faithful else "stand-in"
-    print(f"{layout.name}: {layout.n_agents} agents, {layout.n_states} cells, {kind}; "
+    print(f"{layout.name}: {plural(layout.n_agents, 'agent')}, {plural(layout.n_states, 'cell')}, {kind}; "
           f"collisions {layout.collisions}; goal reward {layout.goal_reward:g}")
     print(f"provenance: {layout.provenance}")
     print(render(layout))

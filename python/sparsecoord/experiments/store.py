@@ -5,6 +5,8 @@
     DIR/manifest.json   versions, root seed, protocol, learners, games, scenarios, parameters
     DIR/runs.jsonl      one JSON record per finished (or failed) run, appended at once
     DIR/curves/*.npz    per-episode learning curves of each successful run
+    DIR/policies/*.npz  the greedy policy of each successful run (bench --keep-policies)
+    DIR/.lock           while a sweep writes (removed when it ends)
 
 A run's curves are written (atomically) before its record is appended, so a record always
 has its curves. A run counts as finished when its latest record has status ``ok``; a failed
@@ -23,7 +25,6 @@ import numbers
 import os
 import re
 import sys
-import tempfile
 import zlib
 from contextlib import contextmanager
 from datetime import datetime, timezone
@@ -32,7 +33,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, 
 
 import numpy as np
 
-from sparsecoord._files import json_default, prepare_directory, read_error, write_error
+from sparsecoord._files import json_default, prepare_directory, read_error, write_atomically, write_error
 
 if TYPE_CHECKING:
     from sparsecoord.policy import Policy
@@ -90,14 +91,11 @@ class ResultsStore:
     # -- writing ------------------------------------------------------------------------------
     @contextmanager
     def writing(self) -> Iterator["ResultsStore"]:
-        """Creates the directory and holds its lock: one sweep writes to a directory at a time."""
+        """Creates the directory and holds its lock: one sweep writes to a directory at a time
+        (another one's ``writing`` is a ValueError). The lock file is removed when the block
+        ends, however it ends (a killed process leaves it, and the next sweep takes it over)."""
         prepare_directory(self.root / CURVES, "results directory")
-        try:
-            handle = open(self.root / LOCK, "w")
-        except OSError as exc:
-            raise write_error(self.root / LOCK, exc) from exc
-        with handle:
-            _lock(handle, self.root)
+        with _locked(self.root / LOCK, self.root):
             yield self
 
     def append(self, record: Mapping[str, Any], curves: Optional[Mapping[str, np.ndarray]] = None,
@@ -110,7 +108,7 @@ class ResultsStore:
                 continue
             prepare_directory(self.root / folder, f"{folder} directory")
             path = self.root / folder / f"{run_id(record['key'])}.npz"
-            _write_atomically(path, lambda handle, a=arrays: np.savez_compressed(handle, **a))
+            write_atomically(path, lambda handle, a=arrays: np.savez_compressed(handle, **a))
             record[field] = f"{folder}/{path.name}"
         line = json.dumps(record, default=json_default) + "\n"
         try:
@@ -157,7 +155,7 @@ class ResultsStore:
 
     def _write_manifest(self, manifest: Mapping[str, Any]) -> None:
         text = json.dumps(manifest, indent=2, default=json_default) + "\n"
-        _write_atomically(self.manifest_path, lambda handle: handle.write(text.encode("utf-8")))
+        write_atomically(self.manifest_path, lambda handle: handle.write(text.encode("utf-8")))
 
     # -- reading ------------------------------------------------------------------------------
     def read_manifest(self) -> Dict[str, Any]:
@@ -335,36 +333,50 @@ def run_id(key: str) -> str:
     return "_".join(parts + [f"{int(run):03d}", f"{zlib.crc32(key.encode('utf-8')):08x}"])
 
 
-def _lock(handle: Any, root: Path) -> None:
+@contextmanager
+def _locked(path: Path, root: Path) -> Iterator[None]:
+    """Holds an exclusive ``flock`` on ``path`` (created), removed again before it is released.
+
+    A sweep that opened the file before its holder removed it may get the lock on that
+    removed file once it is released: it then finds another file (or none) at ``path`` and
+    takes the lock again there, so two sweeps never both hold the lock of one directory. Not
+    POSIX (no ``fcntl``): no lock and no file, as before."""
     try:
         import fcntl
-    except ImportError:  # not POSIX: no lock
+    except ImportError:
+        yield
         return
-    try:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        raise ValueError(f"another sweep is writing to {root}; wait for it or use another --out") from None
-
-
-def _write_atomically(path: Path, write: Any) -> None:
-    """Writes through a temporary file renamed over ``path``; a failed write (a full disk)
-    leaves ``path`` as it was and raises OSError ``cannot write PATH: REASON``."""
-    try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise write_error(path, exc) from exc
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            write(handle)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
+    while True:
+        try:
+            handle = open(path, "a")
+        except OSError as exc:
             raise write_error(path, exc) from exc
-        raise
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            raise ValueError(f"another sweep is writing to {root}; wait for it or use another --out") from None
+        if _is_open_file(handle, path):
+            break
+        handle.close()  # locked a file its holder had removed: lock the one at ``path`` now
+    try:
+        yield
+    finally:
+        try:
+            os.unlink(path)  # while held: whoever opened it before sees it gone once it has the lock
+        except OSError:
+            pass
+        handle.close()
+
+
+def _is_open_file(handle: Any, path: Path) -> bool:
+    """Whether ``path`` still names the file ``handle`` has open."""
+    try:
+        named = os.stat(path)
+    except OSError:
+        return False
+    held = os.fstat(handle.fileno())
+    return (named.st_dev, named.st_ino) == (held.st_dev, held.st_ino)
 
 
 def _ends_with_newline(path: Path) -> bool:
