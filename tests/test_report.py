@@ -150,6 +150,22 @@ def test_plot_command_draws_one_figure_per_game(tmp_path, capsys):
     assert "--agent must be in 1..2, got 3" in capsys.readouterr().err
 
 
+def test_plot_options_choose_the_figures_and_never_overwrite_one_with_another(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    make_directory(tmp_path)
+    out = tmp_path / "figures"
+    assert main(["plot", str(tmp_path), "--out", str(out), "--format", "svg", "--games", "TTG",
+                 "--learners", "ddl"]) == 0
+    assert main(["plot", str(tmp_path), "--out", str(out), "--format", "svg", "--games", "TTG", "--agent", "2",
+                 "--x", "steps"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["arps_stochastic_TTG.svg", "arps_stochastic_TTG_agent2_steps.svg"]
+    assert (out / "arps_stochastic_TTG.svg").read_text().lstrip().startswith("<?xml")
+    assert main(["plot", str(tmp_path), "--games", "NJU"]) == 2
+    assert "no successful runs with readable learning curves among games NJU" in capsys.readouterr().err
+    assert main(["plot", str(tmp_path), "--curve", "greedy"]) == 2  # these runs had no --eval-every
+    assert "no greedy checkpoints (bench --eval-every)" in capsys.readouterr().err
+
+
 def test_moving_average_and_band():
     assert moving_average(np.array([1.0, 3.0, 5.0, 7.0]), 2).tolist() == [1.0, 2.0, 4.0, 6.0]
     assert moving_average(np.array([[2.0, 4.0, 6.0]]), 10).tolist() == [[2.0, 3.0, 4.0]]
@@ -311,7 +327,7 @@ def test_plot_skips_runs_whose_curves_are_missing_or_damaged(tmp_path, capsys):
             (tmp_path / record["curves"]).unlink(missing_ok=True)
     assert main(["plot", str(tmp_path)]) == 2
     err = stderr_lines(capsys)
-    assert err[-1] == (f"sparsecoord: error: {tmp_path} holds no successful runs with readable curves "
+    assert err[-1] == (f"sparsecoord: error: {tmp_path} holds no successful runs with readable learning curves "
                        "(see the warnings above)")
     assert all(line.startswith("sparsecoord: warning: ") for line in err[:-1])
 

@@ -92,6 +92,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("local_from_augmented", &LearningConfig::local_from_augmented)
       .def_rw("max_entries", &LearningConfig::max_entries)
       .def_rw("average_last", &LearningConfig::average_last)
+      .def_rw("eval_every", &LearningConfig::eval_every)
+      .def_rw("eval_each", &LearningConfig::eval_each)
       .def_rw("tie_scale", &LearningConfig::tie_scale)
       .def_rw("augmented_tie_scale", &LearningConfig::augmented_tie_scale);
   nb::class_<DdlConfig>(m, "DdlConfig")

@@ -112,6 +112,9 @@ nb::dict learning_dict(const LearningResult& r) {
   nb::dict out;
   out["learning"] = records_dict(r.learning);
   out["evaluation"] = records_dict(r.evaluation);
+  out["checkpoints"] = records_dict(r.checkpoints);
+  out["checkpoint_episodes"] = to_numpy(std::vector<std::int64_t>(r.checkpoint_episodes));
+  out["checkpoint_seconds"] = r.checkpoint_seconds;
   out["augmented_entries"] = augmented_counts(r.tables);
   nb::list local_q;
   for (const MatrixRM& q : r.tables.local)

@@ -324,11 +324,33 @@ void validate(const LearningConfig& c) {
   if (c.max_entries < 1) throw InputError("max_entries must be >= 1, got " + std::to_string(c.max_entries));
   if (!(c.average_last >= 0.0 && c.average_last <= 1.0))
     throw InputError("average_last must be in [0, 1], got " + std::to_string(c.average_last));
+  if (c.eval_every < 0) throw InputError("eval_every must be >= 0, got " + std::to_string(c.eval_every));
+  if (c.eval_each < 0) throw InputError("eval_each must be >= 0, got " + std::to_string(c.eval_each));
 }
 
 std::int64_t averaged_episodes(const LearningConfig& config) {
   return std::llround(config.average_last * static_cast<double>(config.episodes));
 }
+
+namespace {
+
+// eval_each greedy episodes of the tables as learning has left them after `done` episodes.
+// Greedy play creates no entry and updates nothing: learning goes on as without it.
+void play_checkpoint(Game& game, const Coordination& coordination, const LearningConfig& config,
+                     std::uint64_t seed, std::int64_t done, const InterruptCheck& interrupted, LearningResult& result) {
+  Stopwatch clock;
+  const std::uint64_t root = derive_seed(seed, 3ULL << 61);
+  EpisodeRunner greedy(game, result.tables, coordination, nullptr, config, interrupted);
+  std::int64_t ignored = 0;
+  for (std::int64_t j = 0; j < config.eval_each; ++j) {
+    const auto k = static_cast<std::uint64_t>(result.checkpoints.episodes);
+    greedy.run(false, derive_seed(root, 2 * k), derive_seed(root, 2 * k + 1), result.checkpoints, ignored);
+  }
+  result.checkpoint_episodes.push_back(done);
+  result.checkpoint_seconds += clock.seconds();
+}
+
+}  // namespace
 
 LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
                      StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
@@ -347,14 +369,18 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
 
   Stopwatch clock;
   result.learning.start(n, config.episodes);
+  const bool checkpoints = config.eval_every > 0 && config.eval_each > 0;
+  if (checkpoints) result.checkpoints.start(n, config.episodes / config.eval_every * config.eval_each);
   report_progress(Phase::Learning, 0, config.episodes);
   for (std::int64_t e = 0; e < config.episodes; ++e) {
     poll_interrupt(interrupted);
     runner.run(true, derive_seed(seed, 2 * e), derive_seed(seed, 2 * e + 1), result.learning, result.agent_steps);
+    if (checkpoints && (e + 1) % config.eval_every == 0) play_checkpoint(game, coordination, config, seed, e + 1,
+                                                                          interrupted, result);
     report_progress(Phase::Learning, e + 1, config.episodes);
   }
   average.finish(result.tables.local);
-  result.learning_seconds = clock.seconds();
+  result.learning_seconds = clock.seconds() - result.checkpoint_seconds;
 
   clock = Stopwatch();
   result.evaluation_root = derive_seed(seed, 1ULL << 62);

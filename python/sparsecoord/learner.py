@@ -16,7 +16,7 @@ from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, check_preset, resolve
 from sparsecoord.policy import CoordinationKind, policy_from_core
-from sparsecoord.results import RunResult, episode_table
+from sparsecoord.results import RunResult, checkpoint_table, episode_table
 
 
 class Learner:
@@ -33,6 +33,9 @@ class Learner:
     parameters: ClassVar[Tuple[Param, ...]] = ()
     #: what this learner's ``augmented_states`` counts
     counts: ClassVar[str] = ""
+    #: whether ``run`` takes ``checkpoints=(every, each)``: greedy episodes while learning,
+    #: returned as ``greedy_*`` curves (``results.checkpoint_table``)
+    checkpoints: ClassVar[bool] = False
 
     def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
             params: Dict[str, Any]) -> RunResult:
@@ -45,6 +48,7 @@ class CoreLearner(Learner):
 
     #: how the learner's agents pick the table they act on (sparsecoord.policy)
     coordination: CoordinationKind = "none"
+    checkpoints: ClassVar[bool] = True
 
     def core_config(self, params: Dict[str, Any], *, episodes: int, eval_episodes: int) -> Any:
         raise NotImplementedError
@@ -59,13 +63,17 @@ class CoreLearner(Learner):
         """Learner-specific additions to the summary (none by default)."""
 
     def run(self, game: Game, *, seed: int, episodes: int, eval_episodes: int,
-            params: Dict[str, Any]) -> RunResult:
+            params: Dict[str, Any], checkpoints: Tuple[int, int] = (0, 0)) -> RunResult:
         config = self.core_config(params, episodes=episodes, eval_episodes=eval_episodes)
+        learning = config.learning
+        learning.eval_every, learning.eval_each = checkpoints
+        config.learning = learning
         try:
             raw = self.core_run(game.core, config, seed)
         except EntryLimitExceeded as exc:  # the core does not know whose run it was
             raise EntryLimitExceeded(f"{self.name} on {game.name}: {exc}") from None
         result = result_from_core(self, game, seed, params, raw, self.augmented_states(raw, game))
+        result.curves.update(checkpoint_table(raw["checkpoints"], raw["checkpoint_episodes"], checkpoints[1]))
         self.extend_summary(result.summary, raw, game)
         result.policy = policy_from_core(self.name, game, raw, self.coordination,
                                          params.get("unvisited", "local"))
@@ -157,16 +165,20 @@ def get_learner(name: str) -> Type[Learner]:
 
 def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, seed: int = 0, episodes: int = 10_000,
           eval_episodes: int = 1_000, time_limit: Optional[float] = None, preset: str = "default",
-          **params: Any) -> RunResult:
+          eval_every: int = 0, eval_each: int = 10, **params: Any) -> RunResult:
     """Runs ``learner`` on ``game`` (a Game, a registered name or a layout path): learning
     episodes, then the greedy policy for ``eval_episodes``. Unknown parameter names and bad
     values raise ValueError listing the learner's parameters; ``episodes`` and ``eval_episodes``
     are integers in [0, limits.MAX_COUNT]. With ``time_limit`` (seconds) a run that takes
     longer raises ``budget.TimeLimitExceeded``. ``preset`` ('default' or 'paper') gives the
     parameters not in ``params`` (and the options of a game given by name); the summary names
-    it."""
+    it. With ``eval_every`` (learning episodes; 0: none), the greedy policy is played for
+    ``eval_each`` episodes every so often while learning, on seeds of its own (learning is the
+    same with or without), giving ``greedy_*`` curves (``results.checkpoint_table``); the
+    learner must support it (``Learner.checkpoints``: the core learners do)."""
     instance = learner_instance(learner)
     check_preset(preset)
+    checkpoints = checked_checkpoints(instance, eval_every, eval_each)
     if not isinstance(game, Game):
         game = make_game(game, preset=preset)
     resolved = resolve(instance.name, instance.parameters, params, preset)
@@ -175,12 +187,24 @@ def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, s
     episodes = check_int("episodes", episodes, minimum=0, maximum=MAX_COUNT)
     eval_episodes = check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT)
     limit = check_time_limit(time_limit)
+    extra = {"checkpoints": checkpoints} if checkpoints[0] else {}
     with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"):
-        result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved)
+        result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved,
+                              **extra)
     result = conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
                      eval_episodes=eval_episodes, wall_seconds=clock.seconds)
     result.summary["preset"] = preset
     return result
+
+
+def checked_checkpoints(learner: Learner, every: Any, each: Any) -> Tuple[int, int]:
+    """(eval_every, eval_each) checked: counts, and a learner that can play them."""
+    every = check_int("eval_every", every, minimum=0, maximum=MAX_COUNT)
+    each = check_int("eval_each", each, minimum=1, maximum=MAX_COUNT)
+    if every and not getattr(learner, "checkpoints", False):
+        raise ValueError(f"learner {learner.name!r} cannot play greedy checkpoints while learning (eval_every needs "
+                         "a learner whose checkpoints attribute is True: the core learners)")
+    return every, each
 
 
 def learner_instance(learner: LearnerSpec) -> Learner:
@@ -206,6 +230,8 @@ def result_from_core(learner: Learner, game: Game, seed: int, params: Mapping[st
         summary["sampled_groups"] = int(raw["sampled_groups"])
     timings = {key: float(raw[key]) for key in ("sampling_seconds", "identification_seconds",
                                                 "learning_seconds", "evaluation_seconds") if key in raw}
+    if raw.get("checkpoint_seconds"):  # greedy checkpoints while learning, when asked for
+        timings["checkpoint_seconds"] = float(raw["checkpoint_seconds"])
     summary["seconds"] = timings
     learning_seconds = timings.get("learning_seconds", 0.0)
     agent_steps = int(raw.get("agent_steps", 0))

@@ -124,6 +124,23 @@ def episode_table(records: Mapping[str, np.ndarray]) -> Dict[str, np.ndarray]:
 BEHAVIOUR_FIELDS = ("bumps", "failed_moves")
 
 
+#: the per-checkpoint measures of greedy checkpoints while learning (``train(eval_every=...)``)
+CHECKPOINT_FIELDS = ("steps", "reward", "collisions", "reached", "arps")
+
+
+def checkpoint_table(records: Mapping[str, np.ndarray], episodes: Any, each: int) -> Dict[str, np.ndarray]:
+    """The greedy checkpoints as curves: ``greedy_episode`` (checkpoints,), the learning
+    episodes done at each, and ``greedy_<measure>`` (checkpoints, agents), the mean over its
+    ``each`` greedy episodes (``greedy_arps``: mean reward over mean steps). Empty without any."""
+    done = np.asarray(episodes, dtype=np.int64)
+    if done.size == 0 or each < 1:
+        return {}
+    table = episode_table(records)
+    blocks = {name: table[name].reshape(done.size, each, -1).mean(axis=1) for name in CHECKPOINT_FIELDS[:-1]}
+    blocks["arps"] = arps(blocks["reward"], blocks["steps"])
+    return {"greedy_episode": done, **{f"greedy_{name}": blocks[name] for name in CHECKPOINT_FIELDS}}
+
+
 def evaluation_summary(evaluation: Mapping[str, np.ndarray]) -> Dict[str, List[float]]:
     """Per-agent means over the evaluation episodes (ARPS: mean reward / mean steps)."""
     if len(evaluation["length"]) == 0:

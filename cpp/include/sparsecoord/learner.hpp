@@ -62,6 +62,11 @@ struct LearningConfig {
   // last this fraction of learning episodes (q_average.hpp); 0 evaluates the values the last
   // episode left, as the paper does. Learning itself is the same either way.
   double average_last = 0.1;
+  // Greedy checkpoints while learning: after every eval_every learning episodes (0: none),
+  // eval_each greedy episodes of the tables as they are then (not averaged), on their own
+  // seeds, so that learning itself is the same with or without them.
+  std::int64_t eval_every = 0;
+  std::int64_t eval_each = 0;
   // Below which magnitude greedy ties are absolute (qtable.hpp): kLearnedTieScale for tables
   // learned from zero, kExactTieScale for exact individual values. Each learner sets them
   // from where its local Q comes from and how new augmented entries start (with_tie_scale in
@@ -136,6 +141,11 @@ struct Trajectory {
 struct LearningResult {
   EpisodeRecords learning;
   EpisodeRecords evaluation;
+  // The greedy checkpoints (LearningConfig::eval_every): eval_each episodes per checkpoint, in
+  // order, and the learning episodes done at each checkpoint.
+  EpisodeRecords checkpoints;
+  std::vector<std::int64_t> checkpoint_episodes;
+  double checkpoint_seconds = 0.0;  // not part of learning_seconds
   AgentTables tables;
   double learning_seconds = 0.0;
   double evaluation_seconds = 0.0;
@@ -146,8 +156,9 @@ struct LearningResult {
 };
 
 // Runs learning then greedy evaluation. Episode e of learning uses the game seed
-// derive_seed(seed, 2e) and the policy stream 2e + 1; evaluation uses derive_seed(seed, 1)
-// as its root the same way.
+// derive_seed(seed, 2e) and the policy stream 2e + 1; evaluation uses derive_seed(seed, 2^62)
+// as its root the same way, and the greedy checkpoints derive_seed(seed, 3 * 2^61), episode j
+// of checkpoint c being episode c * eval_each + j of that root.
 LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordination& coordination,
                      StepObserver* observer, const LearningConfig& config, std::uint64_t seed,
                      const InterruptCheck& interrupted = {});

@@ -197,25 +197,39 @@ def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] 
 
 
 def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union[str, PathLike], *,
-                         title: str = "", window: int = 100, agent: Optional[int] = None) -> None:
-    """ARPS learning curves, one line per learner with a shaded ±std band over its runs.
+                         title: str = "", window: int = 100, agent: Optional[int] = None,
+                         xs: Optional[Mapping[str, Sequence[np.ndarray]]] = None, x_label: str = "episode",
+                         y_label: Optional[str] = None, prefix: Optional[Tuple[float, str]] = None) -> None:
+    """ARPS curves, one line per learner with a shaded ±std band over its runs.
 
-    ``series`` maps a learner's name to its runs' ARPS curves, each (episodes, agents) as in
-    ``RunResult.curves["arps"]``; ``window`` is the moving average in episodes."""
+    ``series`` maps a learner's name to its runs' ARPS curves, each (points, agents) as in
+    ``RunResult.curves["arps"]``; ``window`` is the moving average in points. ``xs`` (the same
+    shape of mapping, one 1-d array per run) places the points (default: episodes 1, 2, ...;
+    the mean over runs is used where runs differ, e.g. in environment steps). ``prefix`` (width,
+    label) shades [-width, 0]: what came before the curve (e.g. sampling episodes)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for learner, runs in series.items():
-        episodes, mean, std = smoothed_band(runs, window, agent)
+        points, mean, std = smoothed_band(runs, window, agent)
+        if xs is not None and learner in xs:
+            length = len(points)
+            points = np.mean([np.asarray(x, dtype=np.float64)[:length] for x in xs[learner]], axis=0)
         # The smoothed curve has far more points than the figure has pixels: plot every k-th.
-        every = max(1, -(-len(episodes) // MAX_CURVE_POINTS))
-        episodes, mean, std = episodes[::every], mean[::every], std[::every]
-        (line,) = ax.plot(episodes, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
-        ax.fill_between(episodes, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
-    ax.set_xlabel("episode")
-    ax.set_ylabel(f"ARPS (moving average over {window} episodes)")
+        every = max(1, -(-len(points) // MAX_CURVE_POINTS))
+        points, mean, std = points[::every], mean[::every], std[::every]
+        (line,) = ax.plot(points, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
+        ax.fill_between(points, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
+    if prefix is not None and prefix[0] > 0:
+        ax.axvspan(-prefix[0], 0, color="grey", alpha=0.15, linewidth=0, label=prefix[1])
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(y_label or f"ARPS (moving average over {window} episodes)")
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    from matplotlib.patches import Patch
+
+    handles, _ = ax.get_legend_handles_labels()
+    band = Patch(facecolor="grey", alpha=0.2, label="shaded: ±1 std over runs")
+    ax.legend(handles=handles + [band], fontsize=8, loc="lower right")
     # fixed margins that fit the labels: tight_layout would draw the figure once more to measure them
     fig.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
     _save(plt, fig, path)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 from collections import defaultdict
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -486,48 +487,108 @@ def print_and_write_reports(directory: PathLike, vs: Optional[str] = None, measu
 
 
 # -- the plots --------------------------------------------------------------------------------
-def curve_groups(store: ResultsStore) -> Dict[Tuple[str, str], Dict[str, List[np.ndarray]]]:
-    """ARPS learning curves (episodes, agents) of every successful run, by (scenario, game),
-    then learner. A run whose curves file is missing or unreadable is skipped with a warning
-    naming the file (``store.warn``)."""
-    out: Dict[Tuple[str, str], Dict[str, List[np.ndarray]]] = {}
+#: what ``plot`` can draw: the learning episodes' ARPS (epsilon-greedy), or the greedy
+#: checkpoints played while learning (``bench --eval-every``)
+CURVES = ("learning", "greedy")
+X_AXES = ("episodes", "steps")
+FORMATS = ("png", "pdf", "svg")
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One run's curve: the ARPS at each point (points, agents), and where each point lies in
+    learning episodes and in environment steps."""
+
+    arps: np.ndarray
+    episodes: np.ndarray
+    steps: np.ndarray
+
+
+def curve_groups(store: ResultsStore, curve: str = "learning", learners: Optional[Sequence[str]] = None,
+                 games: Optional[Sequence[str]] = None) -> Dict[Tuple[str, str], Dict[str, List[Curve]]]:
+    """The curves of every successful run, by (scenario, game), then learner (only ``learners``
+    and ``games`` where given). A run whose curves file is missing or unreadable, or that has
+    no greedy checkpoints when those are asked for, is skipped with a warning naming it."""
+    out: Dict[Tuple[str, str], Dict[str, List[Curve]]] = {}
     for (scenario, game, learner), runs in group_runs(store.records()).items():
-        curves = []
-        for record in runs:
-            if not record.get("curves"):
-                continue
-            arps = _arps(store, record)
-            if arps is not None:
-                curves.append(arps)
-        if curves:
-            out.setdefault((scenario, game), {})[learner] = curves
+        if (learners and learner not in learners) or (games and game not in games):
+            continue
+        found = [c for c in (_curve(store, record, curve) for record in runs if record.get("curves")) if c is not None]
+        if found:
+            out.setdefault((scenario, game), {})[learner] = found
     return out
 
 
-def _arps(store: ResultsStore, record: Mapping[str, Any]) -> Optional[np.ndarray]:
+def _curve(store: ResultsStore, record: Mapping[str, Any], curve: str) -> Optional[Curve]:
     try:
-        return store.load_curve(record, "arps")
+        curves = store.load_curves(record)
+        length = np.cumsum(np.asarray(curves.get("length", []), dtype=np.float64))
+        if curve == "learning":
+            arps = store.load_curve(record, "arps")
+            episodes = np.arange(1, len(arps) + 1, dtype=np.float64)
+        else:
+            if "greedy_arps" not in curves:
+                raise ValueError(f"{store.root / str(record['curves'])}: no greedy checkpoints (bench --eval-every)")
+            arps = store.load_curve(record, "greedy_arps")
+            episodes = np.asarray(curves["greedy_episode"], dtype=np.float64)
+        index = np.clip(episodes.astype(np.int64) - 1, 0, max(0, len(length) - 1))
+        steps = length[index] if len(length) else np.zeros_like(episodes)
     except ValueError as exc:
         store.warn(f"{exc}; run {record['key']} not plotted")
         return None
+    return Curve(arps, episodes, steps)
 
 
-def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = None) -> List[Path]:
-    """One PNG of ARPS learning curves per (scenario, game) in ``directory``/plots."""
+def write_plots(directory: PathLike, window: int = 100, agent: Optional[int] = None, *,
+                out: Optional[PathLike] = None, fmt: str = "png", curve: str = "learning", x: str = "episodes",
+                learners: Optional[Sequence[str]] = None, games: Optional[Sequence[str]] = None) -> List[Path]:
+    """One figure of ARPS curves per (scenario, game) of ``directory``, written into ``out``
+    (default ``directory``/plots) as ``fmt``. Each option has its own file name, so no plot
+    overwrites another: ``arps_<scenario>_<game>[_agentK][_greedy][_steps].<fmt>``."""
     from sparsecoord.experiments.plot import arps_learning_curves
 
     if window < 1:
         raise ValueError(f"--window must be an integer >= 1, got {window}")
+    for name, value, allowed in (("--format", fmt, FORMATS), ("--curve", curve, CURVES), ("--x", x, X_AXES)):
+        if value not in allowed:
+            raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
     store = ResultsStore(results_directory(directory))
-    groups = curve_groups(store)
+    groups = curve_groups(store, curve, learners, games)
     if not groups:
-        raise ValueError(f"{directory} holds no successful runs with readable curves"
+        chosen = "".join(f" among {label} {', '.join(items)}" for label, items in (("learners", learners),
+                                                                                   ("games", games)) if items)
+        raise ValueError(f"{directory} holds no successful runs with readable {curve} curves{chosen}"
                          + (" (see the warnings above)" if store.warnings else ""))
-    target = prepare_directory(Path(directory) / "plots", "plots directory")
+    target = prepare_directory(Path(out) if out is not None else Path(directory) / "plots", "plots directory")
     paths = []
     for (scenario, game), series in groups.items():
         who = "mean over agents" if agent is None else f"agent {agent + 1}"
-        path = target / f"arps_{file_part(scenario)}_{file_part(game)}.png"
-        arps_learning_curves(series, path, title=f"{game}, {scenario}: ARPS ({who})", window=window, agent=agent)
+        suffix = (f"_agent{agent + 1}" if agent is not None else "") + ("_greedy" if curve == "greedy" else "") + (
+            "_steps" if x == "steps" else "")
+        path = target / f"arps_{file_part(scenario)}_{file_part(game)}{suffix}.{fmt}"
+        smoothing = window if curve == "learning" else 1
+        arps_learning_curves({k: [c.arps for c in v] for k, v in series.items()}, path,
+                             title=f"{game}, {scenario}: {'greedy checkpoints' if curve == 'greedy' else 'learning'} "
+                                   f"ARPS ({who})",
+                             window=smoothing, agent=agent,
+                             xs={k: [getattr(c, x) for c in v] for k, v in series.items()},
+                             x_label="learning episode" if x == "episodes" else "environment steps (mean over runs)",
+                             y_label=None if curve == "learning" else "greedy ARPS (mean of each checkpoint's episodes)",
+                             prefix=_sampling_prefix(store, scenario, game, series) if x == "episodes" else None)
         paths.append(path)
     return paths
+
+
+def _sampling_prefix(store: ResultsStore, scenario: str, game: str,
+                     series: Mapping[str, Sequence[Curve]]) -> Optional[Tuple[float, str]]:
+    """The sampling episodes before learning (DDL, DDL-NI, MTGA), as a shaded prefix."""
+    sampled = {}
+    for (s, g, learner), runs in group_runs(store.records()).items():
+        if s == scenario and g == game and learner in series:
+            counts = {int(r.get("params", {}).get("sampling_episodes", 0) or 0) for r in runs}
+            if max(counts, default=0) > 0:
+                sampled[learner] = max(counts)
+    if not sampled:
+        return None
+    width = max(sampled.values())
+    return float(width), f"sampling before learning ({', '.join(sampled)}: up to {width:,} episodes)"
