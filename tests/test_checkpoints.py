@@ -1,0 +1,43 @@
+"""Greedy checkpoints while learning (train(eval_every=N, eval_each=K)): K greedy episodes
+every N learning episodes, on seeds of their own, so that learning is the same with or without."""
+
+import numpy as np
+import pytest
+
+import sparsecoord
+from sparsecoord.results import RunResult
+
+
+@pytest.mark.parametrize("learner", ["ddl", "ddl-ni", "cq", "mtga", "iql", "jsq"])
+def test_checkpoints_leave_learning_and_evaluation_as_they_were(learner):
+    game = sparsecoord.make_game("TTG", rho=0.8)
+    plain = sparsecoord.train(learner, game, seed=4, episodes=120, eval_episodes=10)
+    checked = sparsecoord.train(learner, game, seed=4, episodes=120, eval_episodes=10, eval_every=50, eval_each=3)
+    for key, values in plain.curves.items():
+        np.testing.assert_array_equal(values, checked.curves[key])
+    assert plain == RunResult(**{**checked.__dict__, "curves": {k: v for k, v in checked.curves.items()
+                                                                 if not k.startswith("greedy_")}})
+    assert checked.curves["greedy_episode"].tolist() == [50, 100]
+    assert checked.curves["greedy_reward"].shape == (2, 2) and checked.curves["greedy_reached"].max() <= 1.0
+    assert "checkpoint_seconds" in checked.summary["seconds"] and "checkpoint_seconds" not in plain.summary["seconds"]
+
+
+def test_a_checkpoint_is_the_mean_of_its_greedy_episodes_and_seeded():
+    game = sparsecoord.make_game("ISR", rho=0.8)
+    one = sparsecoord.train("ddl", game, seed=9, episodes=60, eval_episodes=0, eval_every=20, eval_each=4)
+    two = sparsecoord.train("ddl", game, seed=9, episodes=60, eval_episodes=0, eval_every=20, eval_each=4)
+    np.testing.assert_array_equal(one.curves["greedy_steps"], two.curves["greedy_steps"])
+    steps, reward = one.curves["greedy_steps"], one.curves["greedy_reward"]
+    np.testing.assert_allclose(one.curves["greedy_arps"], np.where(steps > 0, reward / np.maximum(steps, 1e-300), 0))
+
+
+def test_checkpoints_are_checked_and_refused_for_a_learner_that_cannot_play_them():
+    class Walker(sparsecoord.Learner):
+        name = "walker"
+
+    with pytest.raises(ValueError, match="learner 'walker' cannot play greedy checkpoints while learning"):
+        sparsecoord.train(Walker, "TTG", episodes=5, eval_every=2)
+    with pytest.raises(ValueError, match=r"eval_every must be an integer in \[0, 1000000000\], got -1"):
+        sparsecoord.train("ddl", "TTG", episodes=5, eval_every=-1)
+    with pytest.raises(ValueError, match=r"eval_each must be an integer in \[1, 1000000000\], got 0"):
+        sparsecoord.train("ddl", "TTG", episodes=5, eval_every=2, eval_each=0)
