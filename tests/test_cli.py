@@ -274,3 +274,61 @@ def test_counts_of_one_are_singular(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "protocol: 1 run, 5 learning + 1 greedy evaluation episode, max 50000 steps" in out
     assert "1 runs" not in out and "1 workers" not in out
+
+
+# -- run: bench's scenarios, and a --json record that makes the run again (issue 26) -------------
+from sparsecoord.results import MEASURED_KEYS
+
+
+def run_json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def unmeasured(summary):
+    return {k: v for k, v in summary.items() if k not in MEASURED_KEYS}
+
+
+def test_run_takes_benchs_scenarios_and_its_default(capsys):
+    base = ["run", "iql", "TTG", "--episodes", "5", "--eval-episodes", "1", "--json"]
+    default = run_json(capsys, base)
+    assert (default["scenario"], default["rho"], default["sigma"], default["unilateral"]) == (
+        "stochastic", 0.8, -10.0, False)
+    assert run_json(capsys, base + ["--scenario", "no-penalty"])["game_rules"]["sigma"] == 0.0
+    unilateral = run_json(capsys, base + ["--scenario", "unilateral"])
+    assert (unilateral["rho"], unilateral["sigma"], unilateral["unilateral"]) == (1.0, -10.0, True)
+    overridden = run_json(capsys, base + ["--scenario", "no-penalty", "--rho", "0.5", "--unilateral"])
+    assert (overridden["scenario"], overridden["rho"], overridden["sigma"], overridden["unilateral"]) == (
+        "no-penalty", 0.5, 0.0, True)
+    assert main(["run", "iql", "TTG", "--episodes", "5", "--eval-episodes", "1"]) == 0
+    assert "scenario stochastic (rho 0.8, sigma -10)" in capsys.readouterr().out
+    assert main(base + ["--scenario", "windy"]) == 2
+    one_error(capsys, "--scenario", "invalid choice: 'windy'", "stochastic")
+    assert main(base + ["--rho", "1.5"]) == 2
+    one_error(capsys, "--rho must be a number in [0, 1]")
+
+
+def test_run_json_records_everything_and_its_command_makes_the_run_again(tmp_path, monkeypatch, capsys):
+    from sparsecoord.plugins import registry
+
+    (tmp_path / "maze.txt").write_bytes(registry().games["ISR"].path.read_bytes())
+    monkeypatch.chdir(tmp_path)
+    first = run_json(capsys, ["run", "ddl", "maze.txt", "--scenario", "no-penalty", "--sigma", "-3", "--unilateral",
+                              "--game-option", "reward_model=arrival", "--set", "tau=0.15", "--seed", "4",
+                              "--episodes", "200", "--eval-episodes", "20", "--max-steps", "400", "--preset",
+                              "paper", "--json"])
+    assert first["game_source"] == str((tmp_path / "maze.txt").resolve())
+    assert (first["scenario"], first["rho"], first["sigma"], first["unilateral"], first["max_steps"]) == (
+        "no-penalty", 1.0, -3.0, True, 400)
+    assert first["game_options"] == {"reward_model": "arrival"}
+    assert first["game_rules"]["reward_model"] == "arrival" and first["game_rules"]["goal_reward"] == 20.0
+    assert (first["preset"], first["seed"], first["episodes"], first["eval_episodes"]) == ("paper", 4, 200, 20)
+    assert first["params"]["tau"] == 0.15 and len(first["params"]) == len(sparsecoord.get_learner("ddl").parameters)
+    assert first["command"][:2] == ["sparsecoord", "run"]
+    monkeypatch.chdir("/")  # the command does not depend on where it runs
+    again = run_json(capsys, first["command"][1:])
+    assert unmeasured(again.pop("summary")) == unmeasured(first.pop("summary"))
+    assert again.pop("game_options") == {name: value for name, value in first.pop("game_rules").items()
+                                         if name not in ("rho", "sigma", "unilateral", "max_steps")}
+    assert again.pop("game_rules") is not None and first.pop("game_options")
+    assert again == first

@@ -5,27 +5,37 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, List, Optional, Sequence, Tuple
 
+from sparsecoord.experiments.protocol import SCENARIOS
 from sparsecoord.game import COMMAND_LINE_OPTIONS, GameSpec, game_option, parse_game_options
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.params import PRESETS
 from sparsecoord.watch import DEFAULT_INTERVAL
 
 if TYPE_CHECKING:
+    from sparsecoord.experiments.protocol import Scenario
     from sparsecoord.game import Game
 
 
 # -- adding options ---------------------------------------------------------------------------
 def add_game_options(parser: argparse.ArgumentParser, rho: Optional[float] = None,
-                     sigma: Optional[float] = None) -> None:
+                     sigma: Optional[float] = None, scenario: bool = False) -> None:
     """The options of one game: --rho, --sigma, --unilateral, --max-steps, --game-option, --preset.
     Their help and defaults come from the declarations (``game.GAME_OPTIONS``); a command may
-    start rho and sigma elsewhere (``degree``: Figure 3's scenario)."""
+    start rho and sigma elsewhere (``degree``: Figure 3's scenario), or take them from
+    ``--scenario`` (``run``, as ``bench``: see ``scenario_from_args``)."""
     rho_option, sigma_option, steps = game_option("rho"), game_option("sigma"), game_option("max_steps")
-    rho = rho_option.default if rho is None else rho
-    sigma = sigma_option.default if sigma is None else sigma
-    parser.add_argument("--rho", type=float, default=rho, help=f"{rho_option.doc} (default {rho:g})")
-    parser.add_argument("--sigma", type=float, default=sigma, help=f"{sigma_option.doc} (default {sigma:g})")
-    parser.add_argument("--unilateral", action="store_true", help=game_option("unilateral").doc)
+    if scenario:
+        add_scenario(parser)
+        parser.add_argument("--rho", type=float, default=None, help=f"{rho_option.doc} (default: the scenario's)")
+        parser.add_argument("--sigma", type=float, default=None, help=f"{sigma_option.doc} (default: the scenario's)")
+        parser.add_argument("--unilateral", action="store_true",
+                            help=f"{game_option('unilateral').doc} (also when the scenario does not say so)")
+    else:
+        rho = rho_option.default if rho is None else rho
+        sigma = sigma_option.default if sigma is None else sigma
+        parser.add_argument("--rho", type=float, default=rho, help=f"{rho_option.doc} (default {rho:g})")
+        parser.add_argument("--sigma", type=float, default=sigma, help=f"{sigma_option.doc} (default {sigma:g})")
+        parser.add_argument("--unilateral", action="store_true", help=game_option("unilateral").doc)
     parser.add_argument("--max-steps", type=int, default=steps.default,
                         help=f"{steps.doc} (default {steps.default:,}, the paper's)")
     add_game_option_argument(parser)
@@ -33,6 +43,18 @@ def add_game_options(parser: argparse.ArgumentParser, rho: Optional[float] = Non
                         help="the reading of the paper the learner's parameters and the game options start from: "
                              "default (our departures, each named in sparsecoord params) or paper (every rule as "
                              "the paper writes it); --set and --game-option apply on top (default: default)")
+
+
+#: the scenario of ``run`` and ``bench`` when none is named (the paper's Tables 1 and 2)
+DEFAULT_SCENARIO = "stochastic"
+
+
+def add_scenario(parser: argparse.ArgumentParser) -> None:
+    """--scenario NAME, one of the paper's (``protocol.SCENARIOS``), stochastic by default."""
+    described = "; ".join(s.describe() for s in SCENARIOS.values())
+    parser.add_argument("--scenario", choices=tuple(SCENARIOS), default=DEFAULT_SCENARIO,
+                        help=f"the paper's setting of rho, sigma and unilateral: {described} (default "
+                             f"{DEFAULT_SCENARIO}, as bench's); --rho, --sigma and --unilateral override it")
 
 
 def add_game_option_argument(parser: argparse.ArgumentParser) -> None:
@@ -97,6 +119,17 @@ def check_count(option: str, value: int, minimum: int = 0) -> int:
     if not minimum <= value <= MAX_COUNT:
         raise ValueError(f"{option} must be an integer in [{minimum}, {MAX_COUNT}], got {value}")
     return value
+
+
+def scenario_from_args(args: argparse.Namespace) -> "Scenario":
+    """``--scenario`` with --rho, --sigma and --unilateral over it (as ``bench`` does; renamed
+    after its values when they change it), and those options set to its values, so that
+    ``game_from_args`` makes its game."""
+    from sparsecoord.experiments.bench import select_scenarios
+
+    [scenario] = select_scenarios([args.scenario], args.rho, args.sigma, args.unilateral)
+    args.rho, args.sigma, args.unilateral = scenario.rho, scenario.sigma, scenario.unilateral
+    return scenario
 
 
 def game_from_args(args: argparse.Namespace, source: Optional[str] = None) -> "Game":

@@ -1,22 +1,31 @@
-"""``sparsecoord run``: train one learner on one game and print the summary."""
+"""``sparsecoord run``: train one learner on one game and print the summary; ``--json`` prints
+it with everything that made it (the game's source and every rule as resolved, the scenario,
+the budgets, every learner parameter) and the command that makes it again."""
 
 from __future__ import annotations
 
 import argparse
 import json
-from typing import TYPE_CHECKING, Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Dict, List
 
 from sparsecoord.commands.options import (add_assignments, add_game_options, add_json, add_progress, add_seed,
-                                          check_count, game_from_args, plural)
+                                          check_count, game_from_args, plural, scenario_from_args)
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.watch import check_interval, line_writer, watching
 
 if TYPE_CHECKING:
+    from sparsecoord.experiments.protocol import Scenario
+    from sparsecoord.game import Game
     from sparsecoord.results import RunResult
 
 
 def add_command(commands: Any) -> argparse.ArgumentParser:
-    run = commands.add_parser("run", help="train one learner on one game and print the summary")
+    run = commands.add_parser(
+        "run", help="train one learner on one game and print the summary",
+        description="Trains LEARNER on GAME in one of the paper's scenarios (stochastic by default, as bench) "
+                    "and prints the greedy policy's summary; --json prints it with everything needed to run it "
+                    "again, and the command that does (its 'command').")
     run.add_argument("learner", help="a registered learner (sparsecoord list)")
     run.add_argument("game", help="a registered game or a layout file")
     add_seed(run)
@@ -26,9 +35,9 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     add_progress(run, "progress lines on stderr while the run lasts")
     run.add_argument("--eval-episodes", type=int, default=1_000,
                      help=f"greedy evaluation episodes (0..{MAX_COUNT:,})")
-    add_game_options(run)
+    add_game_options(run, scenario=True)
     add_assignments(run, "a learner parameter (repeatable)")
-    add_json(run, "print the summary as JSON")
+    add_json(run, "print the summary as JSON, with everything needed to run it again")
     return run
 
 
@@ -40,32 +49,93 @@ def handle(args: argparse.Namespace) -> int:
     check_count("--eval-episodes", args.eval_episodes)
     learner = get_learner(args.learner)
     params = parse_assignments(learner.name, learner.parameters, args.assignments)
+    given = args.scenario
+    scenario = scenario_from_args(args)
     game = game_from_args(args)
     with watching(line_writer(f"{learner.name} on {game.name}"), check_interval(args.progress)):
         result = train(learner, game, seed=args.seed, episodes=args.episodes,
                        eval_episodes=args.eval_episodes, time_limit=args.time_limit, preset=args.preset, **params)
     if args.json:
-        print_json(result, args.preset)
+        print_json(run_document(result, args, game, given))
     else:
-        print_summary(result, args.eval_episodes, args.preset)
+        print_summary(result, args.eval_episodes, args.preset, scenario)
     return 0
 
 
-def print_json(result: "RunResult", preset: str) -> None:
+def run_document(result: "RunResult", args: argparse.Namespace, game: "Game", scenario: str) -> Dict[str, Any]:
+    """What ``run --json`` prints: the run's identity, every choice that made it as resolved
+    (``scenario`` as named; its rho, sigma and unilateral as the game has them), the command
+    that makes it again, and the summary."""
+    from sparsecoord.game import parse_game_options
+
+    rules = game.options
+    document: Dict[str, Any] = {
+        "learner": result.learner, "game": result.game, "game_source": game_source(args.game),
+        "scenario": scenario, "rho": rules["rho"], "sigma": rules["sigma"], "unilateral": rules["unilateral"],
+        "max_steps": rules["max_steps"], "game_options": parse_game_options(args.game_options), "game_rules": rules,
+        "preset": args.preset, "seed": result.seed, "episodes": args.episodes, "eval_episodes": args.eval_episodes,
+        "time_limit": args.time_limit, "params": result.params}
+    document["command"] = rerun_command(document)
+    document["summary"] = result.summary
+    return document
+
+
+def game_source(given: str) -> str:
+    """What ``make_game`` got, as a later run finds it again: a registered or generated map's
+    name, or a layout file's absolute path."""
+    from sparsecoord.plugins import registry
+
+    if given.upper() in registry().games or not Path(given).is_file():
+        return given
+    return str(Path(given).resolve())
+
+
+def rerun_command(document: Dict[str, Any]) -> List[str]:
+    """The command line that makes the run of ``document`` (``run_document``) again: every game
+    rule and learner parameter explicit, so that a later default cannot change it."""
+    from sparsecoord.game import FLAG_OPTIONS
+
+    argv = ["sparsecoord", "run", document["learner"], document["game_source"], "--scenario", document["scenario"],
+            f"--rho={document['rho']!r}", f"--sigma={document['sigma']!r}", "--max-steps", str(document["max_steps"])]
+    if document["unilateral"]:
+        argv.append("--unilateral")
+    for name, value in document["game_rules"].items():
+        if name not in FLAG_OPTIONS:
+            argv += ["--game-option", f"{name}={command_text(value)}"]
+    argv += ["--preset", document["preset"], "--seed", str(document["seed"]), "--episodes", str(document["episodes"]),
+             "--eval-episodes", str(document["eval_episodes"])]
+    if document["time_limit"] is not None:
+        argv += ["--time-limit", repr(document["time_limit"])]
+    for name, value in document["params"].items():
+        argv += ["--set", f"{name}={command_text(value)}"]
+    return argv + ["--json"]
+
+
+def command_text(value: Any) -> str:
+    """A value as --set and --game-option read it back exactly (floats by their repr)."""
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def print_json(document: Dict[str, Any]) -> None:
     from sparsecoord._files import json_default
 
-    document = {"learner": result.learner, "game": result.game, "seed": result.seed, "preset": preset,
-                "params": result.params, "summary": result.summary}
     try:  # JSON has no NaN or infinity: such a value is an error, never "NaN" in the output
         print(json.dumps(document, indent=2, default=json_default, allow_nan=False))
     except ValueError as exc:
-        raise ValueError(f"learner {result.learner!r}: its summary holds a number JSON cannot carry ({exc})") from None
+        raise ValueError(f"learner {document['learner']!r}: its summary holds a number JSON cannot carry "
+                         f"({exc})") from None
 
 
-def print_summary(result: "RunResult", eval_episodes: int, preset: str) -> None:
+def print_summary(result: "RunResult", eval_episodes: int, preset: str, scenario: "Scenario") -> None:
     s = result.summary
     print(f"{result.learner} on {result.game} (seed {result.seed}): greedy policy over "
-          f"{plural(eval_episodes, 'episode')}, preset {preset}")
+          f"{plural(eval_episodes, 'episode')}, preset {preset}, scenario {scenario.describe()}")
     for i in range(len(s["steps"])):
         behaviour = "".join(f"  {label} {s[key][i]:.3f}" for key, label in (("bumps", "wall bumps"),
                                                                               ("failed_moves", "failed moves"))
