@@ -15,7 +15,14 @@ execute_process(
 if(SPARSECOORD_CMEEL_PREFIX)
   list(APPEND CMAKE_PREFIX_PATH "${SPARSECOORD_CMEEL_PREFIX}")
 endif()
-find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG QUIET)
+if(NOT Eigen3_FOUND)
+  message(FATAL_ERROR
+    "Eigen 3.4 was not found. The core takes it from PyPI: `pip install cmeel-eigen`, then pass its "
+    "prefix, printed by `python -m cmeel cmake`, as -DCMAKE_PREFIX_PATH=... (or set Eigen3_DIR to a "
+    "directory holding Eigen3Config.cmake). This build looked for `${Python_EXECUTABLE} -m cmeel cmake` "
+    "and got '${SPARSECOORD_CMEEL_PREFIX}'.")
+endif()
 
 # Memory-safety build (scripts/sanitize-tests): AddressSanitizer and UndefinedBehaviorSanitizer
 # on the core and the module. Off by default. The flags are PUBLIC on the core (and exported with
