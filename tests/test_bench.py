@@ -444,3 +444,101 @@ def test_bench_game_options_reach_every_run_and_its_stored_identity(tmp_path, ca
     assert "reset" in capsys.readouterr().err
     assert main(common) == 2  # the noisy directory's runs were made with other options
     assert "game_options: stored {'reset': 'start', 'reward_noise': 2.0}, now None" in capsys.readouterr().err
+
+
+# -- bench --config: a sweep's options in a TOML file; every folder keeps its own (issue 26) -------
+def bench_sweep(*argv):
+    from sparsecoord.cli import build_parser
+    from sparsecoord.commands.bench import sweep_from_args
+
+    return sweep_from_args(build_parser().parse_args(["bench", *argv]))[0]
+
+
+def test_a_folders_sweep_toml_runs_the_same_sweep_again(tmp_path, capsys):
+    from sparsecoord.plugins import registry
+
+    maze = tmp_path / "maze.txt"
+    maze.write_bytes(registry().games["TTG"].path.read_bytes().replace(b"name: TTG", b"name: maze"))
+    first, again = tmp_path / "first", tmp_path / "again"
+    assert main(["bench", "--learners", "iql,ddl", "--games", f"ISR,{maze}", "--scenario", "stochastic,no-penalty",
+                 "--rho", "0.9", "--runs", "2", *TINY, "--set", "tau=0.3", "--game-option", "reward_model=arrival",
+                 "--seed", "7", "--preset", "default,paper", "--workers", "1", "--progress", "0", "--no-report",
+                 "--out", str(first)]) == 0
+    config = (first / "sweep.toml").read_text()
+    assert f'games = ["ISR", "{maze.resolve()}"]' in config and "seed = 7" in config
+    assert "[parameters.ddl]\nsampling_episodes = 50\ntau = 0.3\n" in config
+    assert "[game_options]\nreward_model = \"arrival\"\n" in config and "[parameters.iql]" not in config
+    manifest = json.loads((first / "manifest.json").read_text())
+    assert manifest["config"]["learners"] == ["iql", "ddl"] and manifest["invocations"][-1]["config"]["seed"] == 7
+    capsys.readouterr()
+    assert main(["bench", "--config", str(first / "sweep.toml"), "--out", str(again), "--workers", "1",
+                 "--progress", "0", "--no-report"]) == 0
+    assert "runs: 32 in total, 0 already" in capsys.readouterr().out
+    assert (again / "sweep.toml").read_text() == config
+    assert summaries(again) == summaries(first) and len(summaries(first)) == 32
+    stored = {k: r["config"] for k, r in ResultsStore(first).finished().items()}
+    assert {k: r["config"] for k, r in ResultsStore(again).finished().items()} == stored
+    assert main(["bench", "--config", str(first / "sweep.toml"), "--out", str(first), "--workers", "1",
+                 "--progress", "0", "--no-report"]) == 0
+    assert "32 already in" in capsys.readouterr().out  # the folder's own sweep finds every run there
+
+
+def test_the_command_line_overrides_the_file_which_overrides_quick(tmp_path):
+    path = tmp_path / "sweep.toml"
+    path.write_text('learners = "iql,ddl"\nepisodes = 40\nruns = 3\nseed = 5\npreset = ["paper"]\n'
+                    'keep_policies = true\nunilateral = true\n'
+                    '[game_options]\nreward_noise = 0.5\n[parameters.ddl]\ntau = 0.4\n')
+    sweep = bench_sweep("--config", str(path))
+    assert sweep.learners == ["iql", "ddl"] and sweep.presets == ("paper",) and sweep.keep_policies
+    assert (sweep.protocol.episodes, sweep.protocol.runs, sweep.protocol.seed) == (40, 3, 5)
+    assert sweep.protocol.eval_episodes == 1_000 and [g.name for g in sweep.games][:2] == ["TTG", "TR"]
+    assert sweep.game_options == {"reward_noise": 0.5} and sweep.overrides == {"ddl": {"tau": 0.4}}
+    assert [s.name for s in sweep.scenarios] == ["rho=0.8,sigma=-10,unilateral"]
+    sweep = bench_sweep("--config", str(path), "--quick", "--runs", "1", "--seed", "0", "--set", "tau=0.1",
+                        "--game-option", "reward_noise=0", "--preset", "default")
+    assert (sweep.protocol.episodes, sweep.protocol.runs, sweep.protocol.seed) == (40, 1, 0)  # the file over --quick
+    assert sweep.protocol.eval_episodes == 200 and [g.name for g in sweep.games] == ["TTG", "ISR"]  # --quick's
+    assert sweep.game_options == {"reward_noise": 0.0} and sweep.overrides == {"ddl": {"tau": 0.1}}
+    assert sweep.presets == ("default",) and sweep.config["preset"] == ["default"]
+
+
+@pytest.mark.parametrize("text, words", [
+    ("learners = 'iql'\nworkers = 3\n", ["unknown key 'workers'", "allowed: learners, games, scenario", "parameters"]),
+    ("runs = 'two'\n", ["runs must be an integer, got a string 'two'"]),
+    ("runs = 0\n", ["runs (--config", "must be an integer in [1,"]),
+    ("games = [1, 2]\n", ["games must be a list of names"]),
+    ("rho = true\n", ["rho must be a number, got a boolean"]),
+    ("learners = 'iql'\n[parameters.ddl]\ntau = 0.1\n", ["[parameters.ddl]", "not among the sweep's learners (iql)"]),
+    ("learners = 'ddl'\n[parameters.ddl]\ntau = 'lots'\n", ["[parameters.ddl]", "tau must be a number", "lots"]),
+    ("[game_options]\ngravity = 1\n", ["[game_options]", "unknown game option 'gravity'"]),
+    ("learners = [\n", ["not valid TOML"]),
+])
+def test_a_bad_config_file_is_one_line_naming_it_and_the_key(tmp_path, capsys, text, words):
+    path = tmp_path / "sweep.toml"
+    path.write_text(text)
+    assert main(["bench", "--config", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"sparsecoord: error: ") and err.count("\n") == 1 and str(path) in err, err
+    for word in words:
+        assert word in err, (word, err)
+    assert not (tmp_path / "out").exists()
+    assert main(["bench", "--config", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "out")]) == 2
+    assert "cannot read" in capsys.readouterr().err
+
+
+def test_every_sweep_option_has_its_config_key_and_the_docs_example_is_valid():
+    import argparse
+    import re
+    from pathlib import Path
+
+    from sparsecoord.cli import build_parser
+
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    dests = {a.dest for a in commands.choices["bench"]._actions if not isinstance(a, argparse._HelpAction)}
+    command_line_only = {"config", "out", "quick", "workers", "dask", "progress", "no_report", "keep_failed", "debug"}
+    as_tables = {"assignments": "parameters", "game_options": "game_options"}
+    assert {as_tables.get(d, d) for d in dests - command_line_only} == set(bench.CONFIG_KEYS)
+    text = (Path(__file__).resolve().parents[1] / "docs" / "bench.md").read_text()
+    example = re.search(r"```toml\n(.*?)```", text, re.S).group(1)
+    assert set(bench.check_sweep_config(bench._toml().loads(example), "docs/bench.md")) | {
+        "rho", "sigma", "unilateral", "time_limit"} == set(bench.CONFIG_KEYS)

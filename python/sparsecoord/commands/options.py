@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from typing import TYPE_CHECKING, List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, List, Optional, Sequence, Tuple
 
 from sparsecoord.experiments.protocol import SCENARIOS
 from sparsecoord.game import COMMAND_LINE_OPTIONS, GameSpec, game_option, parse_game_options
@@ -103,6 +103,18 @@ def names(text: str) -> List[str]:
     if not found:
         raise argparse.ArgumentTypeError("expects a comma-separated list of names")
     return found
+
+
+def command_text(value: Any) -> str:
+    """A value as --set and --game-option read it back exactly (floats by their repr, None as
+    ``none``)."""
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
 
 
 def checked_presets(chosen: Sequence[str]) -> Tuple[str, ...]:

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List
 
 from sparsecoord.commands.options import (add_assignments, add_game_options, add_json, add_progress, add_seed,
-                                          check_count, game_from_args, plural, scenario_from_args)
+                                          check_count, command_text, game_from_args, plural, scenario_from_args)
 from sparsecoord.limits import MAX_COUNT
 from sparsecoord.watch import check_interval, line_writer, watching
 
@@ -109,17 +109,6 @@ def rerun_command(document: Dict[str, Any]) -> List[str]:
     for name, value in document["params"].items():
         argv += ["--set", f"{name}={command_text(value)}"]
     return argv + ["--json"]
-
-
-def command_text(value: Any) -> str:
-    """A value as --set and --game-option read it back exactly (floats by their repr)."""
-    if value is None:
-        return "none"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
 
 
 def print_json(document: Dict[str, Any]) -> None:

@@ -181,6 +181,8 @@ class Sweep:
     progress: float = 0.0  # seconds between a run's progress lines (--progress; 0: none)
     keep_policies: bool = False  # store each run's learned policy (--keep-policies)
     presets: Tuple[str, ...] = ("default",)  # each run is made under every one of them (--preset)
+    #: bench's options that make this sweep, resolved (``SWEEP_CONFIG``; empty for paper's sweeps)
+    config: Dict[str, Any] = field(default_factory=dict)
 
     def runs(self) -> List[RunSpec]:
         """Every run, largest games first; learners of one (game, scenario, run) share a seed,
@@ -571,9 +573,12 @@ def _difference(stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> str:
 
 # -- the manifest of a sweep ------------------------------------------------------------------
 def build_manifest(sweep: Sweep) -> Dict[str, Any]:
+    """The manifest of ``sweep``; with its ``config``, that too (the last sweep's, as in
+    ``SWEEP_CONFIG``)."""
     import sparsecoord
 
-    return {
+    config = {"config": sweep.config} if sweep.config else {}
+    return {**config, 
         "versions": {"sparsecoord": sparsecoord.__version__, "numpy": np.__version__,
                      "python": platform.python_version(), "platform": platform.platform()},
         "seed": sweep.protocol.seed,
@@ -588,8 +593,154 @@ def build_manifest(sweep: Sweep) -> Dict[str, Any]:
     }
 
 
-def invocation_record(tally: Tally, options: Mapping[str, Any]) -> Dict[str, Any]:
-    """What the manifest keeps of one sweep's invocation: its options and how it went."""
-    return {"finished_at": _now(), "options": dict(options), "planned": tally.planned,
-            "skipped": tally.skipped, "finished": tally.finished, "failed": tally.failed,
+def invocation_record(tally: Tally, options: Mapping[str, Any],
+                      config: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """What the manifest keeps of one sweep's invocation: its options, the sweep's config as
+    resolved (``SWEEP_CONFIG``) and how it went."""
+    return {"finished_at": _now(), "options": dict(options), **({"config": dict(config)} if config else {}),
+            "planned": tally.planned, "skipped": tally.skipped, "finished": tally.finished, "failed": tally.failed,
             "interrupted": tally.interrupted, "seconds": round(tally.seconds, 3)}
+
+
+# -- the sweep's config file (bench --config) -------------------------------------------------
+#: the file of a results folder that holds its (last) sweep's config: ``bench --config`` reads it
+SWEEP_CONFIG = "sweep.toml"
+
+#: every key of a config file: bench's options (dashes as underscores), each with its kind;
+#: ``game_options`` is a table of --game-option's, ``parameters`` a table per learner of --set's
+CONFIG_KEYS: Dict[str, str] = {
+    "learners": "names", "games": "names", "scenario": "names", "rho": "number", "sigma": "number",
+    "unilateral": "bool", "runs": "count", "episodes": "count", "eval_episodes": "count", "max_steps": "count",
+    "seed": "count", "preset": "names", "time_limit": "number", "keep_policies": "bool", "game_options": "table",
+    "parameters": "tables",
+}
+_KINDS = {"names": "a list of names (or one string, comma-separated)", "number": "a number", "bool": "true or false",
+          "count": "an integer", "table": "a table of NAME = VALUE", "tables": "a table per learner of NAME = VALUE"}
+
+
+def read_sweep_config(path: Any) -> Dict[str, Any]:
+    """A config file's keys (``CONFIG_KEYS``), each of its kind: lists of names, numbers as
+    float, integers, booleans, tables of scalars (their values as TOML has them). An unknown
+    key, a value of another kind or a file that is not TOML is a ValueError naming the file and
+    the key; an unreadable file an OSError naming it."""
+    from pathlib import Path
+
+    from sparsecoord._files import read_error
+
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"--config {path}: a directory, not a TOML file (its sweep's is {path / SWEEP_CONFIG})")
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise ValueError(f"--config {path}: not a TOML file (not UTF-8 text)") from None
+    except OSError as exc:
+        raise read_error(path, exc) from exc
+    try:
+        data = _toml().loads(text)
+    except ValueError as exc:  # tomllib.TOMLDecodeError
+        raise ValueError(f"--config {path}: not valid TOML ({exc})") from None
+    return check_sweep_config(data, f"--config {path}")
+
+
+def _toml() -> Any:
+    import sys
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # the dependency tomli (pyproject.toml) on Python 3.9 and 3.10
+        import tomli as tomllib
+    return tomllib
+
+
+def check_sweep_config(data: Mapping[str, Any], where: str) -> Dict[str, Any]:
+    """``data`` (a parsed config file) checked key by key; see ``read_sweep_config``."""
+    allowed = ", ".join(CONFIG_KEYS)
+    out: Dict[str, Any] = {}
+    for key, value in data.items():
+        kind = CONFIG_KEYS.get(key)
+        if kind is None:
+            raise ValueError(f"{where}: unknown key {key!r}; allowed: {allowed}")
+        checked = _checked(kind, value)
+        if checked is None:
+            raise ValueError(f"{where}: {key} must be {_KINDS[kind]}, got {_toml_shown(value)}")
+        out[key] = checked
+    return out
+
+
+def _checked(kind: str, value: Any) -> Any:
+    """``value`` of ``kind``, or None if it is not one."""
+    import math
+    import numbers
+
+    if kind == "names":
+        items = value.split(",") if isinstance(value, str) else value
+        if not isinstance(items, list) or not all(isinstance(n, str) for n in items):
+            return None
+        names = [n.strip() for n in items if n.strip()]
+        return names or None
+    if kind == "number":
+        ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+        return float(value) if ok else None
+    if kind == "bool":
+        return value if isinstance(value, bool) else None
+    if kind == "count":
+        return value if isinstance(value, int) and not isinstance(value, bool) else None
+    if kind == "table":
+        return dict(value) if _scalar_table(value) else None
+    if isinstance(value, dict) and all(_scalar_table(v) for v in value.values()):
+        return {name: dict(table) for name, table in value.items()}
+    return None
+
+
+def _scalar_table(value: Any) -> bool:
+    return isinstance(value, dict) and all(isinstance(v, (str, int, float, bool)) for v in value.values())
+
+
+def _toml_shown(value: Any) -> str:
+    shown = {bool: "a boolean", str: "a string", list: "an array", dict: "a table", int: "an integer",
+             float: "a number"}.get(type(value), type(value).__name__)
+    return f"{shown} {value!r}"[:120] if not isinstance(value, (list, dict)) else shown
+
+
+def sweep_config_text(config: Mapping[str, Any]) -> str:
+    """``config`` (``CONFIG_KEYS``; None values left out) as the TOML text of ``SWEEP_CONFIG``."""
+    lines = ["# The sweep of this results folder as bench resolved it (the last one, if several wrote here).",
+             "# sparsecoord bench --config THIS_FILE --out NEW runs it again; command-line options override",
+             "# these (docs/bench.md).", ""]
+    tables = []
+    for key, value in config.items():
+        if value is None or (isinstance(value, dict) and not value):
+            continue
+        if key == "game_options":
+            tables.append(("[game_options]", value))
+        elif key == "parameters":
+            tables += [(f"[parameters.{_toml_key(name)}]", table) for name, table in value.items() if table]
+        else:
+            lines.append(f"{_toml_key(key)} = {_toml_value(value)}")
+    for header, table in tables:
+        lines += ["", header] + [f"{_toml_key(name)} = {_toml_value(v)}" for name, v in table.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _toml_key(key: str) -> str:
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else _toml_string(key)
+
+
+def _toml_value(value: Any) -> str:
+    if value is None:  # TOML has no null: the word --set and --game-option read as None
+        return '"none"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value) if isinstance(value, float) else str(value)
+    if isinstance(value, str):
+        return _toml_string(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"sweep config: no TOML for {type(value).__name__}")
+
+
+def _toml_string(text: str) -> str:
+    """A TOML basic string: JSON's escapes are TOML's, but for DEL, which TOML wants escaped."""
+    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")

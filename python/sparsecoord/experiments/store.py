@@ -3,6 +3,7 @@
 ::
 
     DIR/manifest.json   versions, root seed, protocol, learners, games, scenarios, parameters
+    DIR/sweep.toml      the last sweep's options as bench resolved them (bench --config reads it)
     DIR/runs.jsonl      one JSON record per finished (or failed) run, appended at once
     DIR/curves/*.npz    per-episode learning curves of each successful run
     DIR/policies/*.npz  the greedy policy of each successful run (bench --keep-policies)
@@ -152,6 +153,10 @@ class ResultsStore:
         manifest = self.read_manifest()
         manifest.setdefault("invocations", []).append(dict(invocation))
         self._write_manifest(manifest)
+
+    def write_file(self, name: str, text: str) -> None:
+        """Writes ``DIR/name`` (UTF-8 ``text``), replacing it atomically."""
+        write_atomically(self.root / name, lambda handle: handle.write(text.encode("utf-8")))
 
     def _write_manifest(self, manifest: Mapping[str, Any]) -> None:
         text = json.dumps(manifest, indent=2, default=json_default) + "\n"
