@@ -33,7 +33,7 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     paper.add_argument("--runs", type=int, default=None, help=f"runs per cell (default {full.runs}; --quick: {QUICK.runs})")
     paper.add_argument("--quick", action="store_true",
                        help=f"{QUICK.runs} runs of {QUICK.episodes:,} learning and {QUICK.eval_episodes:,} greedy "
-                            "episodes (about 40 s on 2 cores; the "
+                            "episodes (the "
                             "verdicts then say little about the paper)")
     paper.add_argument("--episodes", type=int, default=None,
                        help=f"learning episodes per run (default {full.episodes:,})")

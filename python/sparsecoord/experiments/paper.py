@@ -84,7 +84,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
       for n in PRIOR_LEVELS),
 )
 
-#: ``--quick``: two runs of a tenth of the budget (about 40 s on 2 cores, both presets)
+#: ``--quick``: two runs of a tenth of the budget (docs/paper.md has its timing)
 QUICK = Protocol(episodes=1_000, eval_episodes=100, runs=2)
 EARLY = 0.1  # "early in learning": the first 10% of the learning episodes (Figure 6)
 
