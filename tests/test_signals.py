@@ -119,7 +119,8 @@ def test_sigterm_to_the_driver_alone_keeps_finished_runs_and_stops_the_workers(t
     assert proc.returncode == 130, stderr
     assert exited < 5
     kept = [r for r in finished_runs(out) if r["status"] == "ok"]
-    assert kept and f"interrupted: {len(kept)} runs finished and 0 failed" in stdout, stdout
+    runs = "1 run" if len(kept) == 1 else f"{len(kept)} runs"
+    assert kept and f"interrupted: {runs} finished and 0 failed" in stdout, stdout
     assert "Traceback" not in stderr
 
 
