@@ -41,3 +41,36 @@ def test_checkpoints_are_checked_and_refused_for_a_learner_that_cannot_play_them
         sparsecoord.train("ddl", "TTG", episodes=5, eval_every=-1)
     with pytest.raises(ValueError, match=r"eval_each must be an integer in \[1, 1000000000\], got 0"):
         sparsecoord.train("ddl", "TTG", episodes=5, eval_every=2, eval_each=0)
+
+
+def test_bench_stores_the_checkpoints_plots_them_and_tests_against_a_learner(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    pytest.importorskip("scipy")
+    from sparsecoord.cli import main
+    from sparsecoord.experiments.store import ResultsStore
+
+    out = tmp_path / "sweep"
+    assert main(["bench", "--learners", "ddl,cq", "--games", "TTG", "--runs", "2", "--episodes", "60",
+                 "--eval-episodes", "5", "--eval-every", "20", "--eval-each", "2", "--workers", "1", "--out", str(out),
+                 "--progress", "0", "--vs", "ddl"]) == 0
+    printed = capsys.readouterr().out
+    assert "### Against ddl: arps" in printed and "| stochastic | TTG | cq | 2 vs 2 |" in printed
+    store = ResultsStore(out)
+    record = next(iter(store.finished().values()))
+    assert record["config"]["checkpoints"] == {"every": 20, "each": 2}
+    assert store.load_curves(record)["greedy_episode"].tolist() == [20, 40, 60]
+    assert "eval_every = 20" in (out / "sweep.toml").read_text()
+    assert main(["plot", str(out), "--curve", "greedy"]) == 0
+    assert "arps_stochastic_TTG_greedy.png" in capsys.readouterr().out
+
+
+def test_run_prints_its_checkpoints_and_records_them_for_a_rerun(capsys):
+    import json
+
+    from sparsecoord.cli import main
+
+    assert main(["run", "ddl", "TTG", "--episodes", "40", "--eval-episodes", "5", "--eval-every", "20"]) == 0
+    assert "greedy checkpoints while learning (episode: ARPS, reached, mean over agents): 20: " in capsys.readouterr().out
+    assert main(["run", "ddl", "TTG", "--episodes", "40", "--eval-episodes", "5", "--eval-every", "20", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["eval_every"] == 20 and "--eval-every" in document["command"]

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List, Sequence, Tuple
 
 from sparsecoord._files import prepare_directory
+from sparsecoord.commands.report import add_comparison
 from sparsecoord.commands.options import (DEFAULT_SCENARIO, add_assignments, add_executor, add_game_option_argument,
                                           add_progress, add_seed, check_count, checked_presets, command_text, names,
                                           plural)
@@ -54,6 +55,11 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     bench.add_argument("--eval-episodes", type=int, default=None,
                        help=f"greedy evaluation episodes per run (default {paper.eval_episodes:,})")
     bench.add_argument("--max-steps", type=int, default=None, help=f"step limit per episode (default {paper.max_steps:,})")
+    bench.add_argument("--eval-every", type=int, default=None, metavar="N",
+                       help="greedy checkpoints while learning: every N learning episodes (default 0: none), on "
+                            "seeds of their own, learning unchanged; plot --curve greedy draws them")
+    bench.add_argument("--eval-each", type=int, default=None, metavar="K",
+                       help="greedy episodes per checkpoint (default 10)")
     bench.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                        help="stop a run after this long and record it as failed (TimeLimitExceeded)")
     add_progress(bench, "a slow run's progress lines on stderr", note="episode counters; ")
@@ -75,6 +81,7 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
                        help=f"small preset: {','.join(QUICK['games'])}, {QUICK['runs']} runs, {QUICK['episodes']:,} "
                             f"episodes, {QUICK['eval_episodes']:,} evaluation episodes, {','.join(QUICK['scenario'])}")
     bench.add_argument("--no-report", action="store_true", help="do not write and print the tables at the end")
+    add_comparison(bench)
     bench.add_argument("--keep-failed", action="store_true",
                        help="do not retry the runs recorded as failed (by default a rerun retries them, and only them)")
     return bench
@@ -106,7 +113,7 @@ def handle(args: argparse.Namespace) -> int:
     if not args.no_report:
         from sparsecoord.experiments.report import print_and_write_reports
 
-        print_and_write_reports(out)
+        print_and_write_reports(out, args.vs, args.measure)
     return 0
 
 
@@ -164,13 +171,14 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
         overrides[learner] = {**overrides.get(learner, {}), **values}
     presets = checked_presets(o.get("preset", ["default"]))
     keep_policies = bool(o.get("keep_policies", False))
+    eval_every, eval_each = o.count("eval_every", 0, 0), o.count("eval_each", 10, 1)
     config = {"learners": learners, "games": [g.source for g in games], "scenario": scenario_names, "rho": rho,
               "sigma": sigma, "unilateral": unilateral, "runs": protocol.runs, "episodes": protocol.episodes,
               "eval_episodes": protocol.eval_episodes, "max_steps": protocol.max_steps, "seed": protocol.seed,
               "preset": list(presets), "time_limit": time_limit, "keep_policies": keep_policies,
-              "game_options": game_options, "parameters": overrides}
+              "eval_every": eval_every, "eval_each": eval_each, "game_options": game_options, "parameters": overrides}
     return Sweep(learners, games, scenarios, protocol, overrides, game_options, time_limit,
-                 check_interval(args.progress), keep_policies, presets, config), missing
+                 check_interval(args.progress), keep_policies, presets, config, eval_every, eval_each), missing
 
 
 def file_game_options(options: Options) -> Dict[str, Any]:

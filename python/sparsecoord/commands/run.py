@@ -35,6 +35,10 @@ def add_command(commands: Any) -> argparse.ArgumentParser:
     add_progress(run, "progress lines on stderr while the run lasts")
     run.add_argument("--eval-episodes", type=int, default=1_000,
                      help=f"greedy evaluation episodes (0..{MAX_COUNT:,})")
+    run.add_argument("--eval-every", type=int, default=0, metavar="N",
+                     help="greedy checkpoints while learning: every N learning episodes (default 0: none; the "
+                          "summary is the same either way)")
+    run.add_argument("--eval-each", type=int, default=10, metavar="K", help="greedy episodes per checkpoint (default 10)")
     add_game_options(run, scenario=True)
     add_assignments(run, "a learner parameter (repeatable)")
     add_json(run, "print the summary as JSON, with everything needed to run it again")
@@ -54,7 +58,9 @@ def handle(args: argparse.Namespace) -> int:
     game = game_from_args(args)
     with watching(line_writer(f"{learner.name} on {game.name}"), check_interval(args.progress)):
         result = train(learner, game, seed=args.seed, episodes=args.episodes,
-                       eval_episodes=args.eval_episodes, time_limit=args.time_limit, preset=args.preset, **params)
+                       eval_episodes=args.eval_episodes, time_limit=args.time_limit, preset=args.preset,
+                       eval_every=check_count("--eval-every", args.eval_every),
+                       eval_each=check_count("--eval-each", args.eval_each, 1), **params)
     if args.json:
         print_json(run_document(result, args, game, given))
     else:
@@ -74,7 +80,8 @@ def run_document(result: "RunResult", args: argparse.Namespace, game: "Game", sc
         "scenario": scenario, "rho": rules["rho"], "sigma": rules["sigma"], "unilateral": rules["unilateral"],
         "max_steps": rules["max_steps"], "game_options": parse_game_options(args.game_options), "game_rules": rules,
         "preset": args.preset, "seed": result.seed, "episodes": args.episodes, "eval_episodes": args.eval_episodes,
-        "time_limit": args.time_limit, "params": result.params}
+        "time_limit": args.time_limit, "eval_every": args.eval_every, "eval_each": args.eval_each,
+        "params": result.params}
     document["command"] = rerun_command(document)
     document["summary"] = result.summary
     return document
@@ -106,6 +113,8 @@ def rerun_command(document: Dict[str, Any]) -> List[str]:
              "--eval-episodes", str(document["eval_episodes"])]
     if document["time_limit"] is not None:
         argv += ["--time-limit", repr(document["time_limit"])]
+    if document.get("eval_every"):
+        argv += ["--eval-every", str(document["eval_every"]), "--eval-each", str(document["eval_each"])]
     for name, value in document["params"].items():
         argv += ["--set", f"{name}={command_text(value)}"]
     return argv + ["--json"]
@@ -132,6 +141,11 @@ def print_summary(result: "RunResult", eval_episodes: int, preset: str, scenario
         print(f"  agent {i + 1}: steps {s['steps'][i]:.3f}  reward {s['reward'][i]:.3f}  collisions "
               f"{s['collisions'][i]:.3f}{behaviour}  ARPS {s['arps'][i]:.3f}  reached goal {s['reached'][i]:.1%}  "
               f"augmented states {s['augmented_states'][i]}")
+    if "greedy_episode" in result.curves:
+        points = zip(result.curves["greedy_episode"], result.curves["greedy_arps"].mean(axis=1),
+                     result.curves["greedy_reached"].mean(axis=1))
+        print("  greedy checkpoints while learning (episode: ARPS, reached, mean over agents): "
+              + "; ".join(f"{int(e):,}: {a:.3f}, {r:.0%}" for e, a, r in points))
     seconds = ", ".join(f"{k.replace('_seconds', '')} {v:.3f} s" for k, v in s["seconds"].items())
     print(f"  time: {seconds}")
     print(f"  memory: {memory_line(s)}")

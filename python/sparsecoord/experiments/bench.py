@@ -106,6 +106,8 @@ class RunSpec:
     progress: float = 0.0  # seconds between the run's progress lines on stderr (0: none); nor this
     keep_policy: bool = False  # store what the run learned (--keep-policies); nor this
     preset: str = "default"  # the reading of the paper its parameters and game options start from
+    eval_every: int = 0  # greedy checkpoints while learning: every this many learning episodes (0: none)...
+    eval_each: int = 0  # ...this many greedy episodes each (train's eval_every, eval_each)
 
     @property
     def key(self) -> str:
@@ -133,6 +135,8 @@ class RunSpec:
             config["game_options"] = dict(self.game_options)
         if self.preset != "default":  # the same: absent for the default preset
             config["preset"] = self.preset
+        if self.eval_every:  # and without greedy checkpoints
+            config["checkpoints"] = {"every": self.eval_every, "each": self.eval_each}
         return config
 
 
@@ -183,6 +187,8 @@ class Sweep:
     presets: Tuple[str, ...] = ("default",)  # each run is made under every one of them (--preset)
     #: bench's options that make this sweep, resolved (``SWEEP_CONFIG``; empty for paper's sweeps)
     config: Dict[str, Any] = field(default_factory=dict)
+    eval_every: int = 0  # greedy checkpoints while learning (--eval-every; 0: none)
+    eval_each: int = 0  # greedy episodes per checkpoint (--eval-each)
 
     def runs(self) -> List[RunSpec]:
         """Every run, largest games first; learners of one (game, scenario, run) share a seed,
@@ -199,7 +205,8 @@ class Sweep:
                                                  self.protocol.episodes, self.protocol.eval_episodes,
                                                  self.protocol.max_steps, overrides,
                                                  tuple(sorted(self.game_options.items())), self.time_limit,
-                                                 self.progress, self.keep_policies, preset))
+                                                 self.progress, self.keep_policies, preset, self.eval_every,
+                                                 self.eval_each if self.eval_every else 0))
         return specs
 
 
@@ -337,6 +344,7 @@ def execute_run(spec: RunSpec) -> Dict[str, Any]:
         game = spec.game_spec().make()
         with watching(line_writer(spec.label), spec.progress):
             result = train(spec.learner, game, seed=spec.seed, episodes=spec.episodes,
+                           eval_every=spec.eval_every, eval_each=max(1, spec.eval_each),
                            eval_episodes=spec.eval_episodes, time_limit=spec.time_limit, preset=spec.preset,
                            **dict(spec.overrides))
     except KeyboardInterrupt:
@@ -611,8 +619,8 @@ SWEEP_CONFIG = "sweep.toml"
 CONFIG_KEYS: Dict[str, str] = {
     "learners": "names", "games": "names", "scenario": "names", "rho": "number", "sigma": "number",
     "unilateral": "bool", "runs": "count", "episodes": "count", "eval_episodes": "count", "max_steps": "count",
-    "seed": "count", "preset": "names", "time_limit": "number", "keep_policies": "bool", "game_options": "table",
-    "parameters": "tables",
+    "seed": "count", "preset": "names", "time_limit": "number", "keep_policies": "bool", "eval_every": "count",
+    "eval_each": "count", "game_options": "table", "parameters": "tables",
 }
 _KINDS = {"names": "a list of names (or one string, comma-separated)", "number": "a number", "bool": "true or false",
           "count": "an integer", "table": "a table of NAME = VALUE", "tables": "a table per learner of NAME = VALUE"}
