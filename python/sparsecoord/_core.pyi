@@ -829,5 +829,7 @@ def report_progress(phase: str, done: int, total: int) -> None:
 
 MAX_REPLAY_STEPS: int = 5000000
 
-def play_greedy(game: Game, coordination: str, local_q: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_keys: Sequence[Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_values: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], pairs: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], related: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], init: str, tie_scale: float, augmented_tie_scale: float, seed: int, episodes: int) -> dict:
-    """Greedy episodes of a kept policy, every step recorded."""
+def play_greedy(game: Game, coordination: str, local_q: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_keys: Sequence[Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_values: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], pairs: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], related: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], init: str, tie_scale: float, augmented_tie_scale: float, seed: int, episodes: int, record: bool = True) -> dict:
+    """
+    Greedy episodes of a kept policy: with record, every step (no cycle detection, MAX_REPLAY_STEPS at most); without, only the per-episode records, a livelock cut short by the evaluation's cycle detection.
+    """
