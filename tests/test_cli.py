@@ -73,6 +73,9 @@ def test_degree_out_creates_missing_directories_and_names_what_it_wrote(tmp_path
     assert (out.parent / "ttg.png").read_bytes()[:4] == b"\x89PNG" and (out.parent / "ttg.csv").is_file()
     assert main(["degree", "TTG", "--agent", "2", "--out", str(tmp_path)]) == 0  # a directory: files inside
     assert f"wrote {tmp_path / 'degree_TTG_agent2.png'} and " in capsys.readouterr().out
+    made = tmp_path / "made" / "here"  # a trailing slash names a directory, made if missing
+    assert main(["degree", "TTG", "--out", f"{made}/"]) == 0
+    assert f"wrote {made / 'degree_TTG_agent1.png'} and " in capsys.readouterr().out and not made.with_suffix(".png").exists()
 
 
 def test_degree_out_under_a_file_is_one_line(tmp_path, capsys):

@@ -4,6 +4,7 @@ Figure 3), printed as a grid per game and, with ``--out``, drawn as a heatmap be
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
 
@@ -108,6 +109,8 @@ def degree_paths(out: Path, game: str, agent: int, partner: Optional[int] = None
 def output_paths(out: str, games: List["Game"], agent: int, partner: Optional[int]) -> Tuple[Path, List[Path]]:
     """(image, CSVs) of ``--out OUT``, the image's directory made: one CSV beside the image, or
     with several games one per game (IMAGE_GAME.csv)."""
+    if out.endswith(("/", os.sep)):  # a directory, to be made if missing: not OUT.png beside it
+        prepare_directory(Path(out), f"--out {out}")
     image, csv_path = degree_paths(Path(out), "-".join(g.name for g in games), agent, partner)
     prepare_directory(image.parent, f"--out {out}: directory")
     if len(games) == 1:
