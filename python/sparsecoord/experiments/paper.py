@@ -587,6 +587,21 @@ def _table1(doc: Document, judgement: PresetJudgement) -> None:
     doc.paragraph("Each cell: our mean / the paper's mean, and the verdict: = matches, ~ close, ✗ differs, "
                   "✓ holds, n/c not comparable (a stand-in map). The claims below give the std, intervals and "
                   "tests.")
+    _warnings(doc, judgement)
+
+
+def _warnings(doc: Document, judgement: PresetJudgement) -> None:
+    """What a mean over agents and runs can hide: every learner and game of the rho 0.8 sweep
+    whose runs have an agent that rarely reached its goal or collided often."""
+    from sparsecoord.experiments.report import COLLISION_WARNING, REACH_WARNING, warnings
+
+    runs = [r for group in judgement.evidence.groups.values() for r in group if r.get("scenario") == "stochastic"]
+    lines = [line for line in warnings(runs) if line]
+    if lines:
+        doc.paragraph(f"Runs behind these means with an agent that reached its goal in fewer than {REACH_WARNING:.0%} "
+                      f"of greedy episodes, or collided more than {COLLISION_WARNING:g} times per greedy episode:")
+        for line in lines:
+            doc.paragraph(line)
 
 
 def _mean_only(text: str) -> str:
