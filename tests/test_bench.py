@@ -535,7 +535,8 @@ def test_every_sweep_option_has_its_config_key_and_the_docs_example_is_valid():
 
     commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     dests = {a.dest for a in commands.choices["bench"]._actions if not isinstance(a, argparse._HelpAction)}
-    command_line_only = {"config", "out", "quick", "workers", "dask", "progress", "no_report", "keep_failed", "debug"}
+    command_line_only = {"config", "out", "quick", "workers", "dask", "progress", "no_report", "keep_failed", "debug",
+                         "vs", "measure"}  # what the report at the end shows, not what runs
     as_tables = {"assignments": "parameters", "game_options": "game_options"}
     assert {as_tables.get(d, d) for d in dests - command_line_only} == set(bench.CONFIG_KEYS)
     text = (Path(__file__).resolve().parents[1] / "docs" / "bench.md").read_text()

@@ -30,7 +30,7 @@ import zlib
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, Optional, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -73,6 +73,8 @@ class ResultsStore:
         self.problems: List[str] = []  # why, one "path:line: ..., skipped" each
         self.warnings: List[str] = []  # every warning given, each once however often it reads
         self._warn = warn
+        #: (the file's size, time and inode; its records; unreadable; problems) of the last read
+        self._records_cache: Optional[Tuple[Tuple[int, int, int], List[Dict[str, Any]], int, List[str]]] = None
 
     def warn(self, message: str) -> None:
         """Passes ``message`` to this store's ``warn``, once per store."""
@@ -194,7 +196,23 @@ class ResultsStore:
     def records(self) -> List[Dict[str, Any]]:
         """Every valid record, in the order written. A line that is not one (a write cut short
         by a crash, a hand edit) is skipped with a warning naming the file and line; the
-        ``unreadable`` count and the ``problems`` list tell the caller."""
+        ``unreadable`` count and the ``problems`` list tell the caller. The file is read again
+        only once it has changed (its size, time or inode): a report asks many times."""
+        try:
+            stat = self.runs_path.stat()
+        except OSError:
+            stat = None
+        version = None if stat is None else (stat.st_size, stat.st_mtime_ns, stat.st_ino)
+        cached = self._records_cache
+        if version is not None and cached is not None and cached[0] == version:
+            self.unreadable, self.problems = cached[2], list(cached[3])
+            return list(cached[1])
+        out = self._read_records()
+        if version is not None:
+            self._records_cache = (version, list(out), self.unreadable, list(self.problems))
+        return out
+
+    def _read_records(self) -> List[Dict[str, Any]]:
         self.unreadable, self.problems = 0, []
         if not self.runs_path.is_file():
             return []
