@@ -9,18 +9,18 @@ import os
 import stat
 import zipfile
 from pathlib import Path
-from typing import Dict, Optional, Union
+from typing import Dict, Iterable, Optional, Union
 
 import numpy as np
 
 from sparsecoord import limits
 
 
-def read_arrays(path: Union[str, "os.PathLike[str]"], what: str,
-                limit: Optional[int] = None) -> Dict[str, np.ndarray]:
+def read_arrays(path: Union[str, "os.PathLike[str]"], what: str, limit: Optional[int] = None,
+                names: Optional[Iterable[str]] = None) -> Dict[str, np.ndarray]:
     """Every array of the .npz file at ``path`` (``what`` names it in errors: 'saved run',
-    'curves file', ...), refused if it would inflate to more than ``limit`` bytes (default
-    ``limits.MAX_ARCHIVE_BYTES``)."""
+    'curves file', ...), or only those of ``names`` that it holds, refused if it would inflate
+    to more than ``limit`` bytes (default ``limits.MAX_ARCHIVE_BYTES``)."""
     limit = limits.MAX_ARCHIVE_BYTES if limit is None else limit
     source = Path(path)
     check_regular_file(source, what)
@@ -40,7 +40,8 @@ def read_arrays(path: Union[str, "os.PathLike[str]"], what: str,
                          f"{limit:,} allowed (sparsecoord.limits.MAX_ARCHIVE_BYTES)")
     try:
         with np.load(source, allow_pickle=False) as data:
-            return {key: data[key] for key in data.files}
+            wanted = data.files if names is None else [key for key in names if key in data.files]
+            return {key: data[key] for key in wanted}
     except Exception as exc:  # a damaged member: numpy and zipfile raise several kinds
         raise ValueError(f"{source}: damaged {what} ({_reason(exc)})") from None
 

@@ -30,7 +30,7 @@ import zlib
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -283,20 +283,20 @@ class ResultsStore:
             raise ValueError(f"run {record.get('key')}: its {field!r} file {name!r} lies outside {self.root}")
         return path
 
-    def load_curves(self, record: Mapping[str, Any]) -> Dict[str, np.ndarray]:
-        """The per-episode curves of a successful run (``arps``: shape (episodes, agents));
-        ValueError naming the file if it is missing or not a curves file."""
+    def load_curves(self, record: Mapping[str, Any], names: Optional[Sequence[str]] = None) -> Dict[str, np.ndarray]:
+        """The per-episode curves of a successful run (``arps``: shape (episodes, agents)), or
+        only those of ``names``; ValueError naming the file if it is missing or not a curves file."""
         from sparsecoord.archive import read_arrays
 
         name = record.get("curves")
         if not isinstance(name, str) or not name:
             raise ValueError(f"run {record.get('key')} has no curves file")
-        return read_arrays(self.stored_path(record, "curves"), "curves file")
+        return read_arrays(self.stored_path(record, "curves"), "curves file", names=names)
 
     def load_curve(self, record: Mapping[str, Any], name: str) -> np.ndarray:
         """One curve of a successful run (``arps``, ``collisions``, ...) as floats of shape
         (episodes, agents), episodes >= 1; ValueError naming the file and the curve otherwise."""
-        curve = self.load_curves(record).get(name)
+        curve = self.load_curves(record, (name,)).get(name)
         where = f"{self.root / str(record.get('curves'))}"
         if curve is None:
             raise ValueError(f"{where}: no {name!r} curve")
