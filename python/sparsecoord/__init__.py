@@ -12,6 +12,7 @@ from sparsecoord.learner import Learner, get_learner, train
 from sparsecoord.layout import Layout, load_layout, parse_layout
 from sparsecoord.params import Param
 from sparsecoord.plugins import register_plugin, registry, unregister_plugin
+from sparsecoord.policy import Policy, evaluate_greedy
 from sparsecoord.results import RunResult
 from sparsecoord.transport import bisimulation_metric, discrete_metric, kantorovich, kantorovich_batch
 from sparsecoord.vector import VectorGame, VectorStep, make_vector_game
@@ -37,6 +38,7 @@ __all__ = [
     "Game",
     "Learner",
     "Param",
+    "Policy", "evaluate_greedy",
     "cmake_dir",
     "RunResult",
     "degrees",

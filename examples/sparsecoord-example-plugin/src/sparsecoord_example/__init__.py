@@ -8,7 +8,7 @@ from typing import Any, Callable, Dict
 import numpy as np
 import numpy.typing as npt
 
-from sparsecoord import Game, Learner, Param, RunResult, VectorGame, hookimpl
+from sparsecoord import Game, Learner, Param, Policy, RunResult, VectorGame, hookimpl
 from sparsecoord.results import episode_table, evaluation_summary
 from sparsecoord.vector import MAX_ENVS
 from sparsecoord.watch import report
@@ -19,7 +19,9 @@ class PythonIndependentQ(Learner):
 
     ``envs`` episodes run side by side on a ``VectorGame``: one call steps them all, and
     the Q-tables are updated from the whole batch with numpy. Curves list the episodes in
-    the order they finished.
+    the order they finished. The greedy evaluation runs in the core through a ``Policy``
+    made from the Q-tables, as a core learner's does (the step limit, and the cycle detection
+    that cuts a livelock short), and the result keeps that policy for ``sparsecoord replay``.
     """
 
     name = "py-iql"
@@ -37,10 +39,13 @@ class PythonIndependentQ(Learner):
         rng = np.random.default_rng(policy_seed)
         q = np.zeros((game.n_agents, game.n_states[0], 4))  # q[agent, state, action]
         curves = self._play(game, q, rng, learn_seed, episodes, params, learning=True)
-        evaluation = self._play(game, q, rng, eval_seed, eval_episodes, params, learning=False)
+        # The greedy policy of the tables, evaluated in the core from a seed of the run's own.
+        policy = Policy.from_q_tables(game, q, learner=self.name,
+                                      evaluation_seed=int(eval_seed.generate_state(1, dtype=np.uint64)[0]))
+        evaluation = policy.evaluate(game, episodes=eval_episodes)
         summary: Dict[str, Any] = dict(evaluation_summary(evaluation))
         summary["augmented_states"] = [0] * game.n_agents
-        return RunResult(self.name, game.name, seed, dict(params), curves, evaluation, summary)
+        return RunResult(self.name, game.name, seed, dict(params), curves, evaluation, summary, policy=policy)
 
     def _play(self, game: Game, q: npt.NDArray[np.float64], rng: np.random.Generator,
               seed: np.random.SeedSequence, episodes: int, params: Dict[str, Any], *,
