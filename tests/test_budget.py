@@ -5,9 +5,12 @@ more grouped samples than its max_groups, stops with EntryLimitExceeded naming t
 default bounds change nothing on the paper's maps."""
 
 import json
+import pickle
+import re
 import signal
 import time
 
+import numpy as np
 import pytest
 
 import sparsecoord
@@ -15,6 +18,7 @@ from sparsecoord import _core
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.cli import main
 from sparsecoord.limits import DEFAULT_MAX_ENTRIES, DEFAULT_MAX_GROUPS, MAX_COUNT
+from sparsecoord.watch import report
 
 
 class Spinner(sparsecoord.Learner):
@@ -51,7 +55,55 @@ def test_time_limits_are_positive_numbers_of_seconds(bad, error):
 
 def test_the_cli_reports_a_stopped_run_on_one_line(capsys):
     assert main(["run", "ddl", "CMU", "--episodes", "100000000", "--time-limit", "0.3"]) == 2
-    assert capsys.readouterr().err == "sparsecoord: error: ddl on CMU stopped at its time limit of 0.3 s\n"
+    assert re.fullmatch(r"sparsecoord: error: ddl on CMU stopped at its time limit of 0\.3 s in learning, episode "
+                        r"[1-9][\d,]* of 100,000,000\n", capsys.readouterr().err)
+
+
+def test_the_cli_says_a_run_stopped_in_its_evaluation(capsys):
+    assert main(["run", "iql", "TTG", "--episodes", "10", "--eval-episodes", "100000000", "--rho", "0.8",
+                 "--time-limit", "0.3"]) == 2
+    assert "iql on TTG stopped at its time limit of 0.3 s in evaluation, episode " in capsys.readouterr().err
+
+
+class Reporting(sparsecoord.Learner):
+    """Learns for ever in Python, saying so (sparsecoord.watch.report)."""
+
+    name = "reporting-spinner"
+
+    def run(self, game, *, episodes, **kwargs):
+        for done in range(3):
+            report("learning", done, episodes)
+        while True:
+            time.sleep(0.001)
+
+
+class EvaluatingInTheCore(sparsecoord.Learner):
+    """Learns nothing, then evaluates its greedy policy in the core for a very long time."""
+
+    name = "core-evaluation"
+
+    def run(self, game, *, eval_episodes, **kwargs):
+        report("learning", 0, 0)
+        q = np.zeros((game.n_agents, game.n_states[0], 4))
+        sparsecoord.Policy.from_q_tables(game, q).evaluate(game, episodes=eval_episodes)
+        raise AssertionError("the evaluation should not have finished")
+
+
+@pytest.mark.parametrize("learner, kwargs, phase, where", [
+    ("ddl", {"episodes": 10**8}, "learning", "in learning, episode "),
+    ("iql", {"episodes": 5, "eval_episodes": 10**8}, "evaluation", "in evaluation, episode "),
+    (Reporting, {"episodes": 10}, "learning", "in learning, episode 3 of 10"),
+    (EvaluatingInTheCore, {"episodes": 0, "eval_episodes": 10**8}, "evaluation", "in evaluation, episode "),
+    (Spinner, {}, "idle", "before it reported a phase (a Python learner reports its own: sparsecoord.watch.report)"),
+])
+def test_a_stopped_run_says_which_phase_it_was_in(learner, kwargs, phase, where):
+    with pytest.raises(TimeLimitExceeded) as info:
+        sparsecoord.train(learner, sparsecoord.make_game("CMU", rho=0.8), time_limit=0.3, **kwargs)
+    error = info.value
+    assert f"stopped at its time limit of 0.3 s {where}" in str(error)
+    assert error.phase == phase and 0 <= error.done <= error.total
+    copied = pickle.loads(pickle.dumps(error))  # bench's workers hand it over to the parent process
+    assert (str(copied), copied.phase, copied.done, copied.total) == (str(error), phase, error.done, error.total)
 
 
 def bench(out, *options):
