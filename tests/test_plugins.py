@@ -210,6 +210,7 @@ def test_a_plugin_that_exits_or_parses_the_command_line_does_not_stop_the_host(t
 def test_any_plugin_learner_is_registered_cleanly_or_recorded_as_a_failure(name, outcome):
     """Whatever a hook does (register a learner of any name, raise, exit), building the
     registry never raises, every registered name is printable, and a refusal is recorded."""
+    from sparsecoord.params import learner_name_problem
     from sparsecoord.text import has_control
 
     class Anything(sparsecoord.Learner):
@@ -233,7 +234,7 @@ def test_any_plugin_learner_is_registered_cleanly_or_recorded_as_a_failure(name,
     impl = type("Impl", (), {"function": staticmethod(hook), "plugin_name": "fuzz"})()
     plugins._call_hook(reg, impl, plugins._learner_registrar(reg, plugins.Source("fuzz", "fuzz 1.0")))
     assert all(not has_control(entry.name) for entry in reg.learners.values())
-    valid = bool(name.strip()) and not has_control(name)
+    valid = bool(name.strip()) and not has_control(name) and not learner_name_problem(name)
     assert (name.lower() in reg.learners) == valid
     if not valid or outcome in ("raise", "exit", "register twice"):
         assert reg.failures

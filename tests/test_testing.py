@@ -29,8 +29,10 @@ def expected_game_skips():
 
 
 def choice_skips(parameters):
-    """The learner checks that do not apply without choice or bool parameters."""
-    return [] if any(p.kind in ("choice", "bool") for p in parameters) else ["choices-refused", "choices-run"]
+    """The learner checks that do not apply without choice or bool parameters, or without
+    constraints between parameters."""
+    skips = [] if any(p.kind in ("choice", "bool") for p in parameters) else ["choices-refused", "choices-run"]
+    return skips + ([] if any(p.constraints for p in parameters) else ["constraints"])
 
 
 # -- everything registered passes ---------------------------------------------------------------
@@ -106,8 +108,8 @@ def test_the_docs_learner_passes_and_is_registered_only_for_the_cli_checks(fresh
 
 def test_cli_false_leaves_the_command_line_out():
     report = check_learner("iql", cli=False)
-    assert report.skipped == ["cli-run", "cli-bench"]
-    assert all("left out on request" in report.result(n).detail for n in report.skipped)
+    assert report.skipped == ["constraints", "cli-run", "cli-bench"]  # iql declares no constraint
+    assert all("left out on request" in report.result(n).detail for n in ("cli-run", "cli-bench"))
 
 
 # -- broken learners are caught -------------------------------------------------------------------
@@ -285,7 +287,7 @@ def test_a_learner_that_accepts_out_of_range_values_is_caught(monkeypatch):
 def test_skip_takes_check_names_only():
     with pytest.raises(ValueError, match="skip: unknown check.s. 'cli'; checks: declaration, trains"):
         check_learner("iql", skip=("cli",))
-    assert check_learner("iql", skip="cli-bench", cli=True).skipped == ["cli-bench"]
+    assert check_learner("iql", skip="cli-bench", cli=True).skipped == ["constraints", "cli-bench"]
 
 
 # -- broken games are caught ----------------------------------------------------------------------

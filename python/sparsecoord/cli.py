@@ -104,9 +104,18 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
 
 def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
     """``text`` on one line (whitespace runs collapsed, control characters escaped), cut to
-    ``limit`` characters."""
+    ``limit`` characters between a list's items or words, '...' marking the cut (mid-word
+    only when the last word alone is longer than half the line)."""
     text = printable(" ".join(text.split()))
-    return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."
+    if len(text) <= limit:
+        return text
+    item = text.rfind(", ", 0, limit - 4)  # a list cut between its items
+    if item > limit * 2 // 3:
+        return text[:item] + ", ..."
+    space = text.rfind(" ", 0, limit - 3)
+    if space > limit // 2:
+        return text[:space].rstrip() + " ..."
+    return text[: limit - 3].rstrip() + "..."
 
 
 def _os_message(exc: OSError) -> str:

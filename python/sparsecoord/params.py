@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
+import re
+import types
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, Literal, Mapping, Optional, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Literal, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -53,6 +56,55 @@ def check_preset(preset: Any) -> str:
     return preset
 
 
+#: what a learner's name may be: it is typed on the command line (``sparsecoord run NAME``),
+#: written in results folders and joined to a preset (``ddl@paper``)
+LEARNER_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]*")
+
+
+def learner_name_problem(name: Any) -> str:
+    """What is wrong with a learner's name ('' when nothing): letters, digits and ``_ . + -``,
+    starting with a letter or digit (no spaces)."""
+    if not isinstance(name, str) or not LEARNER_NAME.fullmatch(name):
+        return (f"learner name {name!r} must be letters, digits and '_', '.', '+', '-', starting with a letter or "
+                "a digit (no spaces: it is typed on the command line)")
+    return ""
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A relation between a learner's parameters, checked after their values are resolved
+    (``train``, ``sparsecoord run --set``, ``bench``): ``text`` is the relation as people read
+    it ("beta <= alpha", naming the parameters), ``check`` takes the resolved values (a
+    read-only mapping, None where a parameter allows it) and returns whether they are allowed,
+    ``message`` says what is wrong when they are not ("beta must not exceed alpha").
+
+    A constraint is declared on the parameter it restricts:
+    ``Param("beta", 0.05, "float", ..., constraints=(Constraint(...),))``."""
+
+    text: str
+    check: Callable[[Mapping[str, Any]], Any]
+    message: str
+
+    def __post_init__(self) -> None:
+        for what in ("text", "message"):
+            value = getattr(self, what)
+            if not isinstance(value, str) or not value.strip() or not value.isprintable():
+                raise ValueError(f"constraint {self.text!r}: {what} must be a non-empty line of text, got {value!r}")
+        if not callable(self.check):
+            raise TypeError(f"constraint {self.text!r}: check must be callable (values -> bool), "
+                            f"got {type(self.check).__name__}")
+
+    def names(self, declared: Iterable["Param"]) -> List[str]:
+        """The declared parameters the text names, in the order it names them."""
+        known = {p.name for p in declared}
+        words = re.findall(r"[A-Za-z_][A-Za-z0-9_]*", self.text)
+        return [w for i, w in enumerate(words) if w in known and w not in words[:i]]
+
+    def holds(self, values: Mapping[str, Any]) -> bool:
+        """Whether ``values`` satisfy it (what ``check`` raises propagates)."""
+        return bool(self.check(types.MappingProxyType(dict(values))))
+
+
 @dataclass(frozen=True)
 class Param:
     """One named parameter (of a learner, or an option of the game): ``kind`` is 'int',
@@ -78,6 +130,8 @@ class Param:
     effect: str = ""  # what the departure was measured to change
     none: str = ""  # what None means, when None is allowed
     reading: str = ""  # the paper's rule: its words, or why it is open
+    #: relations to other parameters (``Constraint``), checked once every value is resolved
+    constraints: Tuple[Constraint, ...] = ()
 
     @property
     def departs(self) -> bool:
@@ -91,6 +145,8 @@ class Param:
     def __post_init__(self) -> None:
         if self.kind == "int" and self.high is None:
             object.__setattr__(self, "high", MAX_COUNT)
+        if isinstance(self.constraints, list):
+            object.__setattr__(self, "constraints", tuple(self.constraints))
         problem = self.problem()
         if problem:
             raise ValueError(f"parameter {self.name!r}: {problem}")
@@ -103,6 +159,11 @@ class Param:
             return f"kind must be one of {', '.join(map(repr, KINDS))}, got {self.kind!r}"
         if self.kind == "choice" and (not self.choices or not all(isinstance(c, str) for c in self.choices)):
             return "a 'choice' parameter needs a non-empty tuple of string choices"
+        if self.kind != "choice" and self.choices:
+            return (f"choices= is only for kind 'choice', not {self.kind!r} (bounds are low=/high=; a bool is "
+                    "true or false)")
+        if not isinstance(self.constraints, tuple) or not all(isinstance(c, Constraint) for c in self.constraints):
+            return f"constraints must be a tuple of sparsecoord.Constraint, got {self.constraints!r}"
         if self.low is not None and self.high is not None and self.low > self.high:
             return f"low ({self.low}) is above high ({self.high})"
         try:
@@ -186,8 +247,12 @@ class Param:
 
 
 def declaration_problem(learner: str, declared: Any) -> str:
-    """What is wrong with a learner's ``parameters`` ('' when nothing): a tuple or list of
-    ``Param`` with unique names."""
+    """What is wrong with a learner's name and ``parameters`` ('' when nothing): a name the
+    command line can take (``learner_name_problem``), a tuple or list of ``Param`` with unique
+    names, and constraints that name declared parameters and that both presets' values satisfy."""
+    problem = learner_name_problem(learner)
+    if problem:
+        return problem
     if not isinstance(declared, (tuple, list)):
         return f"learner {learner!r}: parameters must be a tuple of sparsecoord.Param, got {type(declared).__name__}"
     names = set()
@@ -197,21 +262,80 @@ def declaration_problem(learner: str, declared: Any) -> str:
         if param.name in names:
             return f"learner {learner!r}: parameter {param.name!r} is declared twice"
         names.add(param.name)
+    for param in declared:
+        for constraint in param.constraints:
+            if not constraint.names(declared):
+                return (f"learner {learner!r}: constraint {constraint.text!r} of parameter {param.name!r} names no "
+                        f"declared parameter (its text must name those it relates: {', '.join(sorted(names))})")
+    for preset in PRESETS:
+        try:
+            resolve(learner, declared, {}, preset)
+        except ValueError as exc:
+            return f"{exc} (the values of the {preset} preset must satisfy every constraint)"
+        except RuntimeError as exc:
+            return str(exc)
     return ""
+
+
+def constraints_of(declared: Iterable[Param]) -> List[Tuple[Param, Constraint]]:
+    """Every (parameter, constraint) declared, in declaration order."""
+    return [(p, c) for p in declared for c in p.constraints]
+
+
+def check_constraints(learner: str, declared: Iterable[Param], values: Mapping[str, Any],
+                      given: Iterable[str] = (), preset: str = "default") -> None:
+    """ValueError for the first constraint ``values`` break, naming it, its message and the
+    values it relates (those not in ``given`` marked as the preset's); RuntimeError when a
+    constraint's check itself raises (a bug of the learner's declaration)."""
+    declared = list(declared)
+    given = set(given)
+    for _, constraint in constraints_of(declared):
+        try:
+            holds = constraint.holds(values)
+        except Exception as exc:
+            raise RuntimeError(f"learner {learner!r}: constraint {constraint.text!r} could not be checked: its "
+                               f"check raised {type(exc).__name__}: {exc} (values: "
+                               f"{_values(constraint.names(declared) or sorted(values), values, given, preset)}); "
+                               "a check must accept every allowed value, None included where allowed") from exc
+        if not holds:
+            shown = _values(constraint.names(declared), values, given, preset)
+            raise ValueError(f"learner {learner!r}: {constraint.message} (constraint {constraint.text}; got {shown})")
+
+
+def _values(names: Iterable[str], values: Mapping[str, Any], given: Iterable[str], preset: str) -> str:
+    source = "the default" if preset == "default" else f"the {preset} preset's"
+    return ", ".join(f"{name}={values[name]!r}" + ("" if name in given else f" ({source})")
+                     for name in names if name in values)
 
 
 def resolve(learner: str, declared: Iterable[Param], given: Mapping[str, Any],
             preset: str = "default") -> Dict[str, Any]:
-    """The values of ``preset`` overridden by ``given``, every value checked; unknown names are
-    an error."""
+    """The values of ``preset`` overridden by ``given``, every value checked, then every
+    constraint (``check_constraints``); unknown names are an error naming the closest
+    declared ones and listing them all."""
     check_preset(preset)
+    declared = list(declared)
     params = {p.name: p for p in declared}
     unknown = sorted(set(given) - set(params))
     if unknown:
-        listing = ", ".join(f"{p.name} ({p.allowed()})" for p in params.values()) or "none"
-        raise ValueError(f"unknown parameter(s) {', '.join(unknown)} for learner {learner!r}; "
-                         f"its parameters: {listing}")
-    return {name: p.check(given[name]) if name in given else p.value(preset) for name, p in params.items()}
+        raise ValueError(unknown_message(learner, declared, unknown))
+    values = {name: p.check(given[name]) if name in given else p.value(preset) for name, p in params.items()}
+    check_constraints(learner, declared, values, given, preset)
+    return values
+
+
+def unknown_message(learner: str, declared: Iterable[Param], unknown: Iterable[str]) -> str:
+    """The error for undeclared parameter names: the closest declared names and where to read
+    about them come first (a long listing may be cut on the command line), then every
+    parameter with its allowed values."""
+    params = list(declared)
+    unknown = list(unknown)
+    names = [p.name for p in params]
+    close = [match for name in unknown for match in difflib.get_close_matches(name, names, n=2)]
+    hint = f"did you mean {' or '.join(dict.fromkeys(close))}? " if close else ""
+    listing = ", ".join(f"{p.name} ({p.allowed()})" for p in params) or "none"
+    return (f"unknown parameter(s) {', '.join(unknown)} for learner {learner!r} ({hint}sparsecoord params "
+            f"{learner} describes them); its parameters: {listing}")
 
 
 def parse_assignments(learner: str, declared: Iterable[Param], assignments: Iterable[str]) -> Dict[str, Any]:

@@ -85,6 +85,7 @@ LEARNER_CHECKS: Tuple[str, ...] = (
     "parameter-ranges",    # each bound of each int/float parameter is enforced, NaN refused
     "choices-refused",     # a value outside a choice (or a non-boolean) is refused, naming it
     "choices-run",         # every declared choice and boolean value trains
+    "constraints",         # both presets satisfy every constraint; values that break one are refused with its message
     "cli-run",             # sparsecoord run (text and --json; a bad --set exits with 2)
     "cli-bench",           # sparsecoord bench leaves one ok record with its curves
 )
@@ -554,6 +555,7 @@ def check_learner(learner: Any, *, game: Union[str, "os.PathLike[str]"] = "TTG",
     runner.run("parameter-ranges", lambda: _learner_ranges(state, budget), needs=declared)
     runner.run("choices-refused", lambda: _learner_choices_refused(state, budget), needs=declared)
     runner.run("choices-run", lambda: _learner_choices_run(state, budget), needs=("trains",))
+    runner.run("constraints", lambda: _learner_constraints(state, budget), needs=declared)
     wanted = "trains" in runner.report.passed and not {"cli-run", "cli-bench"} <= runner.skip
     with _registered(state) if wanted else contextlib.nullcontext("") as problem:
         runner.run("cli-run", lambda: _learner_cli_run(state, budget, problem), needs=("trains",))
@@ -821,6 +823,115 @@ def _learner_choices_run(state: Dict[str, Any], budget: _Budget) -> str:
     if not tried:
         raise _Skip("does not apply: no choice or bool parameters")
     return f"trained with {', '.join(tried)}"
+
+
+def _candidates(param: Any) -> List[Any]:
+    """Allowed values of ``param`` worth trying against a constraint: its presets' values, its
+    bounds (or just inside an open one), values around its default, each choice, None."""
+    if param.kind == "choice":
+        values: List[Any] = list(param.choices)
+    elif param.kind == "bool":
+        values = [False, True]
+    else:
+        values = [param.default, param.value("paper")]
+        for bound, is_open, inward in ((param.low, param.low_open, math.inf), (param.high, param.high_open, -math.inf)):
+            if bound is not None:
+                values.append((int(bound) + (1 if inward > 0 else -1) if is_open else int(bound))
+                              if param.kind == "int" else
+                              (float(np.nextafter(float(bound), inward)) if is_open else float(bound)))
+        if param.low is not None and param.high is not None:
+            values.append((param.low + param.high) / 2)
+        number = param.default if isinstance(param.default, (int, float)) else 0
+        values += [0, 1, -1, number * 2, number / 2, number + 1, number - 1]
+        values = [int(v) if param.kind == "int" and float(v).is_integer() else v for v in values
+                  if v is not None and (param.kind == "float" or float(v).is_integer())]
+    if param.none:
+        values.append(None)
+    allowed = []
+    for value in values:
+        try:
+            value = param.check(value)
+        except (TypeError, ValueError):
+            continue
+        if value not in allowed:
+            allowed.append(value)
+    return allowed
+
+
+MAX_CONSTRAINT_TRIES = 5000
+
+
+def _breaking_values(declared: Sequence[Any], constraint: Any, others: Sequence[Any]) -> Optional[Dict[str, Any]]:
+    """Allowed values (the default's changed in one, then in two of the parameters the
+    constraint names) that break ``constraint`` and no other constraint, or None; a check that
+    raises on allowed values is a failure."""
+    import itertools
+
+    defaults = {p.name: p.default for p in declared}
+    named = constraint.names(declared) or list(defaults)
+    candidates = {p.name: _candidates(p) for p in declared if p.name in named}
+    singles: List[Dict[str, Any]] = [{name: v} for name in named for v in candidates[name]]
+    pairs = (dict(zip(pair, values)) for pair in itertools.combinations(named, 2)
+             for values in itertools.product(*(candidates[n] for n in pair)))
+    found: Optional[Dict[str, Any]] = None
+    # Every single change is tried (a check that raises on one allowed value is caught), pairs
+    # until one breaks the constraint.
+    for change in itertools.islice(itertools.chain(singles, pairs), MAX_CONSTRAINT_TRIES):
+        if found is not None and len(change) > 1:
+            break
+        values = {**defaults, **change}
+        try:
+            breaks = not constraint.holds(values) and all(c.holds(values) for c in others)
+        except Exception as exc:
+            _fail(f"constraint {constraint.text!r} raised {type(exc).__name__}: {exc} for the allowed values "
+                  f"{change} (a check must accept every allowed value, None included where allowed)")
+        if breaks and found is None:
+            found = change
+    return found
+
+
+def _learner_constraints(state: Dict[str, Any], budget: _Budget) -> str:
+    from sparsecoord.params import PRESETS, constraints_of
+
+    declared = state["parameters"]
+    constraints = [c for _, c in constraints_of(declared)]
+    if not constraints:
+        raise _Skip("does not apply: no constraints between parameters")
+    for preset in PRESETS:
+        values = {p.name: p.value(preset) for p in declared}
+        for constraint in constraints:
+            try:
+                holds = constraint.holds(values)
+            except Exception as exc:
+                _fail(f"constraint {constraint.text!r} raised {type(exc).__name__}: {exc} on the {preset} preset's "
+                      "values")
+            if not holds:
+                _fail(f"the {preset} preset's values break constraint {constraint.text!r}: {constraint.message}")
+    refused, untried = [], []
+    for constraint in constraints:
+        change = _breaking_values(declared, constraint, [c for c in constraints if c is not constraint])
+        if change is None:
+            untried.append(constraint.text)
+            continue
+        shown = ", ".join(f"{k}={v!r}" for k, v in change.items())
+        try:
+            budget.train(state, episodes=0, eval_episodes=0, **change)
+        except ValueError as exc:
+            if constraint.message not in str(exc):
+                _fail(f"{shown} break constraint {constraint.text!r} and were refused, but the message does not say "
+                      f"{constraint.message!r}: {exc}")
+        except Exception as exc:
+            _fail(f"{shown} break constraint {constraint.text!r}: training raised {type(exc).__name__}: {exc}; "
+                  "expected a ValueError with the constraint's message")
+        else:
+            _fail(f"{shown} break constraint {constraint.text!r} ({constraint.message}) but training accepted them")
+        refused.append(f"{constraint.text} ({shown})")
+    detail = f"both presets satisfy {len(constraints)} constraint{'s' * (len(constraints) != 1)}"
+    if refused:
+        detail += f"; refused: {'; '.join(refused)}"
+    if untried:
+        detail += f"; no allowed values found that break {', '.join(untried)} alone"
+    return detail
 
 
 @contextlib.contextmanager

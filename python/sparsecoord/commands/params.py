@@ -26,14 +26,29 @@ def handle(args: argparse.Namespace) -> int:
         return print_game_rules(args.json)
     learner = get_learner(args.learner)
     rows = [parameter_row(p) for p in learner.parameters]
+    constraints = constraint_rows(learner.parameters)
     if args.json:
-        print(json.dumps({"learner": learner.name, "parameters": rows}, indent=2))
+        print(json.dumps({"learner": learner.name, "parameters": rows, "constraints": constraints}, indent=2))
         return 0
     departing = sum(row["departs"] for row in rows)
     print(f"{printable(learner.name)}: {plural(len(rows), 'parameter')} (set with --set NAME=VALUE), {departing} of "
           f"them with a default that departs from the paper (--preset paper takes the paper's)")
     print_presets_table(rows, "name", "doc", "allowed")
+    if constraints:
+        print(f"{plural(len(constraints), 'constraint')} between parameters (checked once every value is set):")
+        for row in constraints:
+            print(printable(f"  {row['text']}: {row['message']}"))
     return 0
+
+
+def constraint_rows(declared: Any) -> List[dict]:
+    """Each constraint between parameters: its relation, its message, the parameter that
+    declares it and those it names."""
+    from sparsecoord.params import constraints_of
+
+    declared = list(declared)
+    return [{"text": c.text, "message": c.message, "parameter": p.name, "names": c.names(declared)}
+            for p, c in constraints_of(declared)]
 
 
 def parameter_row(param: Any) -> dict:
