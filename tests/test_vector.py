@@ -250,3 +250,101 @@ def test_building_from_a_game_copies_its_options_and_leaves_it_alone(game_from):
 def test_exported_from_the_package():
     assert sparsecoord.VectorGame is VectorGame and sparsecoord.make_vector_game is make_vector_game
     assert sparsecoord.VectorStep._fields == ("states", "rewards", "collisions", "done", "truncated")
+
+
+# -- EpisodeRecorder and collect_episodes: one row per episode from a batch ----------------------
+def naive_episodes(game, n_envs, episodes, seed, actions_for):
+    """The rows a plain loop over environments records: each environment's episodes, in the
+    order they finish (ties: by environment), only as many as wanted."""
+    from sparsecoord.vector import VectorGame
+
+    envs = VectorGame(game, n_envs)
+    envs.reset(seed)
+    rows, started, live = [], min(n_envs, episodes), [e < episodes for e in range(n_envs)]
+    current = [dict(length=0, steps=np.zeros(envs.n_agents), reward=np.zeros(envs.n_agents),
+                    collisions=np.zeros(envs.n_agents)) for _ in range(n_envs)]
+    t = 0
+    while len(rows) < episodes:
+        before = ~envs.absorbed
+        result = envs.step(actions_for(t, envs.states))
+        t += 1
+        for e in range(n_envs):
+            if not live[e]:
+                continue
+            c = current[e]
+            c["length"] += 1
+            c["steps"] += before[e]
+            c["reward"] += np.where(before[e], result.rewards[e], 0.0)
+            c["collisions"] += before[e] & result.collisions[e]
+            if result.done[e] or result.truncated[e]:
+                rows.append({**c, "reached": result.states[e] == envs.goals})
+                current[e] = dict(length=0, steps=np.zeros(envs.n_agents), reward=np.zeros(envs.n_agents),
+                                  collisions=np.zeros(envs.n_agents))
+                if started < episodes:
+                    started += 1
+                else:
+                    live[e] = False
+    return rows
+
+
+@pytest.mark.parametrize("n_envs, episodes", [(4, 11), (1, 3), (8, 3), (5, 0)])
+def test_the_recorder_keeps_one_row_per_episode_as_a_plain_loop_would(n_envs, episodes):
+    from sparsecoord.vector import EpisodeRecorder, VectorGame
+
+    game = sparsecoord.make_game("TTG", rho=0.8, max_steps=25)
+    actions = np.random.default_rng(3).integers(0, 4, size=(2000, n_envs, game.n_agents))
+    expected = naive_episodes(game, n_envs, episodes, 7, lambda t, states: actions[t])
+    envs = VectorGame(game, n_envs)
+    recorder = EpisodeRecorder(envs, episodes)
+    envs.reset(7)
+    t = 0
+    while not recorder.complete:
+        recorder.step(actions[t])
+        t += 1
+    table = recorder.table()
+    assert set(table) == {"length", "steps", "reward", "collisions", "reached", "arps"}
+    assert table["steps"].shape == (episodes, game.n_agents) and table["length"].shape == (episodes,)
+    for key in ("length", "steps", "reward", "collisions", "reached"):
+        np.testing.assert_array_equal(table[key], np.array([row[key] for row in expected]).reshape(table[key].shape))
+    assert recorder.finished == episodes and not recorder.live.any()
+    with pytest.raises(ValueError, match="episodes are recorded already"):
+        recorder.step(actions[t])
+
+
+def test_idle_environments_take_no_part_at_the_end():
+    from sparsecoord.vector import EpisodeRecorder, VectorGame
+
+    game = sparsecoord.make_game("TTG", rho=1.0, max_steps=5)  # every episode: 5 steps, truncated
+    envs = VectorGame(game, 4)
+    recorder = EpisodeRecorder(envs, 6)
+    envs.reset(0)
+    stay = np.zeros((4, game.n_agents), dtype=np.int64)
+    live_counts = []
+    while not recorder.complete:
+        live_counts.append(int(recorder.live.sum()))
+        assert (recorder.acting.any(axis=1) <= recorder.live).all()
+        recorder.step(stay)
+    # 4 episodes, then only 2 of the 4 environments play the last 2
+    assert live_counts == [4] * 5 + [2] * 5
+    assert recorder.table()["length"].tolist() == [5] * 6
+
+
+def test_collect_episodes_is_the_recorder_loop_with_callbacks():
+    from sparsecoord.vector import collect_episodes
+
+    game = sparsecoord.make_game("TTG", rho=0.8, max_steps=40)
+    seen = []
+
+    def act(states, acting):
+        assert states.shape == acting.shape == (3, game.n_agents)
+        return np.random.default_rng(int(states.sum())).integers(0, 4, size=states.shape)
+
+    def learn(states, actions, result, acting):
+        seen.append(int(acting.sum()))
+
+    table = collect_episodes(game, 7, 5, act, n_envs=3, learn=learn)
+    again = collect_episodes(game, 7, 5, act, n_envs=3)
+    for key in table:
+        np.testing.assert_array_equal(table[key], again[key])
+    assert table["steps"].shape == (7, game.n_agents) and sum(seen) == table["steps"].sum()
+    assert collect_episodes(game, 0, 5, act)["length"].shape == (0,)

@@ -9,7 +9,7 @@ the conventions (what is returned, seeds).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, Callable, Dict, NamedTuple, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -111,6 +111,134 @@ class VectorGame:
 
     def __repr__(self) -> str:
         return f"VectorGame({self.name!r}, n_envs={self.n_envs}, agents={self.n_agents})"
+
+
+class EpisodeRecorder:
+    """The bookkeeping that turns ``VectorGame`` steps into one row per episode: the per-episode
+    table of a ``RunResult``'s ``curves`` or ``evaluation`` (``results.episode_table``: length,
+    and per agent steps, reward, collisions, reached and ARPS).
+
+    ``episodes`` episodes are recorded, in the order they finish. The environments start
+    them together; once as many have started as are wanted, an environment whose episode
+    ends goes idle (its auto-reset episode is not recorded, its actions are ignored), so the
+    last steps may run fewer environments than ``envs`` has. An agent takes part in a step
+    (``acting``) while it is not at its goal in a recorded episode: only those steps, rewards
+    and collisions count. ``phase`` ('learning' or 'evaluation'), when given, reports
+    progress as episodes finish (``watch.report``: ``sparsecoord run --progress`` shows it).
+
+    ::
+
+        envs = VectorGame(game, max(1, min(n_envs, episodes)))
+        recorder = EpisodeRecorder(envs, episodes, phase="learning")
+        states = envs.reset(seed)
+        while not recorder.complete:
+            acting = recorder.acting               # (E, N): who takes part in this step
+            result = recorder.step(policy(states))  # VectorGame.step, recorded
+            ...                                    # learn from states, acting, result
+            states = envs.states                   # after the auto-reset
+        curves = recorder.table()
+
+    ``collect_episodes`` is this loop with a policy and a learning callback."""
+
+    def __init__(self, envs: VectorGame, episodes: int, *, phase: Optional[str] = None):
+        if not isinstance(envs, VectorGame):
+            raise TypeError(f"envs must be a sparsecoord.VectorGame, got {type(envs).__name__}")
+        self.envs = envs
+        self.episodes = check_int("episodes", episodes, minimum=0)
+        self.phase = phase
+        n, agents = envs.n_envs, envs.n_agents
+        self._rows = {key: np.zeros((self.episodes, agents)) for key in ("steps", "reward", "collisions", "reached")}
+        self._lengths = np.zeros(self.episodes, dtype=np.int64)
+        # what each environment's current episode has gathered so far
+        self._steps, self._reward, self._collisions = (np.zeros((n, agents)) for _ in range(3))
+        self._length = np.zeros(n, dtype=np.int64)
+        self.live = np.arange(n) < self.episodes  # (E,): playing an episode that will be recorded
+        self._started = int(self.live.sum())
+        self.finished = 0
+
+    @property
+    def complete(self) -> bool:
+        """Every wanted episode has finished."""
+        return self.finished >= self.episodes
+
+    @property
+    def acting(self) -> npt.NDArray[np.bool_]:
+        """(E, N) bool: the agent takes part in the next step (not at its goal, in an
+        environment whose episode is recorded)."""
+        acting: npt.NDArray[np.bool_] = ~self.envs.absorbed & self.live[:, None]
+        return acting
+
+    def step(self, actions: npt.NDArray[np.integer[Any]]) -> VectorStep:
+        """``envs.step(actions)``, its outcome recorded; returns the step."""
+        acting = self.acting
+        result = self.envs.step(actions)
+        self.record(result, acting)
+        return result
+
+    def record(self, result: VectorStep, acting: npt.NDArray[np.bool_]) -> npt.NDArray[np.int64]:
+        """Records a step taken outside ``step``: ``acting`` is ``self.acting`` as it was before
+        the step. Returns the environments whose recorded episode ended in it."""
+        if self.complete:
+            raise ValueError(f"all {self.episodes} episodes are recorded already")
+        self._steps += acting
+        self._reward += np.where(acting, result.rewards, 0.0)
+        self._collisions += acting & result.collisions
+        self._length += self.live
+        ended = np.flatnonzero((result.done | result.truncated) & self.live)
+        if ended.size:
+            rows = slice(self.finished, self.finished + ended.size)
+            self._rows["steps"][rows] = self._steps[ended]
+            self._rows["reward"][rows] = self._reward[ended]
+            self._rows["collisions"][rows] = self._collisions[ended]
+            self._rows["reached"][rows] = result.states[ended] == self.envs.goals
+            self._lengths[rows] = self._length[ended]
+            self.finished += ended.size
+            if self.phase is not None:
+                from sparsecoord.watch import report
+
+                report(self.phase, self.finished, self.episodes)  # type: ignore[arg-type]
+            self._steps[ended] = self._reward[ended] = self._collisions[ended] = 0
+            self._length[ended] = 0
+            # each ended environment has started a new episode: keep as many as are left to play
+            keep = min(ended.size, self.episodes - self._started)
+            self._started += keep
+            self.live[ended[keep:]] = False
+        return ended
+
+    def table(self) -> Dict[str, npt.NDArray[Any]]:
+        """The recorded episodes' table (``results.episode_table``), one row per episode in the
+        order they finished; all of them once ``complete``, the finished ones before."""
+        from sparsecoord.results import episode_table
+
+        done = slice(0, self.finished)
+        return episode_table({"length": self._lengths[done], **{k: v[done] for k, v in self._rows.items()}})
+
+
+def collect_episodes(game: Game, episodes: int, seed: int,
+                     act: Callable[[npt.NDArray[np.int64], npt.NDArray[np.bool_]], npt.NDArray[np.integer[Any]]], *,
+                     n_envs: int = 16,
+                     learn: Optional[Callable[[npt.NDArray[np.int64], npt.NDArray[np.integer[Any]], VectorStep,
+                                               npt.NDArray[np.bool_]], None]] = None,
+                     phase: Optional[str] = None) -> Dict[str, npt.NDArray[Any]]:
+    """Plays ``episodes`` episodes of ``game`` on a ``VectorGame`` of ``min(n_envs, episodes)``
+    environments reset with ``seed``, and returns their table (``EpisodeRecorder.table``).
+
+    ``act(states, acting)`` returns the (E, N) actions for the (E, N) states (``acting``: who
+    takes part, see ``EpisodeRecorder.acting``); after each step ``learn(states, actions,
+    result, acting)``, if given, sees the transition (``result.states`` are the states after
+    the step, before any auto-reset). ``phase`` reports progress (``EpisodeRecorder``)."""
+    episodes = check_int("episodes", episodes, minimum=0)
+    envs = VectorGame(game, max(1, min(check_int("n_envs", n_envs, minimum=1, maximum=MAX_ENVS), episodes)))
+    recorder = EpisodeRecorder(envs, episodes, phase=phase)
+    states = envs.reset(seed)
+    while not recorder.complete:
+        acting = recorder.acting
+        actions = act(states, acting)
+        result = recorder.step(actions)
+        if learn is not None:
+            learn(states, actions, result, acting)
+        states = envs.states
+    return recorder.table()
 
 
 def make_vector_game(name_or_path: GameSource, n_envs: int, **options: Unpack[VectorGameOptions]) -> VectorGame:
