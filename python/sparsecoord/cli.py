@@ -16,7 +16,8 @@ import traceback
 from typing import List, NoReturn, Optional, Tuple
 
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
-from sparsecoord.commands import bench, config, degree, demo, listing, params, paper, plot, replay, report, run, show
+from sparsecoord.commands import (bench, config, degree, demo, listing, new_plugin, params, paper, plot, replay, report,
+                                  run, show)
 from sparsecoord.text import printable
 
 EXIT_ERROR = 2  # the message says what to change
@@ -161,7 +162,7 @@ def _commands(parser: argparse.ArgumentParser) -> List[str]:
 
 
 #: every command, in the order ``sparsecoord --help`` lists them
-COMMANDS = (listing, params, show, demo, run, degree, bench, report, plot, paper, replay, config)
+COMMANDS = (listing, params, show, demo, run, degree, bench, report, plot, paper, replay, config, new_plugin)
 
 
 def version() -> str:
