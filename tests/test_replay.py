@@ -2,12 +2,14 @@
 fresh training or from a stored bench run."""
 
 import numpy as np
+import pytest
 from PIL import Image
 
+import sparsecoord
 from sparsecoord import make_game, train
 from sparsecoord.cli import main
 from sparsecoord.drawing import AGENT_COLOURS, cell_box
-from sparsecoord.replay import moments
+from sparsecoord.replay import keeps_policy, moments
 
 QUICK = ["--episodes", "300", "--rho", "0.8"]
 
@@ -72,3 +74,84 @@ def test_replay_errors_are_one_line(tmp_path, capsys):
     assert "--out must end in .gif" in capsys.readouterr().err
     assert main(["replay", "ddl", "ISR", "--play", "0"]) == 2
     assert "--play must be an integer in [1, 10000], got 0" in capsys.readouterr().err
+
+
+# -- learners written in Python ---------------------------------------------------------------------
+def table(game, episodes):
+    """Episodes that took one step and reached nothing (the contract's fields)."""
+    rows = {k: np.zeros((episodes, game.n_agents)) for k in ("reward", "collisions", "reached")}
+    return {"length": np.ones(episodes, dtype=np.int64), "steps": np.ones((episodes, game.n_agents)), **rows}
+
+
+class Untabled(sparsecoord.Learner):
+    """Plays at random and keeps no policy; counts its learning episodes (they must not start)."""
+
+    name = "test-untabled"
+    learned = []
+
+    def run(self, game, *, seed, episodes, eval_episodes, params):
+        if episodes:
+            Untabled.learned.append(episodes)
+        return sparsecoord.RunResult(self.name, game.name, seed, dict(params), table(game, episodes),
+                                     table(game, eval_episodes), {"augmented_states": [0] * game.n_agents})
+
+
+class Tabled(Untabled):
+    """The same, keeping the greedy policy of a table that moves right."""
+
+    name = "test-tabled"
+
+    def run(self, game, *, seed, episodes, eval_episodes, params):
+        result = super().run(game, seed=seed, episodes=episodes, eval_episodes=0, params=params)
+        q = np.zeros((game.n_agents, game.n_states[0], 4))
+        q[:, :, 3] = 1.0
+        result.policy = sparsecoord.Policy.from_q_tables(game, q, learner=self.name, evaluation_seed=seed)
+        result.evaluation = result.policy.evaluate(game, episodes=eval_episodes)
+        return result
+
+
+class Plugin:
+    @sparsecoord.hookimpl
+    def register_learners(self, register):
+        register(Untabled)
+        register(Tabled)
+
+
+@pytest.fixture
+def python_learners(fresh_plugins):
+    name = sparsecoord.register_plugin(Plugin(), name="replay-test")
+    Untabled.learned.clear()
+    yield
+    sparsecoord.unregister_plugin(name)
+
+
+def test_a_learner_that_keeps_no_policy_is_refused_before_it_trains(python_learners, capsys):
+    assert main(["replay", "test-untabled", "TTG", "--episodes", "100000", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "learner 'test-untabled' keeps no policy to replay" in err
+    assert "Policy.from_q_tables(game, local_q, joint)" in err and "docs/replay.md" in err
+    assert "only core learners" not in err
+    assert Untabled.learned == []  # refused up front: no learning episode was played
+
+
+def test_a_python_learners_kept_policy_replays_on_the_command_line(python_learners, capsys):
+    assert main(["replay", "test-tabled", "TTG", "--episodes", "50", "--rho", "1", "--max-steps", "40",
+                 "--quiet", "--play", "2"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(":")[0] for line in lines] == ["episode 1", "episode 2"]
+    assert all(line.startswith("episode 1: 40 steps") or line.startswith("episode 2: 40 steps") for line in lines)
+    assert Untabled.learned == [50]
+    # keeps_policy asks a learner that is not a core learner with a run of no episodes
+    game = make_game("TTG")
+    assert keeps_policy("test-tabled", game) and not keeps_policy("test-untabled", game)
+    assert keeps_policy("ddl", game) and Untabled.learned == [50]
+
+
+def test_the_example_plugins_learner_replays(with_example, capsys):
+    assert main(["replay", "py-iql", "CORRIDORS", "--episodes", "200", "--quiet", "--play", "2"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(":")[0] for line in lines] == ["episode 1", "episode 2"]
+    # the replay's first episode is the run's first evaluation episode
+    game = make_game("CORRIDORS")
+    result = train("py-iql", game, seed=0, episodes=200, eval_episodes=2)
+    assert lines[0].startswith(f"episode 1: {result.evaluation['length'][0]} steps")

@@ -14,7 +14,7 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, Iterator, Mapping, Sequence, Tuple
+from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -56,13 +56,37 @@ def describe(episode: Episode, index: int) -> str:
 
 
 # -- where the policy comes from --------------------------------------------------------------
+#: how a learner written in Python keeps a policy to replay
+KEEP_A_POLICY = ("a Python learner keeps one by returning RunResult(..., policy=Policy.from_q_tables(game, local_q, "
+                 "joint)), see docs/replay.md")
+
+
+def keeps_policy(learner: str, game: Game, *, seed: int = 0, params: Optional[Dict[str, Any]] = None,
+                 preset: str = "default") -> bool:
+    """Whether ``learner``'s runs keep a policy (``RunResult.policy``), known before a long
+    training: a core learner always does; another is asked by a run of 0 learning and 0
+    evaluation episodes with these parameters."""
+    from sparsecoord.learner import CoreLearner, learner_instance, train
+
+    if isinstance(learner_instance(learner), CoreLearner):
+        return True
+    probe = train(learner, game, seed=seed, episodes=0, eval_episodes=0, preset=preset, **(params or {}))
+    return probe.policy is not None
+
+
 def trained_policy(learner: str, game: Game, *, seed: int, episodes: int, params: Dict[str, Any],
                    preset: str = "default") -> Policy:
+    """The policy ``learner`` learns on ``game`` in ``episodes`` episodes. ValueError up front,
+    before the training, if the learner keeps none."""
     from sparsecoord.learner import train
 
+    if not keeps_policy(learner, game, seed=seed, params=params, preset=preset):
+        raise ValueError(f"learner {learner!r} keeps no policy to replay (its RunResult.policy is None); "
+                         f"{KEEP_A_POLICY}")
     result = train(learner, game, seed=seed, episodes=episodes, eval_episodes=0, preset=preset, **params)
     if result.policy is None:
-        raise ValueError(f"learner {learner!r} keeps no policy to replay (only core learners do)")
+        raise ValueError(f"learner {learner!r} kept no policy after {episodes:,} learning episodes, although it "
+                         f"keeps one after none; {KEEP_A_POLICY}")
     return result.policy
 
 
@@ -141,4 +165,4 @@ def write_picture(path: Path, game: Game, policy: Policy, episodes: Sequence[Epi
     return len(frames)
 
 
-__all__ = ["animate", "describe", "moments", "stored_policy", "trained_policy", "write_picture"]
+__all__ = ["animate", "describe", "keeps_policy", "moments", "stored_policy", "trained_policy", "write_picture"]
