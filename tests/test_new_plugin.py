@@ -116,3 +116,19 @@ def test_the_template_ships_in_the_wheel():
         pytest.skip(f"scikit-build-core's file walk differs here: {exc}")
     templates = {f"sparsecoord/templates/plugin/{p.as_posix()}" for p in new_plugin.template_files()}
     assert len(templates) == 6 and templates <= shipped
+
+
+def test_the_build_backend_reads_pyproject_without_tomllib_too(made, monkeypatch):
+    """Before Python 3.11 there is no tomllib, and the backend's build has nothing installed."""
+    import importlib.util
+
+    plugin, _ = made
+    spec = importlib.util.spec_from_file_location("plugin_build_under_test",
+                                                  plugin / "_build_backend" / "plugin_build.py")
+    backend = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(backend)
+    with_tomllib = backend._project()
+    monkeypatch.setitem(sys.modules, "tomllib", None)  # import tomllib raises ImportError
+    without = backend._project()
+    assert without == with_tomllib
+    assert without[0]["dependencies"] == ["numpy"] and without[1] == {"maze_kit": "maze_kit"}
