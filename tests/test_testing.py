@@ -2,6 +2,7 @@
 example plugin pass it; broken learners and games are caught with a message naming the
 check; the example plugin's README commands and docs/plugins.md's learner run."""
 
+import dataclasses
 import importlib.util
 import re
 import shlex
@@ -12,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sparsecoord import Learner, Param, RunResult, plugins
+from sparsecoord import Learner, Param, Policy, RunResult, make_game, plugins
 from sparsecoord.testing import (GAME_CHECKS, LEARNER_CHECKS, ConformanceError, ConformanceWarning, check_game,
                                  check_learner)
 
@@ -272,7 +273,7 @@ def test_parameters_without_bounds_are_advice_not_failures():
     assert "learner 'test-walker' on 'TTG': parameter 'alpha' declares no bounds: any finite number is accepted" \
         in "\n".join(messages)
     assert any("does not say what its augmented_states counts" in m for m in messages)
-    assert len(report.notes) == 2
+    assert len([n for n in report.notes if "ran to the step limit" not in n]) == 2  # a random walk of 60 steps
 
 
 def test_a_learner_that_accepts_out_of_range_values_is_caught(monkeypatch):
@@ -383,3 +384,126 @@ def test_the_example_readme_commands_run(with_example, capsys):
 def test_the_readme_options_are_expanded():
     assert with_options("sparsecoord run x --episodes 2 [--set envs=64]") == [
         "sparsecoord run x --episodes 2", "sparsecoord run x --episodes 2 --set envs=64"]
+
+
+# -- a kept policy, and evaluations that run to the step limit ------------------------------------
+def pushing(game, episodes):
+    """Episodes of every agent pushing up (against a wall sooner or later): the contract's table."""
+    n = game.n_agents
+    table = {"length": np.zeros(episodes, dtype=np.int64), "steps": np.zeros((episodes, n), dtype=np.int64),
+             "reward": np.zeros((episodes, n)), "collisions": np.zeros((episodes, n), dtype=np.int64),
+             "reached": np.zeros((episodes, n), dtype=bool)}
+    for episode in range(episodes):
+        game.reset(episode)
+        truncated = False
+        while not truncated:
+            acting = ~np.array(game.absorbed)
+            result = game.step(np.zeros(n, dtype=np.int64))
+            truncated = result.truncated
+            table["length"][episode] += 1
+            table["steps"][episode] += acting
+            table["reward"][episode] += result.rewards
+        table["reached"][episode] = game.absorbed
+    return table
+
+
+def pushing_policy(game, seed, name="test-walker"):
+    q = np.zeros((game.n_agents, game.n_states[0], 4))
+    q[:, :, 0] = 1.0  # up, with no tie
+    return Policy.from_q_tables(game, q, learner=name, evaluation_seed=seed)
+
+
+class PythonPusher(Walker):
+    """Learns at random, then pushes up in a Python loop: every evaluation episode runs to the limit."""
+
+    def run(self, game, *, seed, episodes, eval_episodes, params):
+        result = super().run(game, seed=seed, episodes=episodes, eval_episodes=0, params=params)
+        result.evaluation = pushing(game, eval_episodes)
+        return result
+
+
+class CorePusher(Walker):
+    """The same greedy policy, evaluated in the core through the policy it keeps."""
+
+    def run(self, game, *, seed, episodes, eval_episodes, params):
+        result = super().run(game, seed=seed, episodes=episodes, eval_episodes=0, params=params)
+        result.policy = pushing_policy(game, seed)
+        result.evaluation = result.policy.evaluate(game, episodes=eval_episodes)
+        return result
+
+
+def test_a_learner_without_a_policy_has_the_policy_check_skipped():
+    report = check_learner(Walker, **{**TINY, "max_steps": 2000}, cli=False)
+    assert report.result("policy").status == "skipped"
+    assert "keeps no policy (RunResult.policy is None), so sparsecoord replay refuses it" in \
+        report.result("policy").detail
+
+
+def test_a_python_evaluation_that_always_runs_to_the_step_limit_is_advised():
+    with pytest.warns(ConformanceWarning, match="every one of the 2 evaluation episodes ran to the step limit") as seen:
+        report = check_learner(PythonPusher, **TINY, cli=False)
+    assert report.ok
+    [note] = report.notes
+    assert "Policy.from_q_tables(game, local_q)" in note and "policy.evaluate(game, episodes=eval_episodes)" in note
+    assert any("cycle detection" in str(w.message) for w in seen)
+
+
+def test_a_learner_evaluating_through_its_kept_policy_passes_without_advice():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ConformanceWarning)
+        report = check_learner(CorePusher, **TINY, cli=False)
+    assert report.ok and report.notes == []
+    assert report.result("policy").detail == ("a none policy that replays the run's 2 evaluation episodes, saved and "
+                                              "loaded too")
+    assert (report.result("trains").status, report.result("summary").status) == ("passed", "passed")
+
+
+def test_a_kept_policy_that_does_not_replay_the_evaluation_is_caught():
+    class Mismatched(Walker):
+        """Keeps a policy but evaluates otherwise."""
+
+        def run(self, game, *, seed, episodes, eval_episodes, params):
+            result = super().run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=params)
+            result.policy = pushing_policy(game, seed)  # kept, but the evaluation was a random walk
+            return result
+
+    error = caught(Mismatched, max_steps=2000)
+    assert error.report.failed == ["policy"]
+    assert "- policy: the kept policy, played from its evaluation_seed, does not replay the run's evaluation: " \
+           "evaluation['length'][0] is 2000 vs " in str(error)
+    assert "evaluation = policy.evaluate(game, episodes=eval_episodes)" in str(error)
+
+
+@pytest.mark.parametrize("policy, message", [
+    ("a policy", "RunResult.policy must be a sparsecoord.Policy (Policy.from_q_tables), got str"),
+    ("another game", "the policy names game 'CMU', the run 'TTG'"),
+    ("another map", "the kept policy does not play on the run's game: policy of test-walker on TTG"),
+])
+def test_a_kept_policy_that_is_no_policy_of_the_run_is_caught(policy, message):
+    class Broken(CorePusher):
+        """Keeps something else than its own policy."""
+
+        def run(self, game, **kwargs):
+            result = super().run(game, **kwargs)
+            cmu = make_game("CMU")
+            result.policy = {"a policy": "a policy", "another game": dataclasses.replace(result.policy, game="CMU"),
+                             "another map": pushing_policy(cmu, 0)}[policy]
+            if policy == "another map":
+                result.policy.game = game.name
+            return result
+
+    error = caught(Broken)
+    assert error.report.failed == ["policy"] and message in str(error)
+
+
+def test_a_policy_naming_another_learner_is_advice():
+    class Anonymous(CorePusher):
+        """Keeps a policy without its name."""
+
+        def run(self, game, **kwargs):
+            result = super().run(game, **kwargs)
+            result.policy = dataclasses.replace(result.policy, learner="python")
+            return result
+
+    with pytest.warns(ConformanceWarning, match="the kept policy names learner 'python', not 'test-walker'"):
+        assert check_learner(Anonymous, **TINY, cli=False).ok

@@ -78,6 +78,7 @@ LEARNER_CHECKS: Tuple[str, ...] = (
     "declaration",         # plugins.learner_problem finds nothing wrong; an instance can be made
     "trains",              # train on a tiny budget returns a result the contract accepts
     "summary",             # the summary has per-agent lists of the common keys
+    "policy",              # a kept RunResult.policy fits the game and replays the run's evaluation
     "zero-budget",         # 0 learning and 0 evaluation episodes work too
     "reproducible",        # the same seed twice gives equal results (timings aside)
     "seed-matters",        # another seed gives other episodes (on a stochastic game)
@@ -546,8 +547,9 @@ def check_learner(learner: Any, *, game: Union[str, "os.PathLike[str]"] = "TTG",
 
     runner.run("declaration", lambda: _learner_declaration(learner, state, runner))
     declared = ("declaration",)
-    runner.run("trains", lambda: _learner_trains(state, budget), needs=declared)
+    runner.run("trains", lambda: _learner_trains(state, budget, runner), needs=declared)
     runner.run("summary", lambda: _learner_summary(state, budget), needs=("trains",))
+    runner.run("policy", lambda: _learner_policy(state, budget, runner), needs=("trains",))
     runner.run("zero-budget", lambda: _learner_zero_budget(state, budget), needs=declared)
     runner.run("reproducible", lambda: _learner_reproducible(state, budget), needs=("trains",))
     runner.run("seed-matters", lambda: _learner_seed_matters(state, budget), needs=("trains",))
@@ -614,7 +616,7 @@ def _learner_declaration(learner: Any, state: Dict[str, Any], runner: _Runner) -
     return f"{type(instance).__name__} {instance.name!r}, parameters: {names}"
 
 
-def _learner_trains(state: Dict[str, Any], budget: _Budget) -> str:
+def _learner_trains(state: Dict[str, Any], budget: _Budget, runner: _Runner) -> str:
     from sparsecoord.results import RunResult
 
     game = budget.make_game()
@@ -625,8 +627,26 @@ def _learner_trains(state: Dict[str, Any], budget: _Budget) -> str:
         _fail(f"the result names learner {result.learner!r}, game {result.game!r}, seed {result.seed}; expected "
               f"{state['name']!r}, {game.name!r}, {budget.seed}")
     state.update(result=result, game=game)
+    _note_step_limit(state, result, game, runner)
     return (f"{budget.episodes} learning + {budget.eval_episodes} evaluation episodes in "
             f"{result.summary['seconds']['total']:.3f} s")
+
+
+def _note_step_limit(state: Mapping[str, Any], result: Any, game: Any, runner: _Runner) -> None:
+    """Advice when every evaluation episode ran to the step limit and the learner evaluates in
+    Python (no kept policy, not a core learner): a greedy livelock then costs the limit each."""
+    from sparsecoord.learner import CoreLearner
+
+    lengths, limit = np.asarray(result.evaluation["length"]), int(game.options["max_steps"])
+    if not lengths.size or (lengths < limit).any() or result.policy is not None \
+            or isinstance(state["instance"], CoreLearner):
+        return
+    runner.note(f"every one of the {lengths.size} evaluation episodes ran to the step limit ({limit:,} steps): the "
+                "greedy policy may livelock, and played in Python a livelock costs the whole limit each episode "
+                "(50,000 steps at the paper's); evaluate in the core instead, with the step limit and cycle "
+                "detection of the built-in learners, and keep the policy for sparsecoord replay: "
+                "policy = Policy.from_q_tables(game, local_q); evaluation = policy.evaluate(game, "
+                "episodes=eval_episodes) (docs/replay.md)")
 
 
 SUMMARY_LISTS = ("steps", "reward", "collisions", "arps", "reached")
@@ -645,6 +665,43 @@ def _learner_summary(state: Dict[str, Any], budget: _Budget) -> str:
     if not isinstance(summary.get("seconds"), dict) or "total" not in summary["seconds"]:
         _fail(f"summary['seconds'] must be a dict with 'total', got {summary.get('seconds')!r}")
     return f"per-agent lists for {agents} agents: {', '.join((*SUMMARY_LISTS, 'augmented_states'))}"
+
+
+REPLAYED_FIELDS = ("length", "steps", "reward", "collisions", "reached")
+
+
+def _learner_policy(state: Dict[str, Any], budget: _Budget, runner: _Runner) -> str:
+    from sparsecoord.policy import Policy
+
+    result, game = state["result"], state["game"]
+    policy = result.policy
+    if policy is None:
+        raise _Skip("does not apply: the learner keeps no policy (RunResult.policy is None), so sparsecoord replay "
+                    "refuses it; a Python learner keeps one with Policy.from_q_tables (docs/replay.md)")
+    if not isinstance(policy, Policy):
+        _fail(f"RunResult.policy must be a sparsecoord.Policy (Policy.from_q_tables), got {type(policy).__name__}")
+    if policy.game != game.name:
+        _fail(f"the policy names game {policy.game!r}, the run {game.name!r}")
+    if policy.learner != state["name"]:
+        runner.note(f"the kept policy names learner {policy.learner!r}, not {state['name']!r} (pass "
+                    "learner=self.name to Policy.from_q_tables)")
+    try:
+        replayed = policy.evaluate(game, episodes=budget.eval_episodes)
+        policy.play(game, episodes=1)
+        saved = Policy.from_arrays(policy.arrays()).evaluate(game, episodes=budget.eval_episodes)
+    except ValueError as exc:
+        _fail(f"the kept policy does not play on the run's game: {exc}")
+    for key in REPLAYED_FIELDS:
+        difference = _array_difference(replayed[key], result.evaluation[key], f"evaluation[{key!r}]")
+        if difference:
+            _fail(f"the kept policy, played from its evaluation_seed, does not replay the run's evaluation: "
+                  f"{difference} (policy vs run). Evaluate through the policy the run keeps (evaluation = "
+                  f"policy.evaluate(game, episodes=eval_episodes)), so that replay shows the evaluated episodes")
+        difference = _array_difference(saved[key], replayed[key], f"evaluation[{key!r}]")
+        if difference:
+            _fail(f"the kept policy plays differently once saved and loaded: {difference} (loaded vs kept)")
+    return (f"a {policy.coordination} policy that replays the run's {budget.eval_episodes} evaluation episodes, "
+            "saved and loaded too")
 
 
 def _learner_zero_budget(state: Dict[str, Any], budget: _Budget) -> str:
