@@ -3,7 +3,9 @@
 Every failure is one line on stderr, ``sparsecoord: error: ...`` naming the option or file
 at fault, and a non-zero exit status: 2 for an error the message explains (a bad option or
 input file, an unwritable path, a full disk, a missing extra), 1 for an unexpected internal
-error, 130 for Ctrl-C, 141 when stdout is a pipe closed early (``| head``), quietly.
+error or an exception inside a third-party learner (the message names the learner and its
+plugin: ``plugins.blame_of``), 130 for Ctrl-C, 141 when stdout is a pipe closed early
+(``| head``), quietly.
 ``--debug`` prints the traceback as well.
 """
 
@@ -15,6 +17,7 @@ import sys
 import traceback
 from typing import List, NoReturn, Optional, Tuple
 
+from sparsecoord import plugins
 from sparsecoord.budget import EntryLimitExceeded, TimeLimitExceeded
 from sparsecoord.commands import (bench, config, degree, demo, listing, new_plugin, params, paper, plot, replay, report,
                                   run, show)
@@ -50,6 +53,14 @@ class Parser(argparse.ArgumentParser):
 
 def main(argv: Optional[List[str]] = None) -> int:
     debug = "--debug" in (sys.argv[1:] if argv is None else argv)
+    tracebacks = plugins.show_tracebacks(debug)  # a plugin's failing import or hook: its traceback too
+    try:
+        return _main(argv, debug)
+    finally:
+        plugins.show_tracebacks(tracebacks)
+
+
+def _main(argv: Optional[List[str]], debug: bool) -> int:
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -91,6 +102,11 @@ def describe_error(exc: BaseException) -> Tuple[int, str]:
     text = one_line(str(exc))
     if isinstance(exc, UsageError):
         return EXIT_ERROR, text
+    blame = plugins.blame_of(exc)
+    if blame is not None:  # raised inside a third-party learner: the plugin's bug, whatever the type
+        raised = f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+        return EXIT_INTERNAL, (f"{one_line(str(blame), 150)} raised {raised} (a bug in that plugin, not in your "
+                               "input; run with --debug for the traceback)")
     if isinstance(exc, MemoryError):
         detail = f" ({text})" if text else ""
         return EXIT_INTERNAL, (f"out of memory{detail}; a smaller budget (--episodes, --eval-episodes, "

@@ -11,6 +11,10 @@ Like llm's plugins, each hook receives a ``register`` callable::
     @hookimpl
     def register_learners(register):
         register(MyLearner)                     # a class with a ``name`` attribute
+
+A function named like a hook without ``@hookimpl``, an ``@hookimpl`` under a name no hook
+has (``register_learner``) or another public ``register_*`` function is never called: each
+is a warning naming it and the hook it may have meant (``plugins.hook_warnings``).
 """
 
 from __future__ import annotations

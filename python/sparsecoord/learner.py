@@ -15,6 +15,7 @@ from sparsecoord.contract import conform
 from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, check_preset, resolve
+from sparsecoord.plugins import blamed_on_plugin
 from sparsecoord.policy import CoordinationKind, policy_from_core
 from sparsecoord.results import RunResult, checkpoint_table, episode_table
 
@@ -188,7 +189,9 @@ def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, s
     eval_episodes = check_int("eval_episodes", eval_episodes, minimum=0, maximum=MAX_COUNT)
     limit = check_time_limit(time_limit)
     extra = {"checkpoints": checkpoints} if checkpoints[0] else {}
-    with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"):
+    # an exception from inside a third-party learner's run is its plugin's bug, not a bad input:
+    # it carries the learner and its plugin (plugins.blamed_on_plugin, blame_of)
+    with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"), blamed_on_plugin(instance):
         result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved,
                               **extra)
     result = conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,

@@ -1,5 +1,6 @@
 """``sparsecoord list``: the registered games, map families and learners, and the plugins
-that failed or were disabled."""
+that failed, were partly refused, were disabled or left out, and the plugin warnings (with
+``--json``: objects with plugin, distribution, what, reason, kept and message)."""
 
 from __future__ import annotations
 
@@ -45,13 +46,14 @@ def learners_table() -> List[dict]:
 
 def handle(args: argparse.Namespace) -> int:
     games, learners = games_table(), learners_table()
-    failures = [str(f) for f in registry().failures]
-    disabled = registry().disabled
+    reg = registry()
+    failures = [f.as_dict() for f in reg.failures]
+    warnings = [w.as_dict() for w in reg.warnings]
     families = [{"name": f.name, "crossing": f.crossing, "plugin": f.source.plugin,
-                 "distribution": f.source.distribution} for f in sorted(registry().families.values(), key=lambda f: f.name)]
+                 "distribution": f.source.distribution} for f in sorted(reg.families.values(), key=lambda f: f.name)]
     if args.json:
         print(json.dumps({"games": games, "families": families, "learners": learners, "failures": failures,
-                          "disabled": disabled}, indent=2))
+                          "warnings": warnings, "disabled": reg.disabled, "excluded": reg.excluded}, indent=2))
         return 0
     print("games:")
     for g in games:
@@ -67,8 +69,15 @@ def handle(args: argparse.Namespace) -> int:
         print(printable(f"  {lrn['name']:<10} {lrn['description']}  plugin {lrn['plugin']} ({lrn['distribution']})"))
     if not learners:
         print("  (none registered)")
-    for failure in failures:
-        print(f"failed plugin: {printable(failure)}")
-    if disabled:
-        print(printable(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(disabled)}"))
+    for failure in reg.failures:  # a plugin only partly refused says what of it is kept
+        if failure.partial:
+            print(printable(f"partly refused plugin: {failure.describe()}"))
+        else:
+            print(printable(f"failed plugin: {failure}"))
+    for warning in reg.warnings:
+        print(printable(f"plugin warning: {warning}"))
+    if reg.disabled:
+        print(printable(f"disabled plugins (SPARSECOORD_DISABLE_PLUGINS): {', '.join(reg.disabled)}"))
+    if reg.excluded:
+        print(printable(f"plugins left out (not in SPARSECOORD_PLUGINS): {', '.join(reg.excluded)}"))
     return 0

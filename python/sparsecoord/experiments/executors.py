@@ -49,11 +49,17 @@ WATCHDOG_INTERVAL = 0.5
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
-def _init_worker(parent: int) -> None:
+def _init_worker(parent: int, quiet_plugins: bool = False) -> None:
     """Worker initializer: Ctrl-C is the parent's to handle (it terminates the workers), and
     the worker ends itself when the parent ``parent`` dies, even by SIGKILL: at once on Linux
     (the kernel's parent-death signal), else within ``WATCHDOG_INTERVAL`` (a watchdog thread;
-    it runs while a long run is in the core, which releases the GIL)."""
+    it runs while a long run is in the core, which releases the GIL). With ``quiet_plugins``
+    (the parent printed the plugin warnings already) the worker prints them no more
+    (``SPARSECOORD_QUIET_PLUGINS``: the registry it builds still records them)."""
+    if quiet_plugins:
+        from sparsecoord.plugins import QUIET_VARIABLE
+
+        os.environ[QUIET_VARIABLE] = "1"
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _kill_me_with_parent()
     if os.getppid() != parent:  # the parent died before the signal was asked for
@@ -85,12 +91,16 @@ def _watch_parent(parent: int) -> None:
 
 class LocalProcessExecutor(ProcessPoolExecutor):
     """A process pool whose workers are started fresh ('spawn': no state inherited from the
-    parent's threads), ignore Ctrl-C and end when this process dies, with ``terminate`` to
-    stop running work at once."""
+    parent's threads), ignore Ctrl-C, end when this process dies and repeat none of the plugin
+    warnings this process printed, with ``terminate`` to stop running work at once."""
 
     def __init__(self, workers: int):
+        from sparsecoord.plugins import warnings_printed
+
+        # the plugin warnings are printed once per command: by this process, when it has
+        # built the registry already (the sweep resolved its learners and games), not by each worker
         super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                         initializer=_init_worker, initargs=(os.getpid(),))
+                         initializer=_init_worker, initargs=(os.getpid(), warnings_printed()))
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:  # type: ignore[override]
         # Workers are started here. They would take a Ctrl-C to the terminal's process group
