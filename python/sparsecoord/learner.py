@@ -194,8 +194,9 @@ def train(learner: LearnerSpec, game: Union[str, "os.PathLike[str]", Game], *, s
     with Stopwatch() as clock, budget_of(limit, f"{instance.name} on {game.name}"), blamed_on_plugin(instance):
         result = instance.run(game, seed=seed, episodes=episodes, eval_episodes=eval_episodes, params=resolved,
                               **extra)
-    result = conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
-                     eval_episodes=eval_episodes, wall_seconds=clock.seconds)
+    with blamed_on_plugin(instance):  # a result that breaks the contract is the plugin's bug too
+        result = conform(result, learner=instance.name, game=game, seed=seed, params=resolved, episodes=episodes,
+                         eval_episodes=eval_episodes, wall_seconds=clock.seconds)
     result.summary["preset"] = preset
     return result
 
