@@ -10,12 +10,12 @@ from sparsecoord.hookspecs import hookimpl
 from sparsecoord.identification import DegreeTable, degrees, similarities
 from sparsecoord.learner import Learner, get_learner, train
 from sparsecoord.layout import Layout, load_layout, parse_layout
-from sparsecoord.params import Param
+from sparsecoord.params import Constraint, Param
 from sparsecoord.plugins import register_plugin, registry, unregister_plugin
 from sparsecoord.policy import Policy, evaluate_greedy
 from sparsecoord.results import RunResult
 from sparsecoord.transport import bisimulation_metric, discrete_metric, kantorovich, kantorovich_batch
-from sparsecoord.vector import VectorGame, VectorStep, make_vector_game
+from sparsecoord.vector import EpisodeRecorder, VectorGame, VectorStep, collect_episodes, make_vector_game
 
 __version__ = "0.1.0"
 
@@ -38,6 +38,7 @@ __all__ = [
     "Game",
     "Learner",
     "Param",
+    "Constraint",
     "Policy", "evaluate_greedy",
     "cmake_dir",
     "RunResult",
@@ -56,6 +57,8 @@ __all__ = [
     "registry",
     "unregister_plugin",
     "VectorGame",
+    "EpisodeRecorder",
+    "collect_episodes",
     "VectorStep",
     "make_vector_game",
     "bisimulation_metric",
