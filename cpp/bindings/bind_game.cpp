@@ -64,13 +64,13 @@ nb::tuple step(Game& game, ActionArray actions) {
   if (actions.shape(0) != static_cast<std::size_t>(game.n_agents()))
     throw InputError("actions must hold one action per agent (" + std::to_string(game.n_agents()) + "), got " +
                      std::to_string(actions.shape(0)));
-  std::vector<int> as(actions.shape(0));
+  std::vector<ActionIndex> as(actions.shape(0));
   for (std::size_t i = 0; i < as.size(); ++i) {
     const std::int64_t a = actions.data()[i];
     if (a < 0 || a >= kNumActions)
       throw InputError("action of agent " + std::to_string(i) + " must be in 0.." + std::to_string(kNumActions - 1) +
                        ", got " + std::to_string(a));
-    as[i] = static_cast<int>(a);
+    as[i] = static_cast<ActionIndex>(a);
   }
   game.step(as.data());
   return nb::make_tuple(to_numpy(std::vector<std::int64_t>(game.states().begin(), game.states().end())),

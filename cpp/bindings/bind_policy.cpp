@@ -85,7 +85,7 @@ nb::dict trajectory_dict(const Trajectory& t) {
   out["states"] = to_numpy(std::vector<int>(t.states), {moments, n});
   out["absorbed"] = to_numpy(std::vector<std::uint8_t>(t.absorbed), {moments, n});
   out["coordinated"] = to_numpy(std::vector<std::uint8_t>(t.coordinated), {moments, n});
-  out["actions"] = to_numpy(std::vector<int>(t.actions), {steps, n});
+  out["actions"] = to_numpy(std::vector<ActionIndex>(t.actions), {steps, n});
   out["collided"] = to_numpy(std::vector<std::uint8_t>(t.collided), {steps, n});
   out["rewards"] = to_numpy(std::vector<double>(t.rewards), {steps, n});
   return out;

@@ -28,7 +28,19 @@ nb::tuple step(VectorGame& games, ActionMatrix actions) {
     throw InputError("actions must have shape (n_envs, n_agents) = (" + std::to_string(E) + ", " + std::to_string(N) +
                      "), got (" + std::to_string(actions.shape(0)) + ", " + std::to_string(actions.shape(1)) + ")");
   VectorStep out;
-  bindings::without_gil([&](const InterruptCheck&) { games.step(actions.data(), out); });
+  bindings::without_gil([&](const InterruptCheck&) {
+    // NumPy's int64 actions, narrowed to the core's ActionIndex once each has been checked
+    // (the core's own message: a value outside ActionIndex's range must not wrap into 0..3).
+    std::vector<ActionIndex> narrowed(E * N);
+    const std::int64_t* given = actions.data();
+    for (std::size_t k = 0; k < E * N; ++k) {
+      if (given[k] < 0 || given[k] >= kNumActions)
+        throw InputError("action of env " + std::to_string(k / N) + ", agent " + std::to_string(k % N) +
+                         " must be in 0.." + std::to_string(kNumActions - 1) + ", got " + std::to_string(given[k]));
+      narrowed[k] = static_cast<ActionIndex>(given[k]);
+    }
+    games.step(narrowed.data(), out);
+  });
   return nb::make_tuple(to_numpy(std::move(out.states), {E, N}), to_numpy(std::move(out.rewards), {E, N}),
                         to_numpy(std::move(out.collided), {E, N}), to_numpy(std::move(out.done)),
                         to_numpy(std::move(out.truncated)));

@@ -17,7 +17,7 @@ bool within_reach(const Layout& layout, int state, int other) {
 }  // namespace
 
 bool CollisionCoordination::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-                                    const std::vector<int>&, const Game& game, const std::vector<MatrixRM>&,
+                                    const std::vector<ActionIndex>&, const Game& game, const std::vector<MatrixRM>&,
                                     std::vector<AugmentedTable>&) {
   const auto& collided = game.collided();
   const int n = game.n_agents();

@@ -17,7 +17,7 @@ ContinuedIdentification::ContinuedIdentification(SampleSet& samples, const std::
 // Re-identification happens between episodes, so no step's updates move.
 bool ContinuedIdentification::observe(const std::vector<int>& states_before,
                                       const std::vector<std::uint8_t>& absorbed_before,
-                                      const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>&,
+                                      const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>&,
                                       std::vector<AugmentedTable>&) {
   if (interval_ == 0) return false;
   record_step(samples_, game, states_before, absorbed_before, actions);

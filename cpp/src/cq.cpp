@@ -117,7 +117,7 @@ CqDetector::CqDetector(PairwiseCoordination& coordination, std::vector<MatrixRM>
 // A detection takes effect from the next step: the detecting step's reward updates what the
 // agent acted on (CQ-learning's order).
 bool CqDetector::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-                         const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>&,
+                         const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>&,
                          std::vector<AugmentedTable>&) {
   ++step_;
   if (game.steps() == 1) ++episode_;

@@ -1,5 +1,7 @@
 #include "sparsecoord/game.hpp"
 
+#include "game_step.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -52,93 +54,13 @@ void Game::reset(std::uint64_t seed) {
   steps_ = 0;
 }
 
-void Game::step(const int* actions) {
+void Game::step(const ActionIndex* actions) {
   if (over()) throw InputError("the episode is over (all agents at their goals or the step limit reached); call reset()");
   for (int i = 0; i < n_agents(); ++i)
     if (!absorbed_[i] && (actions[i] < 0 || actions[i] >= kNumActions))
       throw InputError("action of agent " + std::to_string(i) + " must be in 0..3 (up, down, left, right), got " +
                        std::to_string(actions[i]));
-  previous_ = position_;
-  propose_moves(actions);
-  resolve_collisions();
-  if (options_.reward_noise > 0.0) add_reward_noise();
-  position_ = proposed_;
-  absorb_arrivals();
-  ++steps_;
-}
-
-void Game::propose_moves(const int* actions) {
-  for (int i = 0; i < n_agents(); ++i) {
-    reward_[i] = 0.0;
-    collided_[i] = 0;
-    bumped_[i] = 0;
-    failed_[i] = 0;
-    proposed_[i] = position_[i];
-    arriving_[i] = 0;
-    if (absorbed_[i]) continue;
-    const bool moved = rng_.bernoulli(options_.rho);  // else: a failed move, stay
-    const int target = layout_->neighbour[position_[i]][actions[i]];
-    bumped_[i] = target < 0;
-    failed_[i] = !moved;
-    reward_[i] = rewards_.paid(target, layout_->goals[i], moved);
-    if (!moved || target < 0) continue;
-    proposed_[i] = target;
-    arriving_[i] = target == layout_->goals[i];
-  }
-}
-
-bool Game::counts_here(int cell_state) const {
-  return scope_ == CollisionScope::Anywhere || layout_->shaded[cell_state];
-}
-
-bool Game::collides(int i, int j) const {
-  if (proposed_[i] == proposed_[j])
-    return counts_here(proposed_[i]) && (options_.standing_collisions || (moves(i) && moves(j)));
-  if (!options_.swap_collisions) return false;
-  const bool swapped = proposed_[i] == previous_[j] && proposed_[j] == previous_[i];
-  return swapped && (counts_here(proposed_[i]) || counts_here(proposed_[j]));
-}
-
-// Agents at or arriving at their goal take no part. Each round bounces every agent in a
-// collision; a bounce can land an agent where another one now stands, so repeat until no
-// new agent is bounced (at most n rounds).
-void Game::resolve_collisions() {
-  const int n = n_agents();
-  auto takes_part = [&](int i) { return !absorbed_[i] && !arriving_[i]; };
-  for (int round = 0; round < n; ++round) {
-    bool bounced_new = false;
-    for (int i = 0; i < n; ++i) {
-      if (!takes_part(i)) continue;
-      for (int j = i + 1; j < n; ++j) {
-        if (!takes_part(j) || !collides(i, j)) continue;
-        if (options_.unilateral && i != 0) continue;
-        for (int k : {i, j}) {
-          if (options_.unilateral && k != 0) continue;
-          if (collided_[k]) continue;
-          collided_[k] = 1;
-          reward_[k] += options_.sigma;
-          bounced_new = true;
-        }
-      }
-    }
-    if (!bounced_new) return;
-    for (int k = 0; k < n; ++k)
-      if (collided_[k])
-        proposed_[k] = options_.reset == ResetTarget::Previous ? previous_[k] : layout_->starts[k];
-  }
-}
-
-void Game::add_reward_noise() {
-  for (int i = 0; i < n_agents(); ++i)
-    if (!absorbed_[i]) reward_[i] += options_.reward_noise * rng_.normal();
-}
-
-void Game::absorb_arrivals() {
-  for (int i = 0; i < n_agents(); ++i) {
-    if (!arriving_[i]) continue;
-    absorbed_[i] = 1;
-    --n_active_;
-  }
+  advance(rules(), actions);
 }
 
 }  // namespace sparsecoord

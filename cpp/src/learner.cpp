@@ -250,7 +250,7 @@ class EpisodeRunner {
 
   void update(int agent) {
     const double target = game_.rewards()[agent] + config_.gamma * next_value(agent);
-    const int a = actions_[agent];
+    const ActionIndex a = actions_[agent];
     if (view_[agent].coordinated) {
       ActionValues& values = entry(agent, view_[agent].key);
       if (averaging()) average_->before_augmented_update(values, episode_);
@@ -277,7 +277,8 @@ class EpisodeRunner {
   std::int64_t traced_steps_ = 0;  // recorded in trajectories, over every episode this runner played
   std::int64_t episode_ = 0;  // of the records being played
   std::vector<AgentView> view_, next_view_;
-  std::vector<int> actions_, states_before_;
+  std::vector<ActionIndex> actions_;
+  std::vector<int> states_before_;
   std::vector<std::uint8_t> absorbed_before_;
   CycleWatch cycle_;
   bool tied_ = false;  // a greedy choice of this step broke a tie
@@ -286,7 +287,7 @@ class EpisodeRunner {
 }  // namespace
 
 bool ObserverChain::observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-                            const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+                            const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                             std::vector<AugmentedTable>& augmented) {
   bool moved = false;
   for (StepObserver* observer : observers_)

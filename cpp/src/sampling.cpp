@@ -33,7 +33,7 @@ TransitionStats& grouped_at(SampleSet& set, AgentSamples& agent, std::uint64_t k
 }  // namespace
 
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
-                 const std::vector<std::uint8_t>& absorbed_before, const std::vector<int>& actions) {
+                 const std::vector<std::uint8_t>& absorbed_before, const std::vector<ActionIndex>& actions) {
   const int n = set.n_agents;
   // Calls visit(key) for agent i's grouped statistic beside each other agent still acting
   // (an absorbed partner influences nothing).
@@ -88,7 +88,8 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
     agent.grouped = GroupedStats(set.n_states);
   }
 
-  std::vector<int> actions(n), before(n);
+  std::vector<ActionIndex> actions(n);
+  std::vector<int> before(n);
   std::vector<std::uint8_t> absorbed_before(n);
   double epsilon = config.epsilon;
   report_progress(Phase::Sampling, 0, config.episodes);

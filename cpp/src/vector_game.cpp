@@ -1,5 +1,7 @@
 #include "sparsecoord/vector_game.hpp"
 
+#include "game_step.hpp"
+
 #include <string>
 
 namespace sparsecoord {
@@ -12,7 +14,6 @@ VectorGame::VectorGame(std::shared_ptr<const Layout> layout, GameOptions options
   for (std::size_t e = 0; e < n; ++e) envs_.emplace_back(layout, options);
   root_.resize(n);
   episode_.resize(n);
-  actions_.resize(static_cast<std::size_t>(n_agents()));
   reset(0);
 }
 
@@ -31,7 +32,10 @@ std::uint64_t VectorGame::episode_seed(int e) const {
 
 void VectorGame::start_episode(std::size_t e) { envs_[e].reset(episode_seed(static_cast<int>(e))); }
 
-void VectorGame::step(const std::int64_t* actions, VectorStep& out) {
+// Every action is checked first, so the games advance without checks of their own (the step's
+// code, game_step.hpp, compiled into this loop, its Rules made once); the outputs are written
+// through raw pointers (game_step.hpp says why).
+void VectorGame::step(const ActionIndex* actions, VectorStep& out) {
   const std::size_t n_env = envs_.size();
   const auto n = static_cast<std::size_t>(n_agents());
   for (std::size_t k = 0; k < n_env * n; ++k)
@@ -43,21 +47,28 @@ void VectorGame::step(const std::int64_t* actions, VectorStep& out) {
   out.collided.resize(n_env * n);
   out.done.resize(n_env);
   out.truncated.resize(n_env);
+  std::int64_t* states = out.states.data();
+  double* rewards = out.rewards.data();
+  std::uint8_t* collided = out.collided.data();
+  std::uint8_t* done = out.done.data();
+  std::uint8_t* truncated = out.truncated.data();
+  Game* games = envs_.data();
+  const Game::Rules rules = games[0].rules();  // the same layout and options everywhere
   for (std::size_t e = 0; e < n_env; ++e) {
-    Game& game = envs_[e];
-    const std::int64_t* row = actions + e * n;
-    if (!game.over()) {
-      for (std::size_t i = 0; i < n; ++i) actions_[i] = static_cast<int>(row[i]);
-      game.step(actions_.data());
-    }
+    Game& game = games[e];
+    if (!game.over()) game.advance(rules, actions + e * n);
+    const int* position = game.position_.data();
+    const double* reward = game.reward_.data();
+    const std::uint8_t* hit = game.collided_.data();
     for (std::size_t i = 0; i < n; ++i) {
-      out.states[e * n + i] = game.states()[i];
-      out.rewards[e * n + i] = game.rewards()[i];
-      out.collided[e * n + i] = game.collided()[i];
+      states[e * n + i] = position[i];
+      rewards[e * n + i] = reward[i];
+      collided[e * n + i] = hit[i];
     }
-    out.done[e] = game.done();
-    out.truncated[e] = game.truncated();
-    if (game.over()) {
+    const bool finished = game.done(), cut = game.truncated();
+    done[e] = finished;
+    truncated[e] = cut;
+    if (finished || cut) {
       ++episode_[e];
       start_episode(e);
     }

@@ -25,7 +25,7 @@ class CollisionCoordination final : public StepObserver {
   explicit CollisionCoordination(PairwiseCoordination& coordination) : coordination_(coordination) {}
 
   bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-               const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+               const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 
   std::int64_t added() const { return added_; }

@@ -33,7 +33,7 @@ class ContinuedIdentification final : public StepObserver {
                           std::int64_t interval);
 
   bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-               const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+               const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 
   std::int64_t identifications() const { return identifications_; }

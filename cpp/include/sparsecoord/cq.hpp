@@ -122,7 +122,7 @@ class CqDetector final : public StepObserver {
              std::vector<MatrixRM> reward_variances = {});
 
   bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-               const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+               const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 
   const std::vector<CqDetection>& detections() const { return detections_; }

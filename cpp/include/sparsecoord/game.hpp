@@ -56,7 +56,7 @@ class Game {
 
   void reset(std::uint64_t seed);
   // Advances one step with one action per agent (absorbed agents' actions are ignored).
-  void step(const int* actions);
+  void step(const ActionIndex* actions);
 
   const Layout& layout() const { return *layout_; }
   const std::shared_ptr<const Layout>& shared_layout() const { return layout_; }
@@ -84,13 +84,14 @@ class Game {
   Rng& rng() { return rng_; }
 
  private:
-  void propose_moves(const int* actions);
-  void resolve_collisions();
-  bool collides(int i, int j) const;
-  bool moves(int i) const { return proposed_[i] != previous_[i]; }
-  bool counts_here(int cell_state) const;
-  void add_reward_noise();
-  void absorb_arrivals();
+  friend class VectorGame;  // steps its games with advance(), having checked every action itself
+
+  // What a step reads of the layout and the options, and step() without its checks (the
+  // episode is not over, every acting agent's action is in 0..kNumActions-1): defined in the
+  // core's private cpp/src/game_step.hpp.
+  struct Rules;
+  inline Rules rules() const;
+  inline void advance(const Rules& rules, const ActionIndex* actions);
 
   std::shared_ptr<const Layout> layout_;
   GameOptions options_;

@@ -103,7 +103,7 @@ class StepObserver {
  public:
   virtual ~StepObserver() = default;
   virtual bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-                       const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+                       const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                        std::vector<AugmentedTable>& augmented) = 0;
 };
 
@@ -113,7 +113,7 @@ class ObserverChain final : public StepObserver {
   void add(StepObserver* observer) { observers_.push_back(observer); }
   bool empty() const { return observers_.empty(); }
   bool observe(const std::vector<int>& states_before, const std::vector<std::uint8_t>& absorbed_before,
-               const std::vector<int>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
+               const std::vector<ActionIndex>& actions, const Game& game, const std::vector<MatrixRM>& local_q,
                std::vector<AugmentedTable>& augmented) override;
 
  private:
@@ -133,7 +133,7 @@ struct Trajectory {
   std::vector<int> states;                // per moment: each agent's state
   std::vector<std::uint8_t> absorbed;     // per moment: at its goal, out of the game
   std::vector<std::uint8_t> coordinated;  // per moment: acting on an augmented state
-  std::vector<int> actions;               // per step: the action taken (0 for absorbed agents)
+  std::vector<ActionIndex> actions;       // per step: the action taken (0 for absorbed agents)
   std::vector<std::uint8_t> collided;     // per step
   std::vector<double> rewards;            // per step
 };

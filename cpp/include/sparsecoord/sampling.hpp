@@ -59,7 +59,7 @@ void validate(const SamplingConfig& config);
 // and grouped by each other agent still acting. Does not count the step. Throws
 // EntryLimitExceeded when a new grouped statistic would pass set.max_groups.
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
-                 const std::vector<std::uint8_t>& absorbed_before, const std::vector<int>& actions);
+                 const std::vector<std::uint8_t>& absorbed_before, const std::vector<ActionIndex>& actions);
 
 // Samples with the agents' individual Q-tables `q` (updated in place when config.learn).
 // Episode e runs the game on seed derive_seed(seed, 2e) and the policies on 2e + 1.

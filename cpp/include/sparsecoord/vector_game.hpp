@@ -44,7 +44,7 @@ class VectorGame {
   // before any environment moves: InputError naming the environment and agent otherwise.
   // An environment that is over before the step (every agent starts at its goal) does not
   // move and reports done. Environments whose episode ended are then reset.
-  void step(const std::int64_t* actions, VectorStep& out);
+  void step(const ActionIndex* actions, VectorStep& out);
 
   int n_envs() const { return static_cast<int>(envs_.size()); }
   int n_agents() const { return envs_.front().n_agents(); }
@@ -60,7 +60,6 @@ class VectorGame {
   std::vector<Game> envs_;
   std::vector<std::uint64_t> root_;     // per env: derive_seed(seed, e)
   std::vector<std::int64_t> episode_;   // per env: index of the current episode
-  std::vector<int> actions_;            // one env's actions, narrowed to int
 };
 
 }  // namespace sparsecoord
