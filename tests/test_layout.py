@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sparsecoord
+from sparsecoord import _core
 from sparsecoord.plugins import registry
 
 from conftest import layout_text
@@ -79,6 +80,20 @@ def test_bad_files_are_rejected_with_file_line_column_and_reason(text, where, wh
 def test_load_layout_names_a_missing_file(tmp_path):
     with pytest.raises(ValueError, match="cannot read layout file"):
         sparsecoord.load_layout(tmp_path / "nope.txt")
+
+
+def test_the_core_reports_an_unreadable_file_as_a_layout_error_which_python_sees_as_a_value_error(tmp_path):
+    # C++ throws LayoutError (an InputError) for any layout file problem: unreadable or malformed
+    # (tests/test_cmake_package.py catches it by that type); Python gets the message unchanged.
+    missing = tmp_path / "nope.txt"
+    with pytest.raises(ValueError) as unreadable:
+        _core.load_layout(str(missing))
+    assert type(unreadable.value) is ValueError and str(unreadable.value) == f"cannot read layout file '{missing}'"
+    bad = tmp_path / "bad.txt"
+    bad.write_text("name: x\n")
+    with pytest.raises(ValueError) as malformed:
+        _core.load_layout(str(bad))
+    assert type(malformed.value) is ValueError and str(malformed.value).startswith(str(bad))
 
 
 PAPER_GAMES = {  # name: (agents, cells, faithful)

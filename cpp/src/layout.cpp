@@ -449,7 +449,7 @@ Layout parse_layout(const std::string& text, const std::string& source) {
 
 Layout load_layout(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read layout file '" + path + "'");
+  if (!in) throw LayoutError("cannot read layout file '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
   return parse_layout(text.str(), path);

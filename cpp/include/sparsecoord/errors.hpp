@@ -8,7 +8,8 @@
 
 namespace sparsecoord {
 
-// A caller passed something outside the documented domain.
+// A caller passed something outside the documented domain (layout.hpp's LayoutError, any
+// problem with a layout file, is one).
 class InputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;

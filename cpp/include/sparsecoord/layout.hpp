@@ -18,7 +18,9 @@ constexpr std::size_t kMaxLayoutCells = std::size_t{1} << 24;
 // Where agents can collide: in any cell, or only in shaded cells.
 enum class CollisionScope { Anywhere, Shaded };
 
-// A malformed layout file. The message names the source, line and column.
+// Any problem with a layout file or text: one that cannot be read (the message names the
+// file), or a malformed one (the message names the source, line and column). An InputError,
+// so a ValueError in Python.
 class LayoutError : public InputError {
  public:
   using InputError::InputError;
@@ -52,10 +54,11 @@ struct Layout {
   int state_at(int row, int col) const;  // -1 when outside or on a wall
 };
 
-// Parses the layout format; `source` names the text in error messages.
+// Parses the layout format; `source` names the text in error messages. LayoutError when the
+// text is malformed.
 Layout parse_layout(const std::string& text, const std::string& source = "<string>");
 
-// Reads and parses a layout file.
+// Reads and parses a layout file. LayoutError when it cannot be read or is malformed.
 Layout load_layout(const std::string& path);
 
 // Breadth-first distances (in moves) from `from` to every state; -1 where unreachable.
