@@ -1,6 +1,6 @@
 """``python -m sparsecoord`` is the ``sparsecoord`` command line; ``sparsecoord config
---cmake-dir | --include-dir | --layouts-dir`` print where this installation keeps the C++
-package, its headers and the built-in layout files (docs/cpp.md); the CMake package sets
+--cmake-dir | --include-dir | --lib-dir | --layouts-dir`` print where this installation keeps the C++
+package, its headers, its static library and the built-in layout files (docs/cpp.md); the CMake package sets
 ``sparsecoord_LAYOUTS_DIR`` when the layouts are installed beside it.
 
 A regular install (CI's ``pip install .``) has all of them. An editable one may lack the C++
@@ -82,6 +82,16 @@ def test_cmake_dir_and_include_dir_are_the_installed_package_or_reported_missing
         assert cmake_dir == include.parent / "lib" / "cmake" / "sparsecoord"
 
 
+def test_lib_dir_holds_the_static_core_beside_the_cmake_package(capsys):
+    lib = where(capsys, "--lib-dir")
+    if REGULAR_INSTALL:
+        assert lib is not None
+    if lib is not None:
+        assert (lib / "libsparsecoord_core.a").is_file()
+        cmake_dir = where(capsys, "--cmake-dir")
+        assert cmake_dir is None or cmake_dir == lib / "cmake" / "sparsecoord"
+
+
 def test_a_missing_directory_is_one_line_on_stderr_and_exit_status_2(monkeypatch, tmp_path, capsys):
     monkeypatch.setattr(sparsecoord, "__path__", [str(tmp_path)])
     assert main(["config", "--cmake-dir"]) == 2
@@ -91,12 +101,14 @@ def test_a_missing_directory_is_one_line_on_stderr_and_exit_status_2(monkeypatch
                    f"{tmp_path} (an editable install may lack it; `pip install .` installs it)\n")
     assert main(["config", "--include-dir"]) == 2
     assert "the C++ headers is not installed" in capsys.readouterr().err
+    assert main(["config", "--lib-dir"]) == 2
+    assert "the C++ static library (libsparsecoord_core.a) is not installed" in capsys.readouterr().err
 
 
 def test_exactly_one_option_is_required(capsys):
     assert main(["config"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("sparsecoord: error: one of the arguments --cmake-dir --include-dir --layouts-dir is "
+    assert err.startswith("sparsecoord: error: one of the arguments --cmake-dir --include-dir --lib-dir --layouts-dir is "
                           "required") and err.count("\n") == 1
     assert main(["config", "--cmake-dir", "--layouts-dir"]) == 2
     assert "not allowed with" in capsys.readouterr().err

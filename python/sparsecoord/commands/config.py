@@ -1,5 +1,6 @@
-"""``sparsecoord config --cmake-dir | --include-dir | --layouts-dir``: where this installation
-keeps the core's CMake package, its C++ headers and the built-in layout files, for C++ builds
+"""``sparsecoord config --cmake-dir | --include-dir | --lib-dir | --layouts-dir``: where this
+installation keeps the core's CMake package, its C++ headers, its static library and the
+built-in layout files, for C++ builds
 (docs/cpp.md). Prints one absolute path; a directory that is not there is the usual one-line
 error and exit status 2."""
 
@@ -34,6 +35,12 @@ def include_dir() -> Optional[Path]:
     return _in_package("include", "sparsecoord/game.hpp")
 
 
+def lib_dir() -> Optional[Path]:
+    """The directory holding the core's static library, ``libsparsecoord_core.a`` (for ``-L``
+    with ``-lsparsecoord_core``, without CMake)."""
+    return _in_package("lib", "libsparsecoord_core.a")
+
+
 def layouts_dir() -> Optional[Path]:
     """The built-in plugin's layout files (TTG.txt, ...): ``sparsecoord_games/layouts``."""
     spec = importlib.util.find_spec("sparsecoord_games")
@@ -48,6 +55,7 @@ def layouts_dir() -> Optional[Path]:
 WHAT: Dict[str, Tuple[Callable[[], Optional[Path]], str]] = {
     "cmake_dir": (cmake_dir, "the C++ CMake package (sparsecoordConfig.cmake)"),
     "include_dir": (include_dir, "the C++ headers"),
+    "lib_dir": (lib_dir, "the C++ static library (libsparsecoord_core.a)"),
     "layouts_dir": (layouts_dir, "the built-in layout files (package sparsecoord_games)"),
 }
 
@@ -57,14 +65,16 @@ OPTIONS = ("--cmake-dir", "--include-dir", "--layouts-dir")
 
 def add_command(commands: Any) -> argparse.ArgumentParser:
     config = commands.add_parser(
-        "config", help="where this installation keeps its C++ package, headers and layout files",
+        "config", help="where this installation keeps its C++ package, headers, library and layout files",
         description="Prints one absolute path: where this installation keeps the C++ CMake package, its "
-                    "headers or the built-in layout files, for C++ builds (docs/cpp.md).")
+                    "headers, its static library or the built-in layout files, for C++ builds (docs/cpp.md).")
     group = config.add_mutually_exclusive_group(required=True)
     group.add_argument("--cmake-dir", dest="what", action="store_const", const="cmake_dir",
                        help="the directory to pass as -Dsparsecoord_DIR= (or in CMAKE_PREFIX_PATH)")
     group.add_argument("--include-dir", dest="what", action="store_const", const="include_dir",
                        help="the C++ include directory (holds sparsecoord/*.hpp)")
+    group.add_argument("--lib-dir", dest="what", action="store_const", const="lib_dir",
+                       help="the directory of the C++ static library (libsparsecoord_core.a)")
     group.add_argument("--layouts-dir", dest="what", action="store_const", const="layouts_dir",
                        help="the directory of the built-in layout files (TTG.txt, ...)")
     return config
