@@ -1,6 +1,8 @@
-"""The installed core is a CMake package: a C++ tool can find_package it and run DDL."""
+"""The installed core is a CMake package: a C++ tool can find_package it and run DDL; docs/cpp.md
+shows that tool's files as they are; the headers' types say what docs/cpp.md says."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -8,7 +10,34 @@ from pathlib import Path
 
 from sparsecoord.plugins import registry
 
-CONSUMER = Path(__file__).resolve().parents[1] / "examples" / "cpp-consumer"
+ROOT = Path(__file__).resolve().parents[1]
+CONSUMER = ROOT / "examples" / "cpp-consumer"
+
+# Compiled against the installed package: the action type of both step APIs, and the exception
+# an unreadable layout file throws (docs/cpp.md).
+CHECKS = r"""
+#include <sparsecoord/layout.hpp>
+#include <sparsecoord/vector_game.hpp>
+
+#include <iostream>
+#include <type_traits>
+
+namespace sc = sparsecoord;
+static_assert(std::is_same_v<decltype(&sc::Game::step), void (sc::Game::*)(const sc::ActionIndex*)>);
+static_assert(std::is_same_v<decltype(&sc::VectorGame::step),
+                             void (sc::VectorGame::*)(const sc::ActionIndex*, sc::VectorStep&)>);
+static_assert(std::is_base_of_v<sc::InputError, sc::LayoutError>);
+
+int main(int argc, char** argv) {
+  try {
+    sc::load_layout(argc > 1 ? argv[1] : "");
+  } catch (const sc::LayoutError& e) {
+    std::cout << "LayoutError: " << e.what() << "\n";
+    return 0;
+  }
+  return 1;
+}
+"""
 
 
 def eigen_prefix() -> str:
@@ -46,3 +75,31 @@ def test_cpp_tool_builds_against_the_installed_core(tmp_path):
     bad = subprocess.run([str(build / "ddl_on_layout"), str(tmp_path / "missing.txt"), "1"], capture_output=True,
                          text=True)
     assert bad.returncode == 1 and "cannot read layout file" in bad.stderr
+
+
+def code_blocks(text: str, language: str) -> "list[str]":
+    return re.findall(rf"^```{language}\n(.*?)^```$", text, flags=re.S | re.M)
+
+
+def test_the_docs_show_the_example_consumer_as_it_is():
+    doc = (ROOT / "docs" / "cpp.md").read_text()
+    assert (CONSUMER / "CMakeLists.txt").read_text() in code_blocks(doc, "cmake")
+    assert (CONSUMER / "main.cpp").read_text() in code_blocks(doc, "cpp")
+
+
+def test_the_installed_headers_declare_one_action_type_and_layout_errors(tmp_path):
+    source = tmp_path / "checks"
+    source.mkdir()
+    (source / "checks.cpp").write_text(CHECKS)
+    (source / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.18)\nproject(checks LANGUAGES CXX)\nset(CMAKE_CXX_STANDARD 17)\n"
+        "find_package(sparsecoord 0.1 CONFIG REQUIRED)\nadd_executable(checks checks.cpp)\n"
+        "target_link_libraries(checks PRIVATE sparsecoord::core)\n")
+    build = tmp_path / "build"
+    subprocess.run([cmake(), "-S", str(source), "-B", str(build), f"-Dsparsecoord_DIR={config_dir('--cmake-dir')}",
+                    f"-DCMAKE_PREFIX_PATH={eigen_prefix()}"], check=True, capture_output=True)
+    built = subprocess.run([cmake(), "--build", str(build)], capture_output=True, text=True)
+    assert built.returncode == 0, built.stdout + built.stderr
+    missing = tmp_path / "missing.txt"
+    out = subprocess.run([str(build / "checks"), str(missing)], capture_output=True, text=True)
+    assert (out.returncode, out.stdout) == (0, f"LayoutError: cannot read layout file '{missing}'\n")
