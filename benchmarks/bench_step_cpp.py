@@ -1,4 +1,5 @@
-"""C++ step APIs against each other: agent-steps per second of `Game::step` in a C++ loop and of
+"""C++ step APIs against each other: agent-steps per second of `Game::step` in a C++ loop (on one
+game, and on as many games stepped in turn as the VectorGame has environments) and of
 `VectorGame::step` at several numbers of environments, measured in the same process by a small
 C++ driver (benchmarks/step_rates/main.cpp) that this script builds against the installed core,
 as examples/cpp-consumer is built (docs/cpp.md).
@@ -9,7 +10,9 @@ as examples/cpp-consumer is built (docs/cpp.md).
 Both loops draw fresh uniformly random actions from the same stream (the same cost per
 agent-step for both) and count the acting agents in an untimed replay; the times are processor
 time, and each rate is the best of ``--rounds`` rounds in which the APIs take turns, so a busy
-machine slows them alike. Prints a Markdown table with each rate's ratio to `Game::step`.
+machine slows them alike. Prints a Markdown table with each rate's ratio to the one-game
+`Game::step` loop, and VectorGame's to `Game::step` on as many games (the same work, the
+per-environment state switching included).
 """
 
 from __future__ import annotations
@@ -76,14 +79,16 @@ def main() -> None:
             name: rates(driver, layouts / f"{name}.txt", args.rho, envs, args.seconds, args.rounds)
             for name in args.games.split(",")}
     print(f"rho {args.rho}: agent-steps per second (processor time), C++\n")
-    print("| game | API | envs | env-steps/s | agent-steps/s | x `Game::step` per agent-step |")
-    print("|---|---|---:|---:|---:|---:|")
+    print("| game | API | envs | env-steps/s | agent-steps/s | x one `Game::step` loop | x `Game::step` on as many games |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    labels = {"game": "`Game::step`, one game", "games": "`Game::step`, games in turn", "vector": "`VectorGame::step`"}
     for name, rows in table.items():
         base = rows[0][3]
+        same = {n: agent_steps for api, n, _, agent_steps in rows if api == "games"}
         for api, n, env_steps, agent_steps in rows:
-            label = "`Game::step`" if api == "game" else "`VectorGame::step`"
-            print(f"| {name} | {label} | {n:,} | {env_steps:,.0f} | {agent_steps:,.0f} | {agent_steps / base:.2f} |")
-
+            versus = f"{agent_steps / same[n]:.2f}" if api == "vector" else ""
+            print(f"| {name} | {labels[api]} | {n:,} | {env_steps:,.0f} | {agent_steps:,.0f} | {agent_steps / base:.2f} "
+                  f"| {versus} |")
 
 if __name__ == "__main__":
     main()

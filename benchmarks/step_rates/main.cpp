@@ -3,8 +3,9 @@
 //
 //   step_rates LAYOUT_FILE RHO SECONDS ROUNDS ENVS...
 //
-// Prints one line per API: "game 1 <env-steps/s> <agent-steps/s>", then "vector E ..." for
-// each number of environments E. An agent-step is one step of one agent still acting (not
+// Prints one line per API: "game 1 <env-steps/s> <agent-steps/s>" (one Game stepped in a loop),
+// then for each number of environments E "games E ..." (E Games stepped in turn with
+// Game::step) and "vector E ..." (a VectorGame of E environments). An agent-step is one step of one agent still acting (not
 // yet at its goal), as Game.random_rollouts counts them; they are counted in an untimed replay
 // of the timed steps, so the timed loops do nothing but step.
 // Each rate is measured for SECONDS in each of ROUNDS rounds, the APIs taking turns within a
@@ -76,6 +77,26 @@ void play_game(sc::Game& game, std::int64_t steps, std::int64_t* count) {
   }
 }
 
+// The same with `games.size()` games stepped in turn, one Game::step each: what VectorGame does
+// for its environments, written as a caller of Game::step would write it.
+void play_games(std::vector<sc::Game>& games, std::int64_t steps, std::int64_t* count) {
+  const auto n = static_cast<std::size_t>(games.front().n_agents());
+  std::vector<sc::ActionIndex> actions(n);
+  RandomActions draw(1);
+  std::uint64_t episodes = 0;
+  for (sc::Game& game : games) game.reset(episodes++);
+  std::size_t next = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    sc::Game& game = games[next];
+    if (++next == games.size()) next = 0;
+    if (count)
+      for (auto absorbed : game.absorbed()) *count += !absorbed;
+    draw.fill(actions.data(), n);
+    game.step(actions.data());
+    if (game.over()) game.reset(episodes++);
+  }
+}
+
 void play_vector(sc::VectorGame& games, std::int64_t calls, sc::VectorStep& out, std::int64_t* count) {
   const auto row = static_cast<std::size_t>(games.n_envs()) * static_cast<std::size_t>(games.n_agents());
   std::vector<sc::ActionIndex> actions(row);
@@ -113,6 +134,11 @@ Rate game_rate(sc::Game& game, double seconds) {
   return measure([&](std::int64_t steps, std::int64_t* count) { play_game(game, steps, count); }, 1, seconds);
 }
 
+Rate games_rate(const sc::Game& game, int n_games, double seconds) {
+  std::vector<sc::Game> games(static_cast<std::size_t>(n_games), game);
+  return measure([&](std::int64_t steps, std::int64_t* count) { play_games(games, steps, count); }, 1, seconds);
+}
+
 Rate vector_rate(const sc::Game& game, int n_envs, double seconds) {
   sc::VectorGame games(game.shared_layout(), game.options(), n_envs);
   sc::VectorStep out;
@@ -137,17 +163,22 @@ int main(int argc, char** argv) {
     sc::Game game(layout, options);
     std::vector<int> envs;
     for (int k = 5; k < argc; ++k) envs.push_back(std::stoi(argv[k]));
-    std::vector<Rate> best(envs.size() + 1);  // [0]: Game::step
+    std::vector<Rate> best(2 * envs.size() + 1);  // Game::step; per E: E games in turn, VectorGame
     auto keep = [](Rate& kept, const Rate& rate) {
       if (rate.agent_steps > kept.agent_steps) kept = rate;
     };
     for (int r = 0; r < rounds; ++r) {
       keep(best[0], game_rate(game, seconds));
-      for (std::size_t k = 0; k < envs.size(); ++k) keep(best[k + 1], vector_rate(game, envs[k], seconds));
+      for (std::size_t k = 0; k < envs.size(); ++k) {
+        keep(best[2 * k + 1], games_rate(game, envs[k], seconds));
+        keep(best[2 * k + 2], vector_rate(game, envs[k], seconds));
+      }
     }
     std::printf("game 1 %.0f %.0f\n", best[0].env_steps, best[0].agent_steps);
-    for (std::size_t k = 0; k < envs.size(); ++k)
-      std::printf("vector %d %.0f %.0f\n", envs[k], best[k + 1].env_steps, best[k + 1].agent_steps);
+    for (std::size_t k = 0; k < envs.size(); ++k) {
+      std::printf("games %d %.0f %.0f\n", envs[k], best[2 * k + 1].env_steps, best[2 * k + 1].agent_steps);
+      std::printf("vector %d %.0f %.0f\n", envs[k], best[2 * k + 2].env_steps, best[2 * k + 2].agent_steps);
+    }
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
