@@ -1,6 +1,6 @@
 """docs/cpp.md's reference (section "Reference: every declaration") is what the installed
-headers declare: each header's namespace-scope declarations (classes and structs by their
-head, enums with their values, functions with their full signature, constants and aliases),
+headers declare: each header's declarations (functions with their full signature, enums with
+their values, constants and aliases, classes and structs with their public members),
 extracted from cpp/include/sparsecoord/*.hpp by ``reference()`` below. The test fails, with
 the difference, when a header changes and the docs do not; ``python tests/test_cpp_reference.py``
 rewrites the section."""
@@ -32,44 +32,72 @@ def _squeeze(text: str) -> str:
     return re.sub(r"\( ", "(", re.sub(r" \)", ")", text))
 
 
-def declarations(header: Path) -> List[str]:
-    """The namespace-scope declarations of one header, one normalized line each."""
-    code = _code(header.read_text())
-    start = code.index("namespace sparsecoord {") + len("namespace sparsecoord {")
+INITIALIZERS = re.compile(r"\)\s*:\s[^{]*$")  # a constructor's member initializers
+ACCESS = re.compile(r"^(public|private|protected)\s*:(?!:)\s*")
+
+
+def _scope(code: str, k: int, public: bool, indent: str) -> "tuple[List[str], int]":
+    """The declarations of one scope (a namespace's or a class's) from ``code[k]`` to its closing
+    brace: (lines, index after the brace). In a class, only the public ones (``public`` says
+    whether the scope starts public: a struct does, a class does not)."""
     out: List[str] = []
-    statement, parens, k = "", 0, start
+    statement, parens = "", 0
     while k < len(code):
         c = code[k]
-        if c == "}" and parens == 0 and not statement.strip():  # the namespace's end
-            break
+        match = ACCESS.match(statement.lstrip())
+        if match:
+            public = match.group(1) == "public"
+            statement = statement.lstrip()[match.end():]
+        if c == "}" and parens == 0:
+            return [line for line in out if line.strip() != ";"], k + 1
         if c in "([":
             parens += 1
         elif c in ")]":
             parens -= 1
-        if c == "{" and parens == 0 and "=" not in statement.split("(")[0]:
-            depth, body_start = 1, k
-            k += 1
-            while depth:
-                depth += {"{": 1, "}": -1}.get(code[k], 0)
-                k += 1
+        before_call = statement.split("(")[0]
+        if c == "{" and (parens or ("=" in before_call and "operator" not in before_call)):  # an initializer's
+            parens += 1
+        elif c == "}":
+            parens -= 1
+        if c == "{" and parens == 0:
             head = _squeeze(statement)
-            if head.startswith("enum"):
-                out.append(f"{head} {_squeeze(code[body_start:k])};")
-            elif re.match(r"(class|struct) ", head):
-                out.append(f"{head} {{ ... }};")
-            else:  # a function defined in the header
-                out.append(f"{head};")
-            while k < len(code) and code[k] in " \n;":  # the class's closing ';'
+            if re.match(r"(class|struct) ", head):
+                members, k = _scope(code, k + 1, head.startswith("struct"), indent + "  ")
+                if public:
+                    out.append(f"{indent}{head} {{" if members else f"{indent}{head} {{}};")
+                    if members:
+                        out += members + [f"{indent}}};"]
+            else:
+                depth, body_start = 1, k
+                k += 1
+                while depth:
+                    depth += {"{": 1, "}": -1}.get(code[k], 0)
+                    k += 1
+                if public and head.startswith("enum"):
+                    out.append(f"{indent}{head} {_squeeze(code[body_start:k])};")
+                elif public:  # a function defined in the header: its signature, no initializers
+                    out.append(indent + INITIALIZERS.sub(")", head) + ";")
+            while k < len(code) and code[k] in " \n;":  # a class's closing ';'
                 k += 1
             statement = ""
             continue
         if c == ";" and parens == 0:
-            out.append(_squeeze(statement) + ";")
+            line = _squeeze(statement)
+            if public and not line.startswith("friend "):
+                out.append(f"{indent}{line};")
             statement = ""
         else:
             statement += c
         k += 1
-    return [line for line in out if line != ";"]
+    return out, k
+
+
+def declarations(header: Path) -> List[str]:
+    """The declarations of one header, one normalized line each: namespace scope, and inside
+    each class or struct its public members (indented), up to the namespace's end."""
+    code = _code(header.read_text())
+    start = code.index("namespace sparsecoord {") + len("namespace sparsecoord {")
+    return _scope(code, start, True, "")[0]
 
 
 def reference() -> str:
@@ -95,18 +123,23 @@ def test_every_header_declaration_is_in_the_docs_reference_as_declared():
 
 def test_the_extraction_finds_what_a_reader_looks_for():
     game = declarations(HEADERS / "game.hpp")
-    assert "class Game { ... };" in game and "void validate(const GameOptions& options);" in game
+    assert "class Game {" in game and "void validate(const GameOptions& options);" in game
+    assert "  void step(const ActionIndex* actions);" in game and not any("advance" in line for line in game)
     assert "enum class ResetTarget { Previous, Start };" in game
     types = declarations(HEADERS / "types.hpp")
     assert "using ActionIndex = int;" in types and "inline constexpr int kNumActions = 4;" in types
     layout = declarations(HEADERS / "layout.hpp")
-    assert "class LayoutError : public InputError { ... };" in layout
+    assert "class LayoutError : public InputError {" in layout and "  using InputError::InputError;" in layout
+    assert "  int n_agents() const;" in layout  # a member defined in the class: its signature
+    vector = declarations(HEADERS / "vector_game.hpp")
+    assert "  void step(const ActionIndex* actions, VectorStep& out);" in vector
     assert "Layout load_layout(const std::string& path);" in layout
     # every header contributes, and nothing in a class body leaks out
     for header in HEADERS.glob("*.hpp"):
         lines = declarations(header)
         assert lines, header.name
-        assert not any(line.startswith(("public", "private", "return ")) for line in lines), (header.name, lines)
+        assert not any(line.strip().startswith(("public", "private", "protected", "return ", "friend "))
+                       for line in lines), (header.name, lines)
 
 
 if __name__ == "__main__":
