@@ -1,6 +1,6 @@
 """``python -m sparsecoord``: the ``sparsecoord`` command line itself (sparsecoord.cli), for an
 environment whose scripts directory is not on PATH. The C++ package's directories are
-``python -m sparsecoord config --cmake-dir | --include-dir | --layouts-dir`` (docs/cpp.md)."""
+``python -m sparsecoord config --cmake-dir | --include-dir | --lib-dir | --layouts-dir`` (docs/cpp.md)."""
 
 from __future__ import annotations
 
