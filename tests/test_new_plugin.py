@@ -3,6 +3,7 @@ installs with pip and no package index, its conformance test passes, and its lea
 from the command line (its constraint enforced)."""
 
 import os
+from pathlib import Path
 import subprocess
 import sys
 
@@ -103,19 +104,18 @@ def test_it_installs_editable_without_an_index_too(made, tmp_path):
     assert [p.read_text().strip() for p in pth] == [str(plugin / "src")]
 
 
-def test_the_template_ships_in_the_wheel():
-    """scikit-build-core's wheel.packages takes every file of python/sparsecoord that git does
-    not ignore: the templates (not .py, so never imported or compiled) included."""
-    pathutil = pytest.importorskip("scikit_build_core.build._pathutil")
-    root = new_plugin.TEMPLATE.parents[1]
-    try:
-        shipped = {str(target) for _, target in pathutil.iter_package_files(
-            packages={"sparsecoord": str(root)}, include=[], src_exclude=[], target_exclude=[],
-            build_dir="build/none", mode="default")}
-    except TypeError as exc:  # another scikit-build-core's signature
-        pytest.skip(f"scikit-build-core's file walk differs here: {exc}")
-    templates = {f"sparsecoord/templates/plugin/{p.as_posix()}" for p in new_plugin.template_files()}
-    assert len(templates) == 6 and templates <= shipped
+def test_the_template_ships_with_the_installed_package():
+    """The templates (not .py files: never imported) are where the installed sparsecoord finds
+    them: beside its modules in the wheel that CI installs (README command 1), and in the
+    source tree of an editable install."""
+    import sparsecoord
+
+    installed = Path(sparsecoord.__file__).resolve().parent / "templates" / "plugin"
+    assert new_plugin.TEMPLATE == installed
+    expected = {"README.md.tmpl", "pyproject.toml.tmpl", "_build_backend/plugin_build.py.tmpl",
+                "src/PACKAGE/__init__.py.tmpl", "src/PACKAGE/GAME.txt.tmpl", "tests/test_conformance.py.tmpl"}
+    assert {p.as_posix() for p in new_plugin.template_files()} == expected
+    assert all((installed / name).is_file() for name in expected)
 
 
 def test_the_build_backend_reads_pyproject_without_tomllib_too(made, monkeypatch):
