@@ -187,8 +187,8 @@ def legend(rows: Sequence[Mapping[str, Any]], records: Sequence[Mapping[str, Any
         "('action': every attempted move into the goal or a wall pays the solo R(s, a), so a greedy episode can "
         "earn more than the goal reward; 'arrival': only what happened).",
         "ARPS: average reward per step, an agent's mean reward over its mean steps.",
-        f"reached: the fraction of greedy episodes in which the agent reached its goal; worst reached: the "
-        f"least of any agent in any run.",
+        "reached: the fraction of greedy episodes in which the agent reached its goal; worst reached: the "
+        "least of any agent in any run.",
     ]
     if runs and min(runs) < FEW_RUNS:
         parts.append(f"With fewer than {FEW_RUNS} runs per cell (here {min(runs)}), the intervals and any test say "
