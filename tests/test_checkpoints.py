@@ -74,3 +74,25 @@ def test_run_prints_its_checkpoints_and_records_them_for_a_rerun(capsys):
     assert main(["run", "ddl", "TTG", "--episodes", "40", "--eval-episodes", "5", "--eval-every", "20", "--json"]) == 0
     document = json.loads(capsys.readouterr().out)
     assert document["eval_every"] == 20 and "--eval-every" in document["command"]
+
+
+def test_bench_refuses_checkpoints_before_the_sweep_for_a_learner_that_cannot_play_them(tmp_path, capsys,
+                                                                                       fresh_plugins):
+    from sparsecoord.cli import main
+
+    class Walker(sparsecoord.Learner):
+        name = "walker"
+
+    class Plugin:
+        @sparsecoord.hookimpl
+        def register_learners(self, register):
+            register(Walker)
+
+    name = sparsecoord.register_plugin(Plugin(), name="walker-plugin")
+    try:
+        assert main(["bench", "--learners", "walker,ddl", "--games", "TTG", "--runs", "1", "--episodes", "10",
+                     "--eval-every", "5", "--out", str(tmp_path / "r"), "--progress", "0"]) == 2
+    finally:
+        sparsecoord.unregister_plugin(name)
+    assert "--eval-every: walker cannot play greedy checkpoints while learning" in capsys.readouterr().err
+    assert not (tmp_path / "r" / "runs.jsonl").exists()

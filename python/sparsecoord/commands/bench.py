@@ -172,6 +172,8 @@ def sweep_from_args(args: argparse.Namespace) -> Tuple[Sweep, List[str]]:
     presets = checked_presets(o.get("preset", ["default"]))
     keep_policies = bool(o.get("keep_policies", False))
     eval_every, eval_each = o.count("eval_every", 0, 0), o.count("eval_each", 10, 1)
+    if eval_every:
+        checked_checkpoints_learners(learners, o.where("eval_every"))
     config = {"learners": learners, "games": [g.source for g in games], "scenario": scenario_names, "rho": rho,
               "sigma": sigma, "unilateral": unilateral, "runs": protocol.runs, "episodes": protocol.episodes,
               "eval_episodes": protocol.eval_episodes, "max_steps": protocol.max_steps, "seed": protocol.seed,
@@ -218,6 +220,18 @@ def checked_game_options(options: Dict[str, Any], games: Sequence[GameChoice]) -
     for game in games:
         make_game(game.source, **options)
     return options
+
+
+def checked_checkpoints_learners(learners: Sequence[str], option: str) -> None:
+    """Greedy checkpoints are refused before the sweep for a learner that cannot play them,
+    instead of failing each of its runs."""
+    from sparsecoord.learner import get_learner
+
+    unable = [name for name in learners if not getattr(get_learner(name), "checkpoints", False)]
+    if unable:
+        raise ValueError(f"{option}: {', '.join(unable)} cannot play greedy checkpoints while learning (only "
+                         "learners whose checkpoints attribute is True can: the core learners); leave "
+                         f"{'it' if len(unable) == 1 else 'them'} out of this sweep or drop {option}")
 
 
 def _positive_seconds(value: float, option: str = "--time-limit") -> float:
