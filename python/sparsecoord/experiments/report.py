@@ -521,15 +521,15 @@ def curve_groups(store: ResultsStore, curve: str = "learning", learners: Optiona
 
 def _curve(store: ResultsStore, record: Mapping[str, Any], curve: str) -> Optional[Curve]:
     try:
-        curves = store.load_curves(record)
+        curves = store.load_curves(record, ("length", "arps", "greedy_arps", "greedy_episode"))
         length = np.cumsum(np.asarray(curves.get("length", []), dtype=np.float64))
         if curve == "learning":
-            arps = store.load_curve(record, "arps")
+            arps = store.checked_curve(record, curves, "arps")
             episodes = np.arange(1, len(arps) + 1, dtype=np.float64)
         else:
             if "greedy_arps" not in curves:
                 raise ValueError(f"{store.root / str(record['curves'])}: no greedy checkpoints (bench --eval-every)")
-            arps = store.load_curve(record, "greedy_arps")
+            arps = store.checked_curve(record, curves, "greedy_arps")
             episodes = np.asarray(curves["greedy_episode"], dtype=np.float64)
         index = np.clip(episodes.astype(np.int64) - 1, 0, max(0, len(length) - 1))
         steps = length[index] if len(length) else np.zeros_like(episodes)

@@ -296,7 +296,11 @@ class ResultsStore:
     def load_curve(self, record: Mapping[str, Any], name: str) -> np.ndarray:
         """One curve of a successful run (``arps``, ``collisions``, ...) as floats of shape
         (episodes, agents), episodes >= 1; ValueError naming the file and the curve otherwise."""
-        curve = self.load_curves(record, (name,)).get(name)
+        return self.checked_curve(record, self.load_curves(record, (name,)), name)
+
+    def checked_curve(self, record: Mapping[str, Any], curves: Mapping[str, np.ndarray], name: str) -> np.ndarray:
+        """``curves[name]`` of ``record``'s curves file, checked as ``load_curve`` checks it."""
+        curve = curves.get(name)
         where = f"{self.root / str(record.get('curves'))}"
         if curve is None:
             raise ValueError(f"{where}: no {name!r} curve")
