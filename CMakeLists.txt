@@ -80,6 +80,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/ground_metric.cpp
   cpp/src/transport.cpp
   cpp/src/continued_identification.cpp
+  cpp/src/augmented_state.cpp
   cpp/src/coordination.cpp
   cpp/src/policy.cpp
   cpp/src/learner.cpp

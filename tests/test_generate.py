@@ -22,7 +22,7 @@ def test_a_name_always_gives_the_same_map_and_seeds_differ():
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(["rooms", "corridors", "warehouse"]), st.integers(3, 45), st.integers(3, 45),
-       st.integers(1, 8), st.integers(1, 4), st.integers(0, 2**32))
+       st.integers(1, 16), st.integers(1, 4), st.integers(0, 2**32))
 def test_every_generated_map_is_valid_or_refused_clearly(family, rows, cols, agents, width, seed):
     try:
         layout = generate(family, rows, cols, agents, width=width, seed=seed)
@@ -46,8 +46,8 @@ def test_names_parse_and_bad_ones_say_why():
     assert parse_name("rooms-40x40-a6-s3") == MapSpec("rooms", 40, 40, 6, 2, 3)
     assert parse_name("Corridors-20x60-a4-w1-s0").name == "corridors-20x60-a4-w1-s0"
     assert parse_name("TTG") is None
-    with pytest.raises(ValueError, match=r"agents must be an integer in \[1, 8\], got 9"):
-        make_game("rooms-20x20-a9-s0")
+    with pytest.raises(ValueError, match=r"agents must be an integer in \[1, 64\], got 65"):
+        make_game("rooms-20x20-a65-s0")
     with pytest.raises(ValueError, match=r"rows must be an integer in \[3, 250\], got 300"):
         make_game("rooms-300x20-a2-s0")
     with pytest.raises(ValueError, match="no map family 'caves'; registered families: corridors, rooms, warehouse"):

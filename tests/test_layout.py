@@ -54,6 +54,18 @@ def test_goal_sources_swapped_shared_and_explicit():
     assert list(explicit.goals) == [1, 0]
 
 
+def test_up_to_64_agents_start_on_the_map_or_on_start_lines():
+    nine = parse(layout_text("123456789\n" + "." * 9, goal_N1="1,0", **{f"goal_N{n}": f"1,{n - 1}" for n in range(2, 10)}))
+    assert nine.n_agents == 9 and list(nine.starts) == list(range(9))
+    row = "." * 64
+    header = {f"start_N{n}": f"0,{n - 1}" for n in range(1, 65)}
+    header.update({f"goal_N{n}": f"1,{n - 1}" for n in range(1, 65)})
+    many = parse(layout_text(row + "\n" + row, **header))
+    assert many.n_agents == 64
+    assert [tuple(many.cells[s]) for s in many.starts] == [(0, c) for c in range(64)]
+    assert [tuple(many.cells[g]) for g in many.goals] == [(1, c) for c in range(64)]
+
+
 @pytest.mark.parametrize("text, where, what", [
     (layout_text("1.x"), "maps/bad.txt:2:3", "unknown map character 'x'"),
     (layout_text("1.a\n.."), "maps/bad.txt:3:3", "ragged map: expected 3 columns"),
@@ -63,7 +75,11 @@ def test_goal_sources_swapped_shared_and_explicit():
     (layout_text("1#.", goal_N1="0,1"), "maps/bad.txt:1:9", "goal of agent 1 at (0,1) is on a wall"),
     (layout_text("1#a"), "maps/bad.txt:2:3", "goal of agent 1 at (0,2) is unreachable"),
     (layout_text("..a"), "maps/bad.txt:2:1", "no agents"),
-    (layout_text("123456789G"), "maps/bad.txt:2:9", "more than 8 agents"),
+    (layout_text("1.a", start_N65="0,1"), "maps/bad.txt:1:11", "expected 'start N' with N in 1..64, got 'start 65'"),
+    (layout_text("1.a", goal_N0="0,1"), "maps/bad.txt:1:9", "expected 'goal N' with N in 1..64, got 'goal 0'"),
+    (layout_text("1.a", start_N1="0,1"), "maps/bad.txt:1:10", "start of agent 1 given twice"),
+    (layout_text("1.a", start_N2="0,0"), "maps/bad.txt:1:10", "agents 1 and 2 start on the same cell (0,0)"),
+    (layout_text("1#a", start_N2="0,1"), "maps/bad.txt:1:10", "start of agent 2 at (0,1) is on a wall"),
     (layout_text("1.."), "maps/bad.txt:2:1", "no goal for agent 1"),
     ("name: x\n", "maps/bad.txt:2:1", "expected a 'map:' line"),
     (layout_text("1.a", thin_wall="0,0 0,2"), "maps/bad.txt:1:12", "adjacent"),
@@ -137,8 +153,8 @@ def test_non_finite_goal_rewards_and_fractional_agent_counts_are_refused():
     for header, words in [({"goal_reward": "nan"}, "finite number for goal_reward"),
                           ({"goal_reward": "-inf"}, "finite number for goal_reward"),
                           ({"goal_reward": "1e300"}, "goal_reward in [-1e12, 1e12], got '1e300'"),
-                          ({"agents": "2.9"}, "whole number of agents in 1..8, got '2.9'"),
-                          ({"agents": "0"}, "whole number of agents in 1..8, got '0'")]:
+                          ({"agents": "2.9"}, "whole number of agents in 1..64, got '2.9'"),
+                          ({"agents": "0"}, "whole number of agents in 1..64, got '0'")]:
         with pytest.raises(ValueError, match=re.escape(words)):
             parse(layout_text("1.a\n2.b", **header))
 

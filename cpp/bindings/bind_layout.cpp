@@ -36,6 +36,7 @@ std::vector<int> neighbour_table(const Layout& layout) {
 }  // namespace
 
 void bind_layout(nb::module_& m) {
+  m.attr("MAX_AGENTS") = kMaxAgents;
   nb::class_<Layout>(m, "Layout", "A parsed grid-world map (see docs/layouts.md).")
       .def_ro("name", &Layout::name)
       .def_ro("provenance", &Layout::provenance)

@@ -68,7 +68,7 @@ AgentTables tables_of(const Game& game, const std::vector<Doubles>& local, const
     for (std::size_t r = 0; r < keys[i].shape(0); ++r) {
       AugmentedState key;
       key.own = index_of(keys[i](r, 0), "augmented keys");
-      for (int j = 0; j < n; ++j) key.partner[j] = index_of(keys[i](r, j + 1), "augmented keys");
+      for (int j = 0; j < n; ++j) key.set_partner(j, index_of(keys[i](r, j + 1), "augmented keys"));
       ActionValues q{};
       for (int a = 0; a < kNumActions; ++a) q[a] = values[i](r, a);
       table.emplace(key, q);

@@ -35,7 +35,7 @@ void add_augmented_tables(nb::dict& out, const AgentTables& tables) {
     rows.reserve(table.size());
     for (const auto& entry : table) rows.push_back(&entry);
     std::sort(rows.begin(), rows.end(), [](const auto* a, const auto* b) {
-      return std::tie(a->first.own, a->first.partner) < std::tie(b->first.own, b->first.partner);
+      return a->first < b->first;
     });
     std::vector<std::int64_t> keys;
     std::vector<double> values;
@@ -43,7 +43,7 @@ void add_augmented_tables(nb::dict& out, const AgentTables& tables) {
     values.reserve(rows.size() * kNumActions);
     for (const auto* row : rows) {
       keys.push_back(row->first.own);
-      for (int j = 0; j < n_agents; ++j) keys.push_back(row->first.partner[j]);
+      for (int j = 0; j < n_agents; ++j) keys.push_back(row->first.partner(j));
       values.insert(values.end(), row->second.begin(), row->second.end());
     }
     keys_out.append(to_numpy(std::move(keys), {rows.size(), static_cast<std::size_t>(n_agents) + 1}));

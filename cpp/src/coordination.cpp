@@ -31,7 +31,7 @@ bool PairwiseCoordination::augmented(int agent, const std::vector<int>& states,
   key.own = states[agent];
   for (const auto& [partner, partner_state] : list)
     if (!absorbed[partner] && states[partner] == partner_state) {
-      key.partner[partner] = partner_state;
+      key.set_partner(partner, partner_state);
       found = true;
     }
   return found;
@@ -64,7 +64,7 @@ bool JointCoordination::augmented(int agent, const std::vector<int>& states, con
   bool others = false;
   for (std::size_t k = 0; k < states.size(); ++k) {
     if (static_cast<int>(k) == agent || absorbed[k] || !related_[k][states[k]]) continue;
-    key.partner[k] = states[k];
+    key.set_partner(static_cast<int>(k), states[k]);
     others = true;
   }
   return others;
@@ -81,7 +81,7 @@ bool FullJointCoordination::augmented(int agent, const std::vector<int>& states,
   bool others = false;
   for (std::size_t k = 0; k < states.size(); ++k) {
     if (static_cast<int>(k) == agent || absorbed[k]) continue;
-    key.partner[k] = states[k];
+    key.set_partner(static_cast<int>(k), states[k]);
     others = true;
   }
   return others;

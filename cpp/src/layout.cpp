@@ -11,8 +11,9 @@
 namespace sparsecoord {
 namespace {
 
-constexpr const char* kMapChars = "'#' wall, '.' free, '*' shaded, '1'-'8' start, 'G' shared goal, 'a'-'h' goal of agent 1-8";
-constexpr const char* kKeys = "name, provenance, faithful, goal_reward, collisions, agents, goals, goal N, thin_wall";
+constexpr const char* kMapChars = "'#' wall, '.' free, '*' shaded, '1'-'9' start, 'G' shared goal, 'a'-'i' goal of agent 1-9";
+constexpr const char* kKeys = "name, provenance, faithful, goal_reward, collisions, agents, goals, goal N, start N, thin_wall";
+constexpr int kMapAgents = 9;  // agents whose start and goal the map's characters can mark
 constexpr std::size_t kQuoteLimit = 60;  // characters of the offending text an error repeats
 constexpr std::size_t kMaxNameBytes = 200;  // a layout's name: it keys runs and heads tables
 constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
@@ -225,10 +226,13 @@ class Parser {
       goals_swapped_ = true;
       goals_swapped_at_ = at;
     } else if (key.rfind("goal ", 0) == 0) {
-      const std::string agent_text = trim(key.substr(5));
-      if (agent_text.size() != 1 || agent_text[0] < '1' || agent_text[0] > '8')
-        fail(at, "expected 'goal N' with N in 1..8, got " + quote("goal " + agent_text));
-      explicit_goals_[agent_text[0] - '1'] = GoalSpec{parse_cell(value, at), at};
+      const int agent = parse_agent_number(trim(key.substr(5)), "goal", at);
+      if (explicit_goals_[agent]) fail(at, "duplicate 'goal " + std::to_string(agent + 1) + "' line");
+      explicit_goals_[agent] = GoalSpec{parse_cell(value, at), at};
+    } else if (key.rfind("start ", 0) == 0) {
+      const int agent = parse_agent_number(trim(key.substr(6)), "start", at);
+      if (header_starts_[agent]) fail(at, "duplicate 'start " + std::to_string(agent + 1) + "' line");
+      header_starts_[agent] = GoalSpec{parse_cell(value, at), at};
     } else if (key == "thin_wall") {
       std::istringstream parts(value);
       std::string a, b, extra;
@@ -249,6 +253,16 @@ class Parser {
     } catch (const std::exception&) {
     }
     fail(at, "expected a number for " + what + ", got " + quote(value));
+  }
+
+  // N of a 'goal N' or 'start N' key, as an agent index (0-based).
+  int parse_agent_number(const std::string& text, const std::string& what, Location at) const {
+    const bool digits = !text.empty() && text.size() <= 2 && text[0] != '0' &&
+                        std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
+    const int number = digits ? std::stoi(text) : 0;
+    if (number < 1 || number > kMaxAgents)
+      fail(at, "expected '" + what + " N' with N in 1.." + std::to_string(kMaxAgents) + ", got " + quote(what + " " + text));
+    return number - 1;
   }
 
   int parse_agent_count(const std::string& value, Location at) const {
@@ -316,7 +330,7 @@ class Parser {
           add_start(ch - '1', {r, c}, at);
         } else if (ch == 'G') {
           shared_goals_.push_back({{r, c}, at});
-        } else if (ch >= 'a' && ch <= 'h') {
+        } else if (ch >= 'a' && ch < 'a' + kMapAgents) {
           const int agent = ch - 'a';
           if (map_goals_[agent]) fail(at, std::string("duplicate goal '") + ch + "' of agent " + std::to_string(agent + 1));
           map_goals_[agent] = GoalSpec{{r, c}, at};
@@ -328,7 +342,6 @@ class Parser {
   }
 
   void add_start(int agent, Cell cell, Location at) {
-    if (agent >= kMaxAgents) fail(at, "more than 8 agents: start '9' found; at most 8 agents ('1'-'8')");
     if (start_cells_[agent]) fail(at, "duplicate start of agent " + std::to_string(agent + 1));
     start_cells_[agent] = cell;
     start_at_[agent] = at;
@@ -354,12 +367,25 @@ class Parser {
   }
 
   void collect_starts() {
+    for (int a = 0; a < kMaxAgents; ++a) {
+      if (!header_starts_[a]) continue;
+      const GoalSpec& spec = *header_starts_[a];
+      if (start_cells_[a]) fail(spec.where, "start of agent " + std::to_string(a + 1) + " given twice: on the map and on a 'start " + std::to_string(a + 1) + "' line");
+      if (layout_.state_at(spec.cell.row, spec.cell.col) < 0)
+        fail(spec.where, "start of agent " + std::to_string(a + 1) + " at " + describe(spec.cell) + " is on a wall or outside the map");
+      start_cells_[a] = spec.cell;
+      start_at_[a] = spec.where;
+    }
+    for (int a = 0; a < kMaxAgents; ++a)
+      for (int b = 0; b < a; ++b)
+        if (start_cells_[a] && start_cells_[b] && start_cells_[a]->row == start_cells_[b]->row && start_cells_[a]->col == start_cells_[b]->col)
+          fail(start_at_[a], "agents " + std::to_string(b + 1) + " and " + std::to_string(a + 1) + " start on the same cell " + describe(*start_cells_[a]));
     int count = 0;
     while (count < kMaxAgents && start_cells_[count]) ++count;
     for (int a = count; a < kMaxAgents; ++a)
       if (start_cells_[a])
         fail(start_at_[a], "missing start of agent " + std::to_string(count + 1) + " (agents are numbered 1..N without gaps)");
-    if (count == 0) fail({map_first_line_, 1}, "no agents: the map has no start cell '1'-'8'");
+    if (count == 0) fail({map_first_line_, 1}, "no agents: the map has no start cell '1'-'9' and no 'start N' line");
     if (declared_agents_ && *declared_agents_ != count)
       fail(declared_agents_at_, "agents: " + std::to_string(*declared_agents_) + " declared but the map has " + std::to_string(count) + " starts");
     for (int a = 0; a < count; ++a) layout_.starts.push_back(layout_.state_at(start_cells_[a]->row, start_cells_[a]->col));
@@ -379,7 +405,7 @@ class Parser {
     }
   }
 
-  // Goal of each agent, by precedence: 'goal N:' line, 'a'-'h' on the map, 'goals: swapped', 'G'.
+  // Goal of each agent, by precedence: 'goal N:' line, 'a'-'i' on the map, 'goals: swapped', 'G'.
   void assign_goals() {
     const int n = layout_.n_agents();
     if (shared_goals_.size() > 1) fail(shared_goals_[1].where, "more than one shared goal 'G'");
@@ -429,6 +455,7 @@ class Parser {
   std::array<Location, kMaxAgents> start_at_{};
   std::array<std::optional<GoalSpec>, kMaxAgents> explicit_goals_{};
   std::array<std::optional<GoalSpec>, kMaxAgents> map_goals_{};
+  std::array<std::optional<GoalSpec>, kMaxAgents> header_starts_{};
   std::vector<GoalSpec> shared_goals_;
   std::vector<Location> goal_at_;
   std::vector<ThinWall> thin_walls_;

@@ -199,15 +199,12 @@ class EpisodeRunner {
   // The elementwise minimum of the agent's entries with one partner of `key` alone; false
   // when it has none (or `key` has a single partner: that entry is `key` itself).
   bool worst_of_partners(int agent, const AugmentedState& key, ActionValues& values) const {
-    const int partners = static_cast<int>(std::count_if(key.partner.begin(), key.partner.end(),
-                                                        [](int s) { return s >= 0; }));
-    if (partners < 2) return false;
+    if (key.partners() < 2) return false;
     bool found = false;
-    for (int j = 0; j < kMaxAgents; ++j) {
-      if (key.partner[j] < 0) continue;
+    for (const PartnerState& p : key) {
       AugmentedState alone;
       alone.own = key.own;
-      alone.partner[j] = key.partner[j];
+      alone.set_partner(p.agent, p.state);
       const auto it = tables_.augmented[agent].find(alone);
       if (it == tables_.augmented[agent].end()) continue;
       for (int a = 0; a < kNumActions; ++a) values[a] = found ? std::min(values[a], it->second[a]) : it->second[a];

@@ -15,6 +15,8 @@ class EntryLimitExceeded(RuntimeError):
     A run would create more augmented entries than its max_entries parameter allows.
     """
 
+MAX_AGENTS: int = 64
+
 class Layout:
     """A parsed grid-world map (see docs/layouts.md)."""
 

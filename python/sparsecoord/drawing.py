@@ -7,7 +7,7 @@ numpy repetition and the small shapes (discs, rings, dots) are precomputed masks
 
 A frame is a text band for the step counter at the top, then the map inside a margin of
 wall colour; ``cell_box`` gives the pixels of a state's cell. Agent ``i`` is drawn in
-``AGENT_COLOURS[i]``: a disc at its position (smaller and dimmed once it has reached its
+``agent_colour(i)``: a disc at its position (smaller and dimmed once it has reached its
 goal), its goal as a square outline, its start as a small square mark, its trail as dots.
 """
 
@@ -22,7 +22,7 @@ from typing import Any, Collection, Iterable, List, Optional, Sequence, Tuple, U
 import numpy as np
 
 from sparsecoord.layout import Layout
-from sparsecoord.render import DOWN, LEFT, RIGHT, UP, thin_walls
+from sparsecoord.render import DOWN, LEFT, RIGHT, UP, agent_glyph, goal_glyph, thin_walls
 
 RGB = Tuple[int, int, int]
 
@@ -38,6 +38,18 @@ AGENT_COLOURS: Tuple[RGB, ...] = (
     (140, 86, 75),  # brown
 )
 WALL_COLOUR: RGB = (46, 46, 56)
+
+
+def agent_colour(agent: int) -> RGB:
+    """Agent ``agent``'s colour: the palette's, and past its eighth colour the palette again,
+    lighter and darker in turn (a map of 64 agents needs more colours than the eye tells apart)."""
+    base = AGENT_COLOURS[agent % len(AGENT_COLOURS)]
+    band = agent // len(AGENT_COLOURS)
+    if band == 0:
+        return base
+    towards = (255, 255, 255) if band % 2 else (0, 0, 0)
+    weight = 0.3 + 0.08 * ((band - 1) // 2)
+    return tuple(int(round(b + (t - b) * weight)) for b, t in zip(base, towards))  # type: ignore[return-value]
 FLOOR_COLOUR: RGB = (238, 238, 232)
 SHADED_COLOUR: RGB = (190, 196, 210)  # the cells where agents can collide (NJU, NTU)
 COORDINATED_COLOUR: RGB = (255, 200, 40)  # blended over the cells where an agent coordinates
@@ -228,7 +240,7 @@ def _draw_goals(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]], g
     """A square outline in the goal's agent's colour; a goal several agents share is split."""
     outline = _square_outline(g)
     for goal in sorted(set(goals)):
-        owners = [AGENT_COLOURS[i] for i, s in enumerate(goals) if s == goal]
+        owners = [agent_colour(i) for i, s in enumerate(goals) if s == goal]
         _paint_shared(image, boxes[goal], outline, owners)
 
 
@@ -238,7 +250,7 @@ def _draw_starts(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]], 
     at, size = max(0, g.cell // 10) + g.line + max(1, g.cell // 20), max(1, g.cell // 6)
     for agent, start in enumerate(starts):
         top, left, _, _ = boxes[start]
-        image[top + at:top + at + size, left + at:left + at + size] = AGENT_COLOURS[agent]
+        image[top + at:top + at + size, left + at:left + at + size] = agent_colour(agent)
 
 
 def _draw_trails(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]],
@@ -254,7 +266,7 @@ def _draw_trails(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]],
         corners = np.array([boxes[s][:2] for s in np.unique(states)])  # (k, 2): top, left
         ys = corners[:, 0, None] + dot_y[None, :]
         xs = corners[:, 1, None] + dot_x[None, :]
-        image[ys, xs] = _blend(AGENT_COLOURS[agent], (255, 255, 255), 0.45)
+        image[ys, xs] = _blend(agent_colour(agent), (255, 255, 255), 0.45)
 
 
 def _draw_agents(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]], positions: np.ndarray,
@@ -267,12 +279,12 @@ def _draw_agents(image: np.ndarray, boxes: Sequence[Tuple[int, int, int, int]], 
         for agent in np.flatnonzero(absorbed == done):
             groups.setdefault(int(positions[agent]), []).append(int(agent))
         for state, agents in groups.items():
-            colours = [_dimmed(a) if done else AGENT_COLOURS[a] for a in agents]
+            colours = [_dimmed(a) if done else agent_colour(a) for a in agents]
             _paint_shared(image, boxes[state], disc, colours)
 
 
 def _dimmed(agent: int) -> RGB:
-    r, gr, b = (int(v) for v in _blend(AGENT_COLOURS[agent], FLOOR_COLOUR, 0.45))
+    r, gr, b = (int(v) for v in _blend(agent_colour(agent), FLOOR_COLOUR, 0.45))
     return r, gr, b
 
 
@@ -330,8 +342,8 @@ def frame_ansi(layout: Layout, positions: Sequence[int], *, absorbed: Optional[S
                coordinated: Any = None, collided: Optional[Iterable[int]] = None, step: Optional[int] = None,
                colour: bool = True) -> str:
     """The map as text with the agents at ``positions``: the glyphs of ``render.render``
-    ('#' wall, '.' free, '*' shaded, '|' and '-' thin walls, goals a-h or 'G' when several
-    agents share one, agents 1-8). With ``colour``, ANSI escape codes: each agent and its
+    ('#' wall, '.' free, '*' shaded, '|' and '-' thin walls, goals a-i ('%' past the
+    ninth agent) or 'G' when several agents share one, agents 1-9 ('@' past the ninth). With ``colour``, ANSI escape codes: each agent and its
     goal in its colour (absorbed agents dim), coordinated cells on a tinted background,
     collided agents white on red. A first line ``step N`` when ``step`` is given."""
     n_agents, n_states = layout.n_agents, layout.n_states
@@ -375,18 +387,18 @@ def _ansi_cells(layout: Layout, cells: np.ndarray, positions: np.ndarray, absorb
     for agent, goal in enumerate(goals):
         r, c = cells[goal]
         shared = goals.count(goal) > 1
-        glyphs[r][c] = "G" if shared else "abcdefgh"[agent]
-        styles[r][c] = _with_background("1" if shared else f"38;5;{_xterm(AGENT_COLOURS[agent])}", tinted[goal])
+        glyphs[r][c] = "G" if shared else goal_glyph(agent)
+        styles[r][c] = _with_background("1" if shared else f"38;5;{_xterm(agent_colour(agent))}", tinted[goal])
     # the lowest-numbered live agent of a cell shows; absorbed agents only on a cell of their own
     order = sorted(range(len(positions)), key=lambda i: (not absorbed[i], -i))
     for agent in order:
         r, c = cells[positions[agent]]
-        glyphs[r][c] = str(agent + 1)
+        glyphs[r][c] = agent_glyph(agent)
         if agent in collided:
             styles[r][c] = "1;97;41"
         else:
             look = "2" if absorbed[agent] else "1"
-            styles[r][c] = _with_background(f"{look};38;5;{_xterm(AGENT_COLOURS[agent])}", tinted[positions[agent]])
+            styles[r][c] = _with_background(f"{look};38;5;{_xterm(agent_colour(agent))}", tinted[positions[agent]])
     return glyphs, styles
 
 

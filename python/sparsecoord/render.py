@@ -13,11 +13,27 @@ UP, DOWN, LEFT, RIGHT = range(4)
 STEP = np.array([(-1, 0), (1, 0), (0, -1), (0, 1)])  # (row, col) offset of each action
 
 
+AGENT_GLYPHS = "123456789"  # one character a cell: agents past the ninth show as OTHER_AGENT
+GOAL_GLYPHS = "abcdefghi"
+OTHER_AGENT, OTHER_GOAL = "@", "%"
+
+
+def agent_glyph(agent: int) -> str:
+    """The character agent ``agent`` (0-based) shows as: its number up to 9, '@' after."""
+    return AGENT_GLYPHS[agent] if agent < len(AGENT_GLYPHS) else OTHER_AGENT
+
+
+def goal_glyph(agent: int) -> str:
+    """The character of agent ``agent``'s own goal: 'a'-'i' up to agent 9, '%' after."""
+    return GOAL_GLYPHS[agent] if agent < len(GOAL_GLYPHS) else OTHER_GOAL
+
+
 def render(layout: Layout, positions: Optional[Sequence[int]] = None) -> str:
     """The map as text; thin walls, if any, are drawn between cells: '|' and '-'.
 
-    Starts are the digits 1-8 (or the agents' ``positions`` when given), goals the letters
-    a-h (upper case 'G' when all agents share it); '#' is a wall and '*' a shaded cell.
+    Starts are the digits 1-9 (or the agents' ``positions`` when given), goals the letters
+    a-i (upper case 'G' when all agents share it); agents past the ninth show as '@', their
+    goals as '%'; '#' is a wall and '*' a shaded cell.
     """
     glyphs = _cell_glyphs(layout, positions)
     blocked = thin_walls(layout)
@@ -52,9 +68,9 @@ def _cell_glyphs(layout: Layout, positions: Optional[Sequence[int]]) -> "list[li
     goals = list(layout.goals)
     shared = len(goals) > 1 and len(set(goals)) == 1
     for agent, goal in enumerate(goals):
-        glyphs[cells[goal, 0], cells[goal, 1]] = "G" if shared else "abcdefgh"[agent]
+        glyphs[cells[goal, 0], cells[goal, 1]] = "G" if shared else goal_glyph(agent)
     for agent, state in enumerate(positions if positions is not None else layout.starts):
-        glyphs[cells[state, 0], cells[state, 1]] = str(agent + 1)
+        glyphs[cells[state, 0], cells[state, 1]] = agent_glyph(agent)
     return glyphs.tolist()
 
 

@@ -2,6 +2,7 @@
 // Q_i^j(js_i, a) over augmented states (paper §3.2), which start empty and grow.
 #pragma once
 
+#include "sparsecoord/augmented_state.hpp"
 #include "sparsecoord/rng.hpp"
 #include "sparsecoord/types.hpp"
 
@@ -14,23 +15,6 @@
 namespace sparsecoord {
 
 using ActionValues = std::array<double, kNumActions>;
-
-// An augmented state: the agent's own state plus the states of the partners it coordinates
-// with (partner[j] = s_j, or -1 when agent j is not part of it).
-struct AugmentedState {
-  int own = -1;
-  std::array<int, kMaxAgents> partner{-1, -1, -1, -1, -1, -1, -1, -1};
-
-  bool operator==(const AugmentedState& o) const { return own == o.own && partner == o.partner; }
-};
-
-struct AugmentedStateHash {
-  std::size_t operator()(const AugmentedState& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.own) * 0x9E3779B97F4A7C15ULL;
-    for (int s : k.partner) h = (h ^ static_cast<std::uint64_t>(s + 1)) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
 
 using AugmentedTable = std::unordered_map<AugmentedState, ActionValues, AugmentedStateHash>;
 

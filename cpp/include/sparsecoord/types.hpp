@@ -16,7 +16,7 @@ inline constexpr int kNumActions = 4;
 // The integer type of an action (an Action value, 0..kNumActions-1) wherever actions are passed
 // or kept: Game::step and VectorGame::step take arrays of it, the learners record it.
 using ActionIndex = int;
-inline constexpr int kMaxAgents = 8;
+inline constexpr int kMaxAgents = 64;
 // The largest magnitude of a reward (goal, wall, collision) and of the reward noise's spread:
 // sums over 10^9 steps of 10^9 episodes then stay far from overflow.
 inline constexpr double kMaxReward = 1e12;

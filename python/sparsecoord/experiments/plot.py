@@ -134,10 +134,10 @@ def draw_map(ax, layout, cell_points: float = 40.0) -> None:
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Rectangle
 
-    from sparsecoord.drawing import AGENT_COLOURS, WALL_COLOUR
+    from sparsecoord.drawing import WALL_COLOUR, agent_colour
 
     overlay = map_overlay(layout)
-    colours = [tuple(v / 255.0 for v in rgb) for rgb in AGENT_COLOURS]
+    colours = [tuple(v / 255.0 for v in agent_colour(i)) for i in range(layout.n_agents)]
     ax.imshow(overlay["walls"], interpolation="nearest", zorder=2)
     if overlay["thin_walls"]:
         ax.add_collection(LineCollection(overlay["thin_walls"], colors=[tuple(v / 255.0 for v in WALL_COLOUR)],
