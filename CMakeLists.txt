@@ -100,7 +100,8 @@ set_target_properties(sparsecoord_core PROPERTIES EXPORT_NAME core)
 target_include_directories(sparsecoord_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${SPARSECOORD_INSTALL_ROOT}include>)
-target_link_libraries(sparsecoord_core PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(sparsecoord_core PUBLIC Eigen3::Eigen Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(sparsecoord_core PRIVATE ${SPARSECOORD_WARNINGS} -Wpedantic)
   if(SPARSECOORD_WERROR)

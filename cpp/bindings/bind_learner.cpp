@@ -56,6 +56,7 @@ void bind_learner(nb::module_& m) {
       .value("paper", UpdateRule::Paper)
       .value("cq", UpdateRule::CQ)
       .value("cq_next_state", UpdateRule::CQNextState);
+  nb::enum_<GiveWay>(m, "GiveWay").value("none", GiveWay::None).value("lower_index", GiveWay::ToLowerIndex);
   nb::enum_<AugmentedInit>(m, "AugmentedInit").value("zero", AugmentedInit::Zero).value("local", AugmentedInit::Local)
       .value("partners", AugmentedInit::Partners);
 
@@ -68,7 +69,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("learn", &SamplingConfig::learn)
       .def_rw("alpha", &SamplingConfig::alpha)
       .def_rw("gamma", &SamplingConfig::gamma)
-      .def_rw("max_groups", &SamplingConfig::max_groups);
+      .def_rw("max_groups", &SamplingConfig::max_groups)
+      .def_rw("group_radius", &SamplingConfig::group_radius);
   nb::class_<DegreeConfig>(m, "DegreeConfig")
       .def(nb::init<>())
       .def_rw("gamma", &DegreeConfig::gamma)
@@ -95,7 +97,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("eval_every", &LearningConfig::eval_every)
       .def_rw("eval_each", &LearningConfig::eval_each)
       .def_rw("tie_scale", &LearningConfig::tie_scale)
-      .def_rw("augmented_tie_scale", &LearningConfig::augmented_tie_scale);
+      .def_rw("augmented_tie_scale", &LearningConfig::augmented_tie_scale)
+      .def_rw("give_way", &LearningConfig::give_way);
   nb::class_<DdlConfig>(m, "DdlConfig")
       .def(nb::init<>())
       .def_static("defaults", &DdlConfig::defaults)

@@ -100,7 +100,8 @@ double checked_tie_scale(const char* name, double scale) {
 nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Doubles>& local,
                       const std::vector<Integers>& keys, const std::vector<Doubles>& values, const Integers& pairs,
                       const Integers& related, const std::string& init, double tie_scale,
-                      double augmented_tie_scale, std::uint64_t root, std::int64_t episodes, bool record) {
+                      double augmented_tie_scale, const std::string& give_way, std::uint64_t root,
+                      std::int64_t episodes, bool record) {
   AgentTables tables = tables_of(game, local, keys, values);
   const auto coordination = make_coordination(coordination_kind(kind), game.n_agents(), game.n_states(),
                                               rows_of<4>(pairs, "pairs"), rows_of<2>(related, "related"));
@@ -110,6 +111,7 @@ nb::dict play_binding(Game& game, const std::string& kind, const std::vector<Dou
   config.unvisited = init == "zero" ? AugmentedInit::Zero : init == "local" ? AugmentedInit::Local : AugmentedInit::Partners;
   config.tie_scale = checked_tie_scale("tie_scale", tie_scale);
   config.augmented_tie_scale = checked_tie_scale("augmented_tie_scale", augmented_tie_scale);
+  config.give_way = bindings::give_way_of(give_way);
   std::vector<Trajectory> trajectories;
   const EpisodeRecords records = bindings::without_gil([&](const InterruptCheck& check) {
     return play_greedy(game, tables, *coordination, config, root, episodes, record ? &trajectories : nullptr, check);
@@ -128,7 +130,7 @@ void bind_policy(nb::module_& m) {
   m.attr("MAX_REPLAY_STEPS") = kMaxReplaySteps;
   m.def("play_greedy", &play_binding, "game"_a, "coordination"_a, "local_q"_a, "augmented_keys"_a,
         "augmented_values"_a, "pairs"_a, "related"_a, "init"_a, "tie_scale"_a,
-        "augmented_tie_scale"_a, "seed"_a, "episodes"_a, "record"_a = true,
+        "augmented_tie_scale"_a, "give_way"_a, "seed"_a, "episodes"_a, "record"_a = true,
         "Greedy episodes of a kept policy: with record, every step (no cycle detection, MAX_REPLAY_STEPS at "
         "most); without, only the per-episode records, a livelock cut short by the evaluation's cycle detection.");
 }

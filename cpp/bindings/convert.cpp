@@ -1,4 +1,5 @@
 #include "convert.hpp"
+#include "sparsecoord/errors.hpp"
 #include "support.hpp"
 
 #include <nanobind/stl/vector.h>
@@ -54,6 +55,14 @@ void add_augmented_tables(nb::dict& out, const AgentTables& tables) {
 }
 
 }  // namespace
+
+const char* give_way_name(GiveWay rule) { return rule == GiveWay::ToLowerIndex ? "lower_index" : "none"; }
+
+GiveWay give_way_of(const std::string& name) {
+  if (name == "none") return GiveWay::None;
+  if (name == "lower_index") return GiveWay::ToLowerIndex;
+  throw InputError("give_way must be 'none' or 'lower_index', got '" + name + "'");
+}
 
 nb::dict records_dict(const EpisodeRecords& r) {
   nb::dict out;
@@ -127,6 +136,7 @@ nb::dict learning_dict(const LearningResult& r) {
   out["evaluation_root"] = r.evaluation_root;
   out["tie_scale"] = r.tie_scale;
   out["augmented_tie_scale"] = r.augmented_tie_scale;
+  out["give_way"] = give_way_name(r.give_way);
   add_augmented_tables(out, r.tables);
   return out;
 }

@@ -10,6 +10,7 @@
 #include <nanobind/nanobind.h>
 
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -34,6 +35,9 @@ std::vector<std::int64_t> identified_counts(const Coordination& coordination, in
 NumpyArray<std::int64_t> coordinated_rows(const PairwiseCoordination& coordination);
 // degrees, coordinated_states, sampling_steps, sampling_seconds, identification_seconds.
 nanobind::dict identified_dict(const IdentifiedModel& model, int n_agents);
+// A give-way rule by its Python name ("none", "lower_index") and back (InputError naming the choices).
+const char* give_way_name(GiveWay rule);
+GiveWay give_way_of(const std::string& name);
 // learning, evaluation, augmented_entries, local_q, learning_seconds, evaluation_seconds, agent_steps.
 nanobind::dict learning_dict(const LearningResult& result);
 

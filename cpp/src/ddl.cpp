@@ -38,11 +38,11 @@ std::vector<GroundCost> ground_metrics(const Game& game, const std::vector<SoloM
 std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<SoloModel>& solo,
                                            IndividualKnowledge kind, std::int64_t solo_episodes, double gamma,
                                            std::uint64_t seed, const InterruptCheck& interrupted) {
+  if (kind == IndividualKnowledge::ValueIteration) return value_iterations(solo, gamma, 1e-10, 100000, interrupted);
   std::vector<MatrixRM> q;
   for (int i = 0; i < game.n_agents(); ++i) {
     switch (kind) {
       case IndividualKnowledge::ValueIteration:
-        q.push_back(value_iteration(solo[i], gamma, 1e-10, 100000, interrupted));
         break;
       case IndividualKnowledge::SoloQLearning: {
         SoloLearningConfig config;

@@ -75,6 +75,7 @@ class EpisodeRunner {
       tied_ = false;
       for (int i = 0; i < n_; ++i)
         actions_[i] = absorbed_before_[i] ? 0 : choose(i, learning ? config_.epsilon : 0.0, learning, policy);
+      if (config_.give_way == GiveWay::ToLowerIndex) give_way_to_lower_indices(learning);
       const std::int64_t step = game_.steps();
       game_.step(actions_.data());
       if (tied_) cycle_.forget();
@@ -227,6 +228,52 @@ class EpisodeRunner {
     }
     const double* local = tables_.local[agent].row(states_before_[agent]).data();
     return learning ? epsilon_greedy(local, epsilon, config_.tie_scale, policy) : greedy(local, config_.tie_scale, policy);
+  }
+
+  // GiveWay::ToLowerIndex (learner.hpp): agent by agent from the second, an action that could
+  // meet a lower-numbered agent still acting becomes the agent's best one that cannot (the
+  // first of equals: no random draw), where it has one.
+  void give_way_to_lower_indices(bool learning) {
+    for (int i = 1; i < n_; ++i) {
+      if (absorbed_before_[i] || gives_way_clear(i, actions_[i])) continue;
+      const ActionValues values = values_acted_on(i, learning);
+      int best = -1;
+      for (int a = 0; a < kNumActions; ++a)
+        if (gives_way_clear(i, a) && (best < 0 || values[a] > values[best])) best = a;
+      if (best >= 0) actions_[i] = best;
+    }
+  }
+
+  // Whether agent i's action cannot meet any lower-numbered agent still acting: its target
+  // is neither such an agent's cell nor a cell such an agent can enter. An action into a wall
+  // keeps i in place, clear unless the game makes standing agents collide too.
+  bool gives_way_clear(int i, int action) const {
+    const Layout& layout = game_.layout();
+    const int here = states_before_[i];
+    const int target = layout.neighbour[static_cast<std::size_t>(here)][static_cast<std::size_t>(action)];
+    if (target < 0 && !game_.options().standing_collisions) return true;
+    const int reached = target < 0 ? here : target;
+    for (int j = 0; j < i; ++j) {
+      if (absorbed_before_[j]) continue;
+      const int there = states_before_[j];
+      if (reached == there) return false;
+      for (const int next : layout.neighbour[static_cast<std::size_t>(there)])
+        if (next == reached) return false;
+    }
+    return true;
+  }
+
+  // The values agent i chooses by in the state the step begins in (see choose).
+  ActionValues values_acted_on(int agent, bool learning) {
+    const AgentView& v = view_[agent];
+    if (v.coordinated) {
+      if (learning) return entry(agent, v.key);
+      const auto it = tables_.augmented[agent].find(v.key);
+      return it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key, config_.unvisited);
+    }
+    ActionValues local{};
+    for (int a = 0; a < kNumActions; ++a) local[a] = tables_.local[agent](states_before_[agent], a);
+    return local;
   }
 
   int greedy(const double* values, double tie_scale, Rng& policy) {
@@ -384,6 +431,7 @@ LearningResult learn(Game& game, std::vector<MatrixRM> initial_q, const Coordina
   result.evaluation_root = derive_seed(seed, 1ULL << 62);
   result.tie_scale = config.tie_scale;
   result.augmented_tie_scale = config.augmented_tie_scale;
+  result.give_way = config.give_way;
   result.evaluation = play_greedy(game, result.tables, coordination, config, result.evaluation_root,
                                   config.eval_episodes, nullptr, interrupted);
   result.evaluation_seconds = clock.seconds();

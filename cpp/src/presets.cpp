@@ -24,6 +24,7 @@ LearningConfig paper_learning(LearningConfig learning) {
 
 // Algorithm 1 once, before learning, and no coordination from collisions.
 DdlConfig paper_identification(DdlConfig config) {
+  config.sampling.group_radius = kEveryPartner;
   config.reidentify_every = 0;
   config.coordinate_collisions = false;
   config.learning = paper_learning(config.learning);

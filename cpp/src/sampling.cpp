@@ -5,6 +5,7 @@
 #include "sparsecoord/qtable.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 namespace sparsecoord {
@@ -35,11 +36,18 @@ TransitionStats& grouped_at(SampleSet& set, AgentSamples& agent, std::uint64_t k
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
                  const std::vector<std::uint8_t>& absorbed_before, const std::vector<ActionIndex>& actions) {
   const int n = set.n_agents;
+  const std::vector<Cell>& cells = game.layout().cells;
+  auto near = [&](int i, int j) {
+    if (set.group_radius == kEveryPartner) return true;
+    const Cell& a = cells[static_cast<std::size_t>(before[i])];
+    const Cell& b = cells[static_cast<std::size_t>(before[j])];
+    return std::abs(a.row - b.row) + std::abs(a.col - b.col) <= set.group_radius;
+  };
   // Calls visit(key) for agent i's grouped statistic beside each other agent still acting
-  // (an absorbed partner influences nothing).
+  // (an absorbed partner influences nothing) and near enough.
   auto for_each_group = [&](int i, auto&& visit) {
     for (int j = 0; j < n; ++j)
-      if (j != i && !absorbed_before[j]) visit(GroupKey{before[i], j, before[j], actions[i]}.packed());
+      if (j != i && !absorbed_before[j] && near(i, j)) visit(GroupKey{before[i], j, before[j], actions[i]}.packed());
   };
   for (int i = 0; i < n; ++i)  // the step's lookups are all under way before the first is read
     if (!absorbed_before[i]) for_each_group(i, [&](std::uint64_t key) { set.agents[i].grouped.prefetch(key); });
@@ -64,6 +72,8 @@ void validate(const SamplingConfig& c) {
   probability(c.alpha, "alpha");
   if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
   if (c.max_groups < 1) throw InputError("max_groups must be >= 1, got " + std::to_string(c.max_groups));
+  if (c.group_radius < kEveryPartner)
+    throw InputError("group_radius must be >= 0 cells, or -1 for every partner, got " + std::to_string(c.group_radius));
 }
 
 void check_samplable(const Game& game) {
@@ -82,6 +92,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
   set.n_agents = n;
   set.n_states = game.n_states();
   set.max_groups = config.max_groups;
+  set.group_radius = config.group_radius;
   set.agents.resize(n);
   for (auto& agent : set.agents) {
     agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);

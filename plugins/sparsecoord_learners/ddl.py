@@ -30,6 +30,13 @@ SAMPLING_PARAMETERS: Dict[str, Param] = {p.name: p for p in (
           "the most grouped sample statistics (s_i, a_i, j, s_j), summed over the agents, that sampling "
           "and continued identification may keep; past it the run stops with EntryLimitExceeded (each "
           f"costs about {PEAK_BYTES_PER_GROUP} bytes of peak memory)", low=1),
+    Param("group_radius", _DEFAULTS.sampling.group_radius, "int",
+          "group agent i's samples under partner j only when j stood within this many cells (Manhattan "
+          "distance) of i before the step; -1: under every partner, as Algorithm 1 does (docs/scaling.md)",
+          low=-1,
+          why="agents more than 2 cells apart cannot meet in one step, so their grouped statistics hold the solo "
+              "model and sampling noise; with 16 agents on a 200x200 map they pass max_groups in sampling",
+          effect="EFFECT"),
     Param("metric", _DEFAULTS.metric.name, "choice", "ground metric of the Kantorovich term", choices=METRICS),
     Param("min_samples", _DEFAULTS.degree.min_samples, "int",
           "samples an action needs under a group to count in eq. (4)", low=1),
@@ -45,6 +52,7 @@ SAMPLING_FIELDS: Dict[str, Field] = {
     "epsilon_decay": field("sampling.epsilon_decay"),
     "epsilon_min": field("sampling.epsilon_min"),
     "max_groups": field("sampling.max_groups"),
+    "group_radius": field("sampling.group_radius"),
     "metric": enum_field(core.GroundMetric, "metric"),
     "min_samples": field("degree.min_samples"),
     "tau": field("tau"),
@@ -92,7 +100,7 @@ def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
     knowledge = () if no_prior else (learning_parameter("knowledge"), learning_parameter("solo_episodes"))
     templates = knowledge + tuple(SAMPLING_PARAMETERS.values()) + _DDL_ONLY + tuple(
         learning_parameter(name) for name in ("alpha", "gamma", "epsilon", "augmented_init", "unvisited",
-                                              "average_last", "max_entries"))
+                                              "average_last", "max_entries", "give_way"))
     presets = (core.DdlConfig.ni_defaults(), core.DdlConfig.ni_paper()) if no_prior else (
         core.DdlConfig.defaults(), core.DdlConfig.paper())
     return declare(templates, DDL_FIELDS, *presets)

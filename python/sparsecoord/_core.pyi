@@ -232,6 +232,11 @@ class UpdateRule(enum.Enum):
 
     cq_next_state = 2
 
+class GiveWay(enum.Enum):
+    none = 0
+
+    lower_index = 1
+
 class AugmentedInit(enum.Enum):
     zero = 0
 
@@ -289,6 +294,12 @@ class SamplingConfig:
 
     @max_groups.setter
     def max_groups(self, arg: int, /) -> None: ...
+
+    @property
+    def group_radius(self) -> int: ...
+
+    @group_radius.setter
+    def group_radius(self, arg: int, /) -> None: ...
 
 class DegreeConfig:
     def __init__(self) -> None: ...
@@ -424,6 +435,12 @@ class LearningConfig:
 
     @augmented_tie_scale.setter
     def augmented_tie_scale(self, arg: float, /) -> None: ...
+
+    @property
+    def give_way(self) -> GiveWay: ...
+
+    @give_way.setter
+    def give_way(self, arg: GiveWay, /) -> None: ...
 
 class DdlConfig:
     def __init__(self) -> None: ...
@@ -831,7 +848,7 @@ def report_progress(phase: str, done: int, total: int) -> None:
 
 MAX_REPLAY_STEPS: int = 5000000
 
-def play_greedy(game: Game, coordination: str, local_q: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_keys: Sequence[Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_values: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], pairs: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], related: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], init: str, tie_scale: float, augmented_tie_scale: float, seed: int, episodes: int, record: bool = True) -> dict:
+def play_greedy(game: Game, coordination: str, local_q: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_keys: Sequence[Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], augmented_values: Sequence[Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C', device='cpu', writable=False)]], pairs: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], related: Annotated[NDArray[numpy.int64], dict(shape=(None, None), order='C', device='cpu', writable=False)], init: str, tie_scale: float, augmented_tie_scale: float, give_way: str, seed: int, episodes: int, record: bool = True) -> dict:
     """
     Greedy episodes of a kept policy: with record, every step (no cycle detection, MAX_REPLAY_STEPS at most); without, only the per-episode records, a livelock cut short by the evaluation's cycle detection.
     """

@@ -16,7 +16,7 @@ from sparsecoord.game import Game, check_int, check_seed, make_game
 from sparsecoord.limits import MAX_COUNT, PEAK_BYTES_PER_ENTRY
 from sparsecoord.params import Param, check_preset, resolve
 from sparsecoord.plugins import blamed_on_plugin
-from sparsecoord.policy import CoordinationKind, policy_from_core
+from sparsecoord.policy import GIVE_WAY_RULES, CoordinationKind, policy_from_core
 from sparsecoord.results import RunResult, checkpoint_table, episode_table
 
 
@@ -122,6 +122,12 @@ LEARNING_PARAMETERS: Dict[str, Param] = {p.name: p for p in (
               "has just dipped below a wall bump, and the greedy policy pushes against the wall for good",
           effect="last episode's values: about 1 run in 450 is stuck although the policies 50 episodes "
                  "before and after reach the goal; averaged: 1 in 5,760 (docs/fidelity.md)"),
+    Param("give_way", _LEARNING.give_way.name, "choice",
+          "symmetry breaking (not in the paper): with 'lower_index' an agent gives way to every agent of "
+          "lower index still acting, replacing an action whose target that agent could also reach in one "
+          "step by its best action that cannot meet it (into a wall: staying put), while learning and in "
+          "greedy play; 'none': every agent acts on its own values (docs/scaling.md)",
+          choices=GIVE_WAY_RULES),
     Param("max_entries", _LEARNING.max_entries, "int",
           "the most augmented entries, summed over the agents, learning may create; past it the run "
           f"stops with EntryLimitExceeded (each entry costs about {PEAK_BYTES_PER_ENTRY} bytes of peak "
@@ -139,6 +145,7 @@ LEARNING_FIELDS: Dict[str, Field] = {
     "unvisited": enum_field(_core.AugmentedInit, "learning.unvisited"),
     "average_last": field("learning.average_last"),
     "max_entries": field("learning.max_entries"),
+    "give_way": enum_field(_core.GiveWay, "learning.give_way"),
 }
 
 

@@ -27,6 +27,9 @@ CoordinationKind = Literal["none", "pairwise", "joint", "full_joint"]
 COORDINATION_KINDS = ("none", "pairwise", "joint", "full_joint")
 #: what greedy play may act on in a coordinated state learning never entered (``unvisited``)
 UNVISITED = ("zero", "local", "partners")
+#: who gives way to whom in greedy play (and learning): nobody, or to every lower-numbered agent
+GIVE_WAY_RULES = ("none", "lower_index")
+GiveWayRule = Literal["none", "lower_index"]
 #: the most greedy episodes one ``play`` call records
 MAX_REPLAY_EPISODES = 10_000
 #: the most steps one ``play`` call records, its episodes' steps summed (the core's bound)
@@ -79,6 +82,8 @@ class Policy:
     #: docs/learners.md, "Greedy ties")
     tie_scale: float = LEARNED_TIE_SCALE
     augmented_tie_scale: float = LEARNED_TIE_SCALE
+    #: the give-way rule the run learned under and greedy play keeps (``learner.py``, ``give_way``)
+    give_way: GiveWayRule = "none"
 
     @property
     def n_agents(self) -> int:
@@ -131,7 +136,7 @@ class Policy:
             [np.ascontiguousarray(k, dtype=np.int64) for k in self.augmented_keys],
             [np.ascontiguousarray(v, dtype=np.float64) for v in self.augmented_values],
             _rows(self.pairs, 4), _rows(self.related, 2), self.init, self.tie_scale, self.augmented_tie_scale,
-            root, episodes, record=record)
+            self.give_way, root, episodes, record=record)
         return raw
 
     @classmethod
@@ -139,7 +144,7 @@ class Policy:
                       learner: str = "python", coordination: Optional[CoordinationKind] = None,
                       pairs: Any = None, related: Any = None, init: str = "local", evaluation_seed: int = 0,
                       tie_scale: float = LEARNED_TIE_SCALE,
-                      augmented_tie_scale: float = LEARNED_TIE_SCALE) -> "Policy":
+                      augmented_tie_scale: float = LEARNED_TIE_SCALE, give_way: str = "none") -> "Policy":
         """A policy from a Python learner's tables, to evaluate (``evaluate``), keep
         (``RunResult.policy``) and replay.
 
@@ -154,7 +159,8 @@ class Policy:
         ``pairwise`` with ``pairs``, ``joint`` with ``related``, ``full_joint`` with neither.
         ``evaluation_seed``: the seed ``evaluate`` and ``play`` start from by default (derive it
         from the run's seed). The tie scales: below which magnitude greedy ties are absolute
-        (1 for tables learned from zero; docs/learners.md, "Greedy ties")."""
+        (1 for tables learned from zero; docs/learners.md, "Greedy ties"). ``give_way``: ``none``,
+        or ``lower_index`` for an agent to give way to every lower-numbered agent still acting."""
         n, states = game.n_agents, game.n_states[0]
         tables = [np.array(q, dtype=np.float64) for q in (local_q if not isinstance(local_q, np.ndarray)
                                                           or local_q.ndim == 3 else [local_q])]
@@ -172,6 +178,8 @@ class Policy:
             raise ValueError(f"coordination must be one of {', '.join(COORDINATION_KINDS)}, got {coordination!r}")
         if init not in UNVISITED:
             raise ValueError(f"init must be one of {', '.join(UNVISITED)}, got {init!r}")
+        if give_way not in GIVE_WAY_RULES:
+            raise ValueError(f"give_way must be one of {', '.join(GIVE_WAY_RULES)}, got {give_way!r}")
         if (pairs is not None and coordination != "pairwise") or (related is not None and coordination != "joint"):
             raise ValueError(f"coordination {coordination!r} takes no {'pairs' if pairs is not None else 'related'} "
                              "rows (pairs: 'pairwise', related: 'joint')")
@@ -180,7 +188,8 @@ class Policy:
                    local_q=tables, augmented_keys=keys, augmented_values=values, pairs=pairs_rows,
                    related=related_rows, evaluation_seed=check_seed(evaluation_seed),
                    tie_scale=_tie_scale("tie_scale", tie_scale),
-                   augmented_tie_scale=_tie_scale("augmented_tie_scale", augmented_tie_scale))
+                   augmented_tie_scale=_tie_scale("augmented_tie_scale", augmented_tie_scale),
+                   give_way=give_way)  # type: ignore[arg-type]
 
     # -- as arrays (for saving) ---------------------------------------------------------------
     def arrays(self) -> Dict[str, Any]:
@@ -188,6 +197,7 @@ class Policy:
         out: Dict[str, Any] = {"learner": self.learner, "game": self.game, "coordination": self.coordination,
                                "init": self.init, "evaluation_seed": np.uint64(self.evaluation_seed),
                                "tie_scale": self.tie_scale, "augmented_tie_scale": self.augmented_tie_scale,
+                               "give_way": self.give_way,
                                "pairs": self.pairs, "related": self.related}
         for i in range(self.n_agents):
             out[f"local_q/{i}"] = self.local_q[i]
@@ -214,7 +224,8 @@ class Policy:
                        related=np.asarray(arrays["related"], dtype=np.int64).reshape(-1, 2),
                        evaluation_seed=check_seed(int(arrays["evaluation_seed"])),
                        tie_scale=_scale(arrays, "tie_scale"),
-                       augmented_tie_scale=_scale(arrays, "augmented_tie_scale"))
+                       augmented_tie_scale=_scale(arrays, "augmented_tie_scale"),
+                       give_way=_give_way(arrays))
         except (KeyError, ValueError, TypeError) as exc:
             raise ValueError(f"{where}: not a saved policy ({exc})") from exc
 
@@ -234,7 +245,8 @@ def policy_from_core(learner: str, game: Game, raw: Mapping[str, Any], coordinat
                   augmented_keys=[np.asarray(k, dtype=np.int64).reshape(-1, n + 1) for k in raw["augmented_keys"]],
                   augmented_values=[np.asarray(v, dtype=np.float64).reshape(-1, 4) for v in raw["augmented_values"]],
                   pairs=pairs, related=related, evaluation_seed=int(raw["evaluation_root"]),
-                  tie_scale=float(raw["tie_scale"]), augmented_tie_scale=float(raw["augmented_tie_scale"]))
+                  tie_scale=float(raw["tie_scale"]), augmented_tie_scale=float(raw["augmented_tie_scale"]),
+                  give_way=raw["give_way"])
 
 
 def evaluate_greedy(game: Game, policy: Union[Policy, Any], joint: Optional[JointTables] = None, *, episodes: int,
@@ -290,9 +302,17 @@ def _scale(arrays: Mapping[str, Any], key: str) -> float:
     return float(arrays[key]) if key in arrays else LEARNED_TIE_SCALE
 
 
+def _give_way(arrays: Mapping[str, Any]) -> GiveWayRule:
+    """A saved policy's give-way rule (files written before it existed: none)."""
+    rule = str(arrays["give_way"]) if "give_way" in arrays else "none"
+    if rule not in GIVE_WAY_RULES:
+        raise ValueError(f"give_way {rule!r}")
+    return rule  # type: ignore[return-value]
+
+
 def _rows(rows: np.ndarray, width: int) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(rows, dtype=np.int64).reshape(-1, width))
 
 
-__all__ = ["COORDINATION_KINDS", "CoordinationKind", "Episode", "JointTables", "MAX_REPLAY_EPISODES", "Policy",
+__all__ = ["COORDINATION_KINDS", "CoordinationKind", "Episode", "GIVE_WAY_RULES", "GiveWayRule", "JointTables", "MAX_REPLAY_EPISODES", "Policy",
            "evaluate_greedy", "policy_from_core"]

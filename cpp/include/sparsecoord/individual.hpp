@@ -8,6 +8,7 @@
 #include "sparsecoord/types.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace sparsecoord {
 
@@ -16,6 +17,14 @@ namespace sparsecoord {
 // from 1 up; throws SolverError after max_iter). Polls `interrupted` after every sweep.
 MatrixRM value_iteration(const SoloModel& model, double gamma, double tolerance = 1e-10,
                          int max_iterations = 100000, const InterruptCheck& interrupted = {});
+
+// value_iteration for every model, on up to `threads` threads (0: one per core) when the
+// models are large enough for threads to pay (kParallelStates states); the same numbers as
+// one after the other. Only the calling thread polls `interrupted`.
+inline constexpr int kParallelStates = 10000;
+std::vector<MatrixRM> value_iterations(const std::vector<SoloModel>& models, double gamma, double tolerance,
+                                       int max_iterations, const InterruptCheck& interrupted = {},
+                                       unsigned threads = 0);
 
 struct SoloLearningConfig {
   std::int64_t episodes = 1000;

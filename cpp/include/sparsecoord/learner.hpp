@@ -22,6 +22,17 @@ enum class UpdateRule {
                 // augmented entry when the next state is in coordination (else the local Q)
 };
 
+// Symmetry breaking between agents that see the same joint state (not in the paper): two
+// agents sharing a cell, or about to meet, have learned nearly the same values and move
+// together into a collision. With ToLowerIndex an agent gives way to every agent of lower
+// index still acting: an action whose target is that agent's cell, or a cell it can enter
+// in one step, is replaced by the agent's best action whose target is neither (an action into
+// a wall keeps it in place, which no mover can collide with where agents may share a cell).
+enum class GiveWay {
+  None,         // every agent acts on its own values (the paper)
+  ToLowerIndex  // priority by agent index
+};
+
 enum class AugmentedInit {
   Zero,      // Algorithm 2, line 16
   Local,     // copy Q_i(s_i, .) (CQ-learning's choice)
@@ -73,6 +84,7 @@ struct LearningConfig {
   // ddl.hpp).
   double tie_scale = kLearnedTieScale;            // the local Q
   double augmented_tie_scale = kLearnedTieScale;  // the augmented entries
+  GiveWay give_way = GiveWay::None;  // while learning and in greedy play alike
 };
 
 // How many of the final learning episodes average_last averages over.
@@ -151,8 +163,9 @@ struct LearningResult {
   double evaluation_seconds = 0.0;
   std::int64_t agent_steps = 0;  // learning phase, summed over acting agents
   std::uint64_t evaluation_root = 0;  // the seed play_greedy got for the evaluation
-  double tie_scale = kLearnedTieScale;  // the config's two, which replays of the policy need
+  double tie_scale = kLearnedTieScale;  // the config's two, and its give-way rule, which replays of the policy need
   double augmented_tie_scale = kLearnedTieScale;
+  GiveWay give_way = GiveWay::None;
 };
 
 // Runs learning then greedy evaluation. Episode e of learning uses the game seed

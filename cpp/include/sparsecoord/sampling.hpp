@@ -27,6 +27,10 @@ inline constexpr int kPeakBytesPerGroup = 105;
 // The default bound on grouped statistics: 20 million keep them near 2 GB.
 inline constexpr std::int64_t kDefaultMaxGroups = 20'000'000;
 
+// SamplingConfig::group_radius: every partner (the paper), or those that could meet in one step.
+inline constexpr int kEveryPartner = -1;
+inline constexpr int kInteractionRadius = 2;
+
 struct SampleSet {
   int n_agents = 0;
   int n_states = 0;
@@ -39,6 +43,7 @@ struct SampleSet {
   // EntryLimitExceeded.
   std::int64_t groups = 0;
   std::int64_t max_groups = kDefaultMaxGroups;
+  int group_radius = kEveryPartner;  // SamplingConfig::group_radius
 };
 
 struct SamplingConfig {
@@ -51,6 +56,12 @@ struct SamplingConfig {
   double gamma = 0.9;
   std::int64_t max_groups = kDefaultMaxGroups;  // SampleSet::max_groups
   double tie_scale = kLearnedTieScale;  // greedy ties (qtable.hpp); set from the knowledge sampled with
+  // Agent i's sample is grouped under partner j only when j stood within this many cells
+  // (Manhattan distance) of i before the step; kEveryPartner groups it under every partner, as
+  // Algorithm 1 does. Two agents farther apart than 2 cannot meet in one step, so their grouped
+  // statistics hold the solo model plus sampling noise; they are most of the statistics with
+  // many agents on a large map (docs/scaling.md).
+  int group_radius = kInteractionRadius;
 };
 
 void validate(const SamplingConfig& config);
