@@ -2,8 +2,8 @@
 (2 agents) and as the number of agents grows (a fixed map), with each run's final steps and
 collisions, so speed is not bought with failure.
 
-    python benchmarks/bench_scaling.py [--family rooms] [--sides 10,20,40,70,100] [--agents 2,4,6,8]
-                                       [--agent-side 30] [--learners ddl,ddl-ni,cq,mtga,jsq,iql]
+    python benchmarks/bench_scaling.py [--family rooms] [--sides 10,20,40,70,100,140,200] [--agents 2,4,8,12,16]
+                                       [--agent-side 60] [--learners ddl,ddl-ni,cq,mtga,jsq,iql]
                                        [--episodes 1000] [--eval-episodes 100] [--time-limit 60]
                                        [--set KEY=VALUE] [--workers 2] [--out docs/scaling-tables.md] [--plots docs]
 
@@ -139,12 +139,13 @@ def exponents(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], bas
     return "\n".join(lines)
 
 
-def triples_table(rows: List[Dict[str, Any]], learners: Sequence[str]) -> str:
+def triples_table(rows: List[Dict[str, Any]], learners: Sequence[str], baseline: float) -> str:
     """Each finished run's time against the (agent, state, partner, partner state) triples it
     observed, per phase, and the growth of total and identification time in them."""
     lines = ["| learner | map | triples | sampling s | identification s | learning s | wall s |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
-    growth = ["| learner | wall time ~ triples^k | identification time ~ triples^k | runs |", "| --- | --- | --- | --- |"]
+    growth = ["| learner | wall time ~ triples^k | identification time ~ triples^k | memory above baseline ~ triples^k | runs |",
+              "| --- | --- | --- | --- | --- |"]
     for learner in learners:
         done = sorted((r for r in rows if r["learner"] == learner and r.get("ok") and r.get("triples")),
                       key=lambda r: r["triples"])
@@ -158,7 +159,9 @@ def triples_table(rows: List[Dict[str, Any]], learners: Sequence[str]) -> str:
         x = [r["triples"] for r in done]
         fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
         identification = slope(x, [max(1e-4, r["phases"].get("identification_seconds", 0)) for r in done])
-        growth.append(f"| {learner} | {fmt(slope(x, [r['seconds'] for r in done]))} | {fmt(identification)} | {len(done)} |")
+        memory = slope(x, [max(1.0, r["peak_mb"] - baseline) for r in done])
+        growth.append(f"| {learner} | {fmt(slope(x, [r['seconds'] for r in done]))} | {fmt(identification)} | "
+                      f"{fmt(memory)} | {len(done)} |")
     return "\n".join(lines) + "\n\n" + "\n".join(growth)
 
 
@@ -170,7 +173,7 @@ def plot(rows: List[Dict[str, Any]], key: str, learners: Sequence[str], path: Pa
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for learner in learners:
-        done = [r for r in rows if r["learner"] == learner and r.get("ok")]
+        done = sorted((r for r in rows if r["learner"] == learner and r.get("ok")), key=lambda r: r[key])
         if done:
             axes[0].loglog([r[key] for r in done], [r["seconds"] for r in done], "o-", label=learner)
             axes[1].loglog([r[key] for r in done], [r["peak_mb"] for r in done], "o-", label=learner)
@@ -195,9 +198,9 @@ def _assignment(text: str) -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--family", default="rooms")
-    parser.add_argument("--sides", default="10,20,40,70,100")
-    parser.add_argument("--agents", default="2,4,6,8")
-    parser.add_argument("--agent-side", type=int, default=30)
+    parser.add_argument("--sides", default="10,20,40,70,100,140,200")
+    parser.add_argument("--agents", default="2,4,8,12,16")
+    parser.add_argument("--agent-side", type=int, default=60)
     parser.add_argument("--learners", default="ddl,ddl-ni,cq,mtga,jsq,iql")
     parser.add_argument("--episodes", type=int, default=1_000)
     parser.add_argument("--eval-episodes", type=int, default=100)
@@ -238,7 +241,7 @@ def main() -> int:
         exponents([{**r, "cells": r["cells"]} for r in cells_rows], "cells", learners, baseline),
         f"### Agents ({args.family}-{args.agent_side}x{args.agent_side})", table(agents, "agents", "agents"),
         exponents(agents, "agents", learners, baseline),
-        "### Time against observed triples (every run above that samples)", triples_table(sizes + agents, learners)]
+        "### Time against observed triples (every run above that samples)", triples_table(sizes + agents, learners, baseline)]
         + ([f"### DDL's identification as sampling grows ({args.triples_map}, seed {args.seed})",
             identification_table(sweep, args.triples_map, baseline)] if sweep else [])) + "\n"
     if args.out:
@@ -248,6 +251,9 @@ def main() -> int:
         plot(cells_rows, "cells", learners, Path(args.plots) / "scaling-cells.png", "2 agents, growing rooms maps")
         plot(agents, "agents", learners, Path(args.plots) / "scaling-agents.png",
              f"{args.family}-{args.agent_side}x{args.agent_side}, growing agents")
+        sampled = [r for r in sizes + agents if r.get("ok") and r.get("triples")]
+        plot(sampled, "triples", learners, Path(args.plots) / "scaling-triples.png",
+             "every run that samples, against the (agent, state, partner, partner state) triples it observed")
     return 0
 
 

@@ -177,8 +177,9 @@ def test_the_ungrouped_degree_pools_every_sample_of_a_state(name):
     """Each of agent i's samples falls in at most one group (j, s_j) per partner j (none once
     j is at its goal: an absorbed partner influences nothing), so the grouped samples of one
     partner, summed over its states, are at most the pooled samples of s_i, and all of them
-    while no agent has arrived."""
-    table = sparsecoord.degrees(sparsecoord.make_game(name, rho=0.8), seed=4, sampling_episodes=60)
+    while no agent has arrived. Under the paper's rule, which groups a sample under every
+    partner (group_radius -1)."""
+    table = sparsecoord.degrees(sparsecoord.make_game(name, rho=0.8), seed=4, sampling_episodes=60, group_radius=-1)
     pooled = table.ungrouped
     assert len(pooled["degree"]) > 0 and np.all(pooled["degree"] >= 0)
     for agent, state, samples in zip(pooled["agent"], pooled["state"], pooled["samples"]):

@@ -64,7 +64,7 @@ except KeyboardInterrupt:
 
 @pytest.fixture(scope="module")
 def snake_file(tmp_path_factory):
-    """A corridor 20,000 cells long: value iteration takes about 20 s on it."""
+    """A corridor 20,000 cells long: value iteration at gamma 0.9999 takes over 10 s on it."""
     from conftest import layout_text, snake_rows
 
     path = tmp_path_factory.mktemp("snake") / "snake.txt"
@@ -75,7 +75,7 @@ def snake_file(tmp_path_factory):
 @given(phase=st.sampled_from(["value iteration", "solo Q-learning"]), delay=st.sampled_from([0.5, 1.5]))
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 def test_ctrl_c_stops_every_set_up_phase_promptly(snake_file, phase, delay):
-    learner, game, params = (("iql", snake_file, {}) if phase == "value iteration" else
+    learner, game, params = (("iql", snake_file, {"gamma": 0.9999}) if phase == "value iteration" else
                              ("cq", "CMU", {"knowledge": "solo_q_learning", "solo_episodes": 10**9}))
     script = SET_UP.format(learner=learner, game=game, params=params)
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -23,8 +23,11 @@ class AugmentedState {
   int own = -1;
 
   AugmentedState() : heap_(nullptr) {}
-  AugmentedState(const AugmentedState& o) : own(o.own) { assign(o.data(), o.size_); }
-  AugmentedState(AugmentedState&& o) noexcept : own(o.own) { take(o); }
+  AugmentedState(const AugmentedState& o) : own(o.own), heap_(nullptr) { assign(o.data(), o.size_); }
+  AugmentedState(AugmentedState&& o) noexcept : heap_(nullptr) {
+    own = o.own;
+    take(o);
+  }
   AugmentedState& operator=(const AugmentedState& o) {
     if (this != &o) {
       own = o.own;
