@@ -7,6 +7,9 @@ the greedy outcome beside them (every agent's reach, collisions per episode).
                                              [--eval-episodes 100] [--set KEY=VALUE] [--time-limit 300]
                                              [--out docs/scaling-targets.md] [--json FILE]
 
+docs/scaling.md's two tables come from ``--out docs/scaling-targets.md`` and from
+``--set give_way=lower_index --out docs/scaling-targets-give-way.md``.
+
 Map ``FAMILY-RxC-aN`` with map seed k is ``FAMILY-RxC-aN-sk``, run with ``--seed 100+k`` (the map
 and the run seeds both vary). Runs are one after the other: on 2 cores a second run beside the
 first would slow both. A run that fails (a refusal, the time limit) is a row with its reason.

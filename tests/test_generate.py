@@ -100,3 +100,12 @@ def test_list_shows_the_families(capsys):
     import json
 
     assert {f["name"] for f in json.loads(capsys.readouterr().out)["families"]} >= {"rooms", "corridors", "warehouse"}
+
+
+def test_a_map_of_64_agents_is_generated_played_and_learned_on():
+    game = make_game("warehouse-40x40-a64-s2", rho=0.8, sigma=-10.0)
+    assert game.n_agents == 64 and len(set(game.layout.starts)) == 64
+    run = train("ddl", game, seed=1, episodes=5, eval_episodes=2, sampling_episodes=3)
+    assert len(run.summary["reached"]) == 64
+    replayed = run.policy.evaluate(game, episodes=2)
+    np.testing.assert_array_equal(replayed["steps"], run.evaluation["steps"])

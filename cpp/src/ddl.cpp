@@ -41,21 +41,15 @@ std::vector<MatrixRM> individual_knowledge(const Game& game, const std::vector<S
   if (kind == IndividualKnowledge::ValueIteration) return value_iterations(solo, gamma, 1e-10, 100000, interrupted);
   std::vector<MatrixRM> q;
   for (int i = 0; i < game.n_agents(); ++i) {
-    switch (kind) {
-      case IndividualKnowledge::ValueIteration:
-        break;
-      case IndividualKnowledge::SoloQLearning: {
-        SoloLearningConfig config;
-        config.episodes = solo_episodes;
-        config.gamma = gamma;
-        q.push_back(solo_q_learning(game.layout(), i, game.options().rho, game.reward_rule(), config,
-                                    derive_seed(seed, static_cast<std::uint64_t>(i)), interrupted));
-        break;
-      }
-      case IndividualKnowledge::Sampling:
-        q.push_back(MatrixRM::Zero(game.n_states(), kNumActions));
-        break;
+    if (kind == IndividualKnowledge::Sampling) {  // learned while sampling (DDL-NI), from zero
+      q.push_back(MatrixRM::Zero(game.n_states(), kNumActions));
+      continue;
     }
+    SoloLearningConfig config;
+    config.episodes = solo_episodes;
+    config.gamma = gamma;
+    q.push_back(solo_q_learning(game.layout(), i, game.options().rho, game.reward_rule(), config,
+                                derive_seed(seed, static_cast<std::uint64_t>(i)), interrupted));
   }
   return q;
 }

@@ -1,4 +1,4 @@
-// The grid-world Markov game: N agents (1-8) on one layout, stepping together.
+// The grid-world Markov game: N agents (1-64) on one layout, stepping together.
 //
 // Dynamics (paper §4.1; docs/dynamics.md has the full rules):
 // - each active agent's move succeeds with probability rho, otherwise it stays;
