@@ -154,3 +154,24 @@ def test_holm_adjustment_follows_its_definition(p):
         running = max(running, min(1.0, (m - rank) * p[index]))
         expected[index] = running
     assert np.allclose(adjusted, expected) and np.all(adjusted >= np.asarray(p) - 1e-15)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(finite, min_size=2, max_size=12), st.integers(0, 2**32 - 1), st.integers(1, 500))
+def test_the_bootstrap_interval_is_the_one_drawn_afresh_for_each_sample(values, seed, resamples):
+    """The shared index matrix gives bit for bit the interval of a generator seeded anew."""
+    array = np.asarray(values)
+    index = np.random.default_rng(seed).integers(0, array.size, size=(resamples, array.size))
+    tail = (1.0 - 0.95) / 2.0  # as the interval computes it (not exactly 0.025)
+    expected = np.quantile(array[index].mean(axis=1), [tail, 1.0 - tail])
+    for _ in range(2):  # the second call reads the cached matrix
+        assert bootstrap_ci(values, seed=seed, resamples=resamples) == (float(expected[0]), float(expected[1]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-1e3, 1e3), st.one_of(st.floats(0.5, 1e4), st.just(math.inf)))
+def test_the_t_tails_are_scipys_bit_for_bit(x, dof):
+    from sparsecoord.experiments.stats import _t_cdf, _t_sf
+
+    assert _t_sf(x, dof) == float(scipy_stats.t.sf(x, dof))
+    assert _t_cdf(x, dof) == float(scipy_stats.t.cdf(x, dof))

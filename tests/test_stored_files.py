@@ -212,3 +212,33 @@ def test_another_process_holding_the_directory_is_refused_until_it_ends(tmp_path
     with ResultsStore(tmp_path).writing():
         pass
     assert not (tmp_path / ".lock").exists()
+
+
+arrays = st.dictionaries(st.sampled_from(["arps", "collisions", "steps", "meta", "a.b"]),
+                         st.one_of(st.integers(0, 6).map(lambda n: np.arange(n, dtype=np.float64).reshape(-1, 1)),
+                                   st.integers(1, 5).map(lambda n: np.ones((n, 3), dtype=np.int32)),
+                                   st.text(max_size=8).map(np.array)), max_size=4)
+
+
+@given(arrays, st.booleans(), st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_read_arrays_reads_what_numpy_load_reads(tmp_path_factory, stored, compressed, some):
+    path = tmp_path_factory.mktemp("arrays") / "curves.npz"
+    (np.savez_compressed if compressed else np.savez)(path, **stored)
+    names = ["arps", "missing", "a.b"] if some else None
+    got = archive.read_arrays(path, "curves file", names=names)
+    with np.load(path, allow_pickle=False) as data:
+        expected = {k: data[k] for k in (data.files if names is None else [n for n in names if n in data.files])}
+    assert list(got) == list(expected)
+    for key, value in expected.items():
+        assert got[key].dtype == value.dtype and np.array_equal(got[key], value)
+
+
+def test_an_archive_member_that_is_no_array_or_a_pickle_is_damaged(tmp_path):
+    path = tmp_path / "curves.npz"
+    path.write_bytes(zipped({"arps.npy": b"not an array"}))
+    with pytest.raises(ValueError, match=r"curves.npz: damaged curves file \(ValueError"):
+        archive.read_arrays(path, "curves file")
+    np.savez(path, objects=np.array([{"a": 1}], dtype=object))
+    with pytest.raises(ValueError, match=r"curves.npz: damaged curves file \(ValueError: .*pickle"):
+        archive.read_arrays(path, "curves file")

@@ -26,24 +26,42 @@ def read_arrays(path: Union[str, "os.PathLike[str]"], what: str, limit: Optional
     check_regular_file(source, what)
     try:
         with open(source, "rb") as handle:
-            zipped = handle.read(2) == b"PK"
-        if not zipped:
-            raise ValueError(f"{source}: not a {what} (not an .npz archive)")
-        with zipfile.ZipFile(source) as archive:
-            inflated = sum(member.file_size for member in archive.infolist())
+            if handle.read(2) != b"PK":
+                raise ValueError(f"{source}: not a {what} (not an .npz archive)")
+            handle.seek(0)
+            with zipfile.ZipFile(handle) as archive:  # one read of the directory, for the check and the arrays
+                members = archive.infolist()
+                inflated = sum(member.file_size for member in members)
+                if inflated > limit:
+                    raise ValueError(f"{source}: the {what} would inflate to {inflated:,} bytes, more than the "
+                                     f"{limit:,} allowed (sparsecoord.limits.MAX_ARCHIVE_BYTES)")
+                return _arrays(archive, members, names)
+    except _Damaged as exc:
+        raise ValueError(f"{source}: damaged {what} ({exc})") from None
     except (zipfile.BadZipFile, EOFError) as exc:
         raise ValueError(f"{source}: damaged {what} ({_reason(exc)})") from None
     except OSError as exc:
         raise ValueError(f"{source}: cannot read the {what} ({exc.strerror or exc})") from None
-    if inflated > limit:
-        raise ValueError(f"{source}: the {what} would inflate to {inflated:,} bytes, more than the "
-                         f"{limit:,} allowed (sparsecoord.limits.MAX_ARCHIVE_BYTES)")
-    try:
-        with np.load(source, allow_pickle=False) as data:
-            wanted = data.files if names is None else [key for key in names if key in data.files]
-            return {key: data[key] for key in wanted}
-    except Exception as exc:  # a damaged member: numpy and zipfile raise several kinds
-        raise ValueError(f"{source}: damaged {what} ({_reason(exc)})") from None
+
+
+def _arrays(archive: zipfile.ZipFile, members: Iterable[zipfile.ZipInfo],
+            names: Optional[Iterable[str]]) -> Dict[str, np.ndarray]:
+    """The arrays of ``archive`` (named as numpy.load names them: without ``.npy``), or those
+    of ``names`` it holds, read as numpy.load reads them, pickles refused."""
+    by_key = {m.filename[:-4] if m.filename.endswith(".npy") else m.filename: m for m in members}
+    wanted = list(by_key) if names is None else [key for key in names if key in by_key]
+    out = {}
+    for key in wanted:
+        try:
+            with archive.open(by_key[key]) as member:
+                out[key] = np.lib.format.read_array(member, allow_pickle=False)
+        except Exception as exc:  # a damaged member: numpy and zipfile raise several kinds
+            raise _Damaged(_reason(exc)) from None
+    return out
+
+
+class _Damaged(ValueError):
+    """A member that does not read as an array (the caller names the file)."""
 
 
 def check_regular_file(path: Path, what: str) -> None:

@@ -165,8 +165,9 @@ class RunEvidence:
         self.peaks = {measure: {g: np.asarray(v, dtype=float) for g, v in by_game.items()}
                       for measure, by_game in peaks.items()}
         self.stand_ins = dict(stand_ins)
-        self._curves: Dict[Tuple[str, str], Optional[np.ndarray]] = {}
+        self._curves: Dict[Tuple[str, str], Any] = {}  # a curve, None, or why it is unreadable
         self._maps: Dict[str, Tuple[int, np.ndarray]] = {}
+        self._values: Dict[Tuple[str, str, str, str], np.ndarray] = {}
 
     def stand_in(self, game: str) -> bool:
         return self.stand_ins.get(game, True)
@@ -177,8 +178,11 @@ class RunEvidence:
     def values(self, scenario: str, game: str, learner: str, measure: str) -> np.ndarray:
         if measure in self.peaks:
             return self.peaks[measure].get(game, np.zeros(0))
-        values = [self._measure(record, measure) for record in self.runs(scenario, game, learner)]
-        return np.asarray([v for v in values if v is not None], dtype=float)
+        key = (scenario, game, learner, measure)
+        if key not in self._values:  # many claims read the same cell's measure
+            values = [self._measure(record, measure) for record in self.runs(scenario, game, learner)]
+            self._values[key] = np.asarray([v for v in values if v is not None], dtype=float)
+        return self._values[key].copy()
 
     def arps_curves(self, scenario: str, game: str, learner: str) -> List[np.ndarray]:
         curves = [self._curve(record, "arps") for record in self.runs(scenario, game, learner)]
@@ -222,18 +226,37 @@ class RunEvidence:
     def _curve(self, record: Mapping[str, Any], name: str) -> Optional[np.ndarray]:
         key = (record["key"], name)
         if key not in self._curves:
-            values = None
-            if record.get("curves"):
-                try:
-                    values = self.store.load_curve(record, name)
-                except ValueError as exc:
-                    self.store.warn(f"run {record['key']}: no readable {name} curve ({exc})")
-            self._curves[key] = values
-        return self._curves[key]
+            self._read_curves(record, name)
+        value = self._curves[key]
+        if isinstance(value, str):  # why the curve is unreadable: told once, when first asked for
+            self.store.warn(f"run {record['key']}: no readable {name} curve ({value})")
+            self._curves[key] = value = None
+        return value
+
+    def _read_curves(self, record: Mapping[str, Any], name: str) -> None:
+        """``name`` and every curve of EVIDENCE_CURVES from one read of the record's curves
+        file: each checked curve, or why it is unreadable, or None without a curves file."""
+        names = tuple(dict.fromkeys((*EVIDENCE_CURVES, name)))
+        values: Dict[str, Any] = dict.fromkeys(names)
+        if record.get("curves"):
+            try:
+                curves = self.store.load_curves(record, names)
+            except ValueError as exc:
+                values = dict.fromkeys(names, str(exc))
+            else:
+                for each in names:
+                    try:
+                        values[each] = self.store.checked_curve(record, curves, each)
+                    except ValueError as exc:
+                        values[each] = str(exc)
+        for each, value in values.items():
+            self._curves.setdefault((record["key"], each), value)
 
 
 #: measures of the learning curves, and the curve each is read from
 CURVE_MEASURES = {"early_arps": "arps", "curve_spread": "arps", "learning_collisions": "collisions"}
+#: the curves the evidence reads (the figures' ARPS and the measures'), all at once from a run's file
+EVIDENCE_CURVES: Tuple[str, ...] = ("arps", "collisions")
 
 
 def curve_statistic(measure: str, curve: np.ndarray) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from os import PathLike
+from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -25,16 +26,73 @@ def _pyplot():
     return plt
 
 
-def _save(plt, fig, path: Union[str, PathLike]) -> None:
-    """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``."""
+def _save(plt, fig, path: Union[str, PathLike], digest: Optional[str] = None, close: bool = True) -> None:
+    """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``.
+    A PNG is deflated at zlib level 1 (the same pixels as the default level, in ~60% of its
+    time, files ~5% larger) and carries ``digest`` (see ``figure_digest``) as a text chunk."""
     from sparsecoord._files import write_error
 
+    png = Path(path).suffix.lower() == ".png"
+    extra = {"pil_kwargs": {"compress_level": 1},
+             "metadata": {DIGEST_KEY: digest} if digest else None} if png else {}
     try:
-        fig.savefig(path, dpi=120)  # rendered once; no palette pass (it cost more than the drawing)
+        fig.savefig(path, dpi=120, **extra)  # rendered once; no palette pass (it cost more than the drawing)
     except OSError as exc:
         raise write_error(path, exc) from exc
     finally:
-        plt.close(fig)
+        if close:
+            plt.close(fig)
+
+
+#: the PNG text chunk holding what a figure was drawn from (``figure_digest``)
+DIGEST_KEY = "sparsecoord-figure"
+
+
+def figure_digest(*parts: Any) -> str:
+    """A digest of everything a figure is drawn from: ``parts`` (arrays by their dtype, shape
+    and bytes; anything else by its repr), this module's source, matplotlib's version and its
+    rcParams, so that the same digest means the same pixels."""
+    import hashlib
+
+    digest = hashlib.sha256(_drawing_context())
+    for part in parts:
+        if isinstance(part, np.ndarray):
+            array = np.ascontiguousarray(part)
+            digest.update(f"{array.dtype.str}{array.shape}".encode())
+            digest.update(array.tobytes())
+        else:
+            digest.update(repr(part).encode())
+        digest.update(b"\0")
+    return digest.hexdigest()
+
+
+_CONTEXT: Dict[str, bytes] = {}
+
+
+def _drawing_context() -> bytes:
+    """This module's source, matplotlib's version and rcParams (read once per process)."""
+    if "context" not in _CONTEXT:
+        import matplotlib
+
+        source = Path(__file__).read_bytes()
+        params = repr(sorted((k, repr(v)) for k, v in matplotlib.rcParams.items())).encode()
+        _CONTEXT["context"] = source + matplotlib.__version__.encode() + params
+    return _CONTEXT["context"]
+
+
+def already_drawn(path: Union[str, PathLike], digest: str) -> bool:
+    """True when ``path`` is a PNG written from the same inputs (its digest chunk matches):
+    drawing it again would give the same pixels."""
+    target = Path(path)
+    if target.suffix.lower() != ".png" or not target.is_file():
+        return False
+    try:
+        from PIL import Image
+
+        with Image.open(target) as image:
+            return image.format == "PNG" and image.info.get(DIGEST_KEY) == digest
+    except (OSError, ValueError, SyntaxError):  # unreadable or damaged: draw it again
+        return False
 
 
 def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], title: str = "") -> None:
@@ -56,6 +114,10 @@ def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[
             raise ValueError(f"panels[{k}]: the grid must have the shape of {game.name}'s map {shape}, "
                              f"got {np.shape(grid)}")
     plt = _pyplot()
+    digest = figure_digest("degree_heatmaps", title, *(part for game, grid, subtitle in panels
+                                                        for part in _panel_inputs(game, grid, subtitle)))
+    if already_drawn(path, digest):
+        return
     sizes = [_panel_inches(np.shape(grid)) for _, grid, _ in panels]
     shrink = min(1.0, MAX_PANELS_INCHES / sum(w for w, _ in sizes))  # many panels: smaller, not wider
     widths = [w * shrink for w, _ in sizes]
@@ -67,7 +129,14 @@ def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    _save(plt, fig, path)
+    _save(plt, fig, path, digest)
+
+
+def _panel_inputs(game: Game, grid: np.ndarray, subtitle: str) -> list:
+    """What one heatmap panel is drawn from: the grid, the subtitle and the map's overlay."""
+    overlay = map_overlay(game.layout)
+    return [np.asarray(grid, dtype=np.float64), subtitle, overlay["walls"], overlay["thin_walls"],
+            overlay["goals"], overlay["starts"]]
 
 
 MAX_PANELS_INCHES = 2 * MAX_FIGURE_INCHES  # the width of a figure of several heatmaps, at most
@@ -206,9 +275,25 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     ``RunResult.curves["arps"]``; ``window`` is the moving average in points. ``xs`` (the same
     shape of mapping, one 1-d array per run) places the points (default: episodes 1, 2, ...;
     the mean over runs is used where runs differ, e.g. in environment steps). ``prefix`` (width,
-    label) shades [-width, 0]: what came before the curve (e.g. sampling episodes)."""
+    label) shades [-width, 0]: what came before the curve (e.g. sampling episodes).
+
+    A PNG already at ``path`` drawn from the same inputs is kept as it is (``already_drawn``)."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    bands = curve_bands(series, window, agent, xs)
+    labels = (title, x_label, y_label or f"ARPS (moving average over {window} episodes)", prefix)
+    digest = figure_digest("arps_learning_curves", *labels, *(part for band in bands for part in band))
+    if already_drawn(path, digest):
+        return
+    _CURVE_CANVAS.draw(bands, *labels)
+    _save(plt, _CURVE_CANVAS.figure, path, digest, close=False)
+
+
+def curve_bands(series: Mapping[str, Sequence[np.ndarray]], window: int, agent: Optional[int] = None,
+                xs: Optional[Mapping[str, Sequence[np.ndarray]]] = None
+                ) -> List[Tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """Per learner of ``series`` (see ``arps_learning_curves``): its legend label and the
+    points, mean and std a figure plots, at most MAX_CURVE_POINTS of them."""
+    bands = []
     for learner, runs in series.items():
         points, mean, std = smoothed_band(runs, window, agent)
         if xs is not None and learner in xs:
@@ -216,20 +301,69 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
             points = np.mean([np.asarray(x, dtype=np.float64)[:length] for x in xs[learner]], axis=0)
         # The smoothed curve has far more points than the figure has pixels: plot every k-th.
         every = max(1, -(-len(points) // MAX_CURVE_POINTS))
-        points, mean, std = points[::every], mean[::every], std[::every]
-        (line,) = ax.plot(points, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
-        ax.fill_between(points, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
-    if prefix is not None and prefix[0] > 0:
-        ax.axvspan(-prefix[0], 0, color="grey", alpha=0.15, linewidth=0, label=prefix[1])
-    ax.set_xlabel(x_label)
-    ax.set_ylabel(y_label or f"ARPS (moving average over {window} episodes)")
-    ax.set_title(title, fontsize=10)
-    ax.grid(alpha=0.3)
-    from matplotlib.patches import Patch
+        bands.append((f"{learner} ({len(runs)} runs)", points[::every], mean[::every], std[::every]))
+    return bands
 
-    handles, _ = ax.get_legend_handles_labels()
-    band = Patch(facecolor="grey", alpha=0.2, label="shaded: ±1 std over runs")
-    ax.legend(handles=handles + [band], fontsize=8, loc="lower right")
-    # fixed margins that fit the labels: tight_layout would draw the figure once more to measure them
-    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
-    _save(plt, fig, path)
+
+class _CurveCanvas:
+    """One figure for every learning-curve plot of a process, cleared of the last plot's
+    artists and limits before the next is drawn on it: a new figure would build its axes,
+    ticks and spines again, a fifth of a plot's time, for the same pixels (the tests compare
+    them with a figure made afresh)."""
+
+    def __init__(self) -> None:
+        self._figure: Any = None
+
+    @property
+    def figure(self) -> Any:
+        if self._figure is None:
+            self._figure = self._new_figure()
+        return self._figure
+
+    @staticmethod
+    def _new_figure() -> Any:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        figure = Figure(figsize=(6.4, 4.0))
+        FigureCanvasAgg(figure)
+        figure.add_subplot().grid(alpha=0.3)
+        # fixed margins that fit the labels: tight_layout would draw the figure once more to measure them
+        figure.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
+        return figure
+
+    def draw(self, bands: Sequence[Tuple[str, np.ndarray, np.ndarray, np.ndarray]], title: str, x_label: str,
+             y_label: str, prefix: Optional[Tuple[float, str]]) -> None:
+        from matplotlib.patches import Patch
+
+        ax = self._cleared_axes()
+        for label, points, mean, std in bands:
+            (line,) = ax.plot(points, mean, label=label, linewidth=1.2)
+            ax.fill_between(points, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
+        if prefix is not None and prefix[0] > 0:
+            ax.axvspan(-prefix[0], 0, color="grey", alpha=0.15, linewidth=0, label=prefix[1])
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(y_label)
+        ax.set_title(title, fontsize=10)
+        handles, _ = ax.get_legend_handles_labels()
+        band = Patch(facecolor="grey", alpha=0.2, label="shaded: ±1 std over runs")
+        ax.legend(handles=handles + [band], fontsize=8, loc="lower right")
+
+    def _cleared_axes(self) -> Any:
+        """The axes as a new figure has them: no artists, no data limits, the colour cycle
+        from its start, limits scaled to what is drawn next."""
+        from matplotlib.transforms import Bbox
+
+        ax = self.figure.axes[0]
+        for artist in [*ax.lines, *ax.collections, *ax.patches]:
+            artist.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        ax.dataLim.set(Bbox.null())
+        ax.ignore_existing_data_limits = True
+        ax.set_prop_cycle(None)
+        ax.autoscale(enable=True)
+        return ax
+
+
+_CURVE_CANVAS = _CurveCanvas()

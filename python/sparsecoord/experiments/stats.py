@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any, Mapping, Sequence, Tuple
 
 import numpy as np
@@ -39,11 +40,20 @@ def bootstrap_ci(values: Sequence[float], *, level: float = LEVEL, resamples: in
     """Percentile bootstrap interval of the mean of ``values`` (a single value: itself)."""
     array = _values(values)
     _check_level(level)
-    rng = np.random.default_rng(seed)
-    means = array[rng.integers(0, array.size, size=(resamples, array.size))].mean(axis=1)
+    means = array[_resample_index(array.size, resamples, seed)].mean(axis=1)
     tail = (1.0 - level) / 2.0
     low, high = np.quantile(means, [tail, 1.0 - tail])
     return float(low), float(high)
+
+
+@lru_cache(maxsize=8)
+def _resample_index(size: int, resamples: int, seed: int) -> np.ndarray:
+    """The (resamples, size) matrix of indices a bootstrap of ``size`` values draws from
+    ``default_rng(seed)``: the same for every sample of that size, so drawn once (a report
+    takes hundreds of intervals of 10 runs each). Read-only, as it is shared."""
+    index = np.random.default_rng(seed).integers(0, size, size=(resamples, size))
+    index.flags.writeable = False
+    return index
 
 
 def interquartile_mean(values: Sequence[float]) -> float:
@@ -175,10 +185,9 @@ def equivalence(ours: Sequence[float], paper_mean: float, paper_std: Any, paper_
     terms = [(variance, n - 1)] + ([] if paper_std is None else [(paper_variance, paper_runs - 1)])
     denominator = sum(v ** 2 / dof for v, dof in terms if dof > 0 and v > 0)
     dof = (se ** 4 / denominator) if denominator > 0 else float("inf")
-    t = _scipy_stats().t
-    p_diff = float(2 * t.sf(abs(difference) / se, dof))
-    p_lower = float(t.sf((difference + margin) / se, dof))  # H0: difference <= -margin
-    p_upper = float(t.cdf((difference - margin) / se, dof))  # H0: difference >= +margin
+    p_diff = float(2 * _t_sf(abs(difference) / se, dof))
+    p_lower = float(_t_sf((difference + margin) / se, dof))  # H0: difference <= -margin
+    p_upper = float(_t_cdf((difference - margin) / se, dof))  # H0: difference >= +margin
     return Equivalence(difference, margin, se, dof, _p(p_diff), _p(max(p_lower, p_upper)))
 
 
@@ -192,6 +201,21 @@ def holm(p_values: Sequence[float]) -> np.ndarray:
     adjusted = np.empty_like(p)
     adjusted[order] = np.minimum(1.0, np.maximum.accumulate(scaled))
     return adjusted
+
+
+def _t_sf(x: float, dof: float) -> float:
+    """Student's t survival function, as ``scipy.stats.t.sf(x, dof)`` computes it
+    (``stdtr(dof, -x)``) without the distribution object's argument checks, which cost a
+    hundred times the evaluation."""
+    return _t_cdf(-x, dof)
+
+
+def _t_cdf(x: float, dof: float) -> float:
+    """Student's t distribution function, as ``scipy.stats.t.cdf(x, dof)`` computes it."""
+    _scipy_stats()  # the same ImportError as the tests' when scipy is missing
+    from scipy.special import stdtr
+
+    return float(stdtr(dof, x))
 
 
 def _p(value: Any) -> float:

@@ -1,0 +1,91 @@
+"""Figures (sparsecoord.experiments.plot): one reused canvas for the learning curves that draws
+the pixels a new figure draws, and figures kept when what they are drawn from has not changed."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+from PIL import Image  # noqa: E402  (matplotlib depends on Pillow)
+
+from sparsecoord.experiments import plot  # noqa: E402
+
+
+def _pixels(path):
+    with Image.open(path) as image:
+        return np.asarray(image.convert("RGBA"))
+
+
+def _series(seed, learners=("ddl", "cq"), runs=3, episodes=400, agents=2):
+    rng = np.random.default_rng(seed)
+    return {name: [np.cumsum(rng.normal(0.01, 0.1, size=(episodes, agents)), axis=0) for _ in range(runs)]
+            for name in learners}
+
+
+def _drawn_on_a_new_figure(series, path, *, title, window, agent=None, prefix=None, x_label="episode"):
+    """The reference: the plot on a figure of its own, as pyplot makes it."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    canvas = plot._CurveCanvas()
+    canvas._figure = fig
+    ax.grid(alpha=0.3)
+    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
+    labels = (title, x_label, f"ARPS (moving average over {window} episodes)", prefix)
+    canvas.draw(plot.curve_bands(series, window, agent), *labels)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+PLOTS = [dict(series=_series(1), title="a", window=50),
+         dict(series=_series(2, ("ddl", "ddl-ni", "cq", "mtga"), episodes=3_000), title="b: four learners",
+              window=100, agent=1),
+         dict(series=_series(3, ("mtga",), runs=1, agents=4), title="c", window=5, prefix=(200.0, "sampling")),
+         dict(series={"ddl": [np.full((50, 2), 2.5)] * 2}, title="d: flat", window=1)]
+
+
+def test_the_reused_canvas_draws_the_pixels_of_a_new_figure_whatever_came_before(tmp_path):
+    order = [0, 1, 2, 3, 1, 0, 3, 2]  # each plot after different ones
+    for step, k in enumerate(order):
+        got, expected = tmp_path / f"got{step}.png", tmp_path / f"expected{step}.png"
+        plot.arps_learning_curves(**PLOTS[k], path=got)
+        _drawn_on_a_new_figure(**PLOTS[k], path=expected)
+        assert np.array_equal(_pixels(got), _pixels(expected)), f"plot {k} at step {step}"
+
+
+def test_a_figure_drawn_from_the_same_inputs_is_kept_and_any_change_draws_it_again(tmp_path):
+    path = tmp_path / "curves.png"
+    plot.arps_learning_curves(_series(4), path, title="t", window=20)
+    first = path.stat().st_mtime_ns, path.read_bytes()
+    first_pixels = _pixels(path)
+    plot.arps_learning_curves(_series(4), path, title="t", window=20)
+    assert (path.stat().st_mtime_ns, path.read_bytes()) == first  # not written again
+    changed = [dict(series=_series(5)), dict(title="t2"), dict(window=21), dict(agent=0)]
+    for change in changed:
+        arguments = {"series": _series(4), "title": "t", "window": 20, **change}
+        plot.arps_learning_curves(path=path, **arguments)
+        other = tmp_path / "fresh.png"
+        other.unlink(missing_ok=True)
+        plot.arps_learning_curves(path=other, **arguments)
+        assert np.array_equal(_pixels(path), _pixels(other)), change
+        plot.arps_learning_curves(_series(4), path, title="t", window=20)  # back to the first: drawn again
+        assert np.array_equal(_pixels(path), first_pixels)
+
+
+def test_a_damaged_or_foreign_file_is_drawn_over(tmp_path):
+    path = tmp_path / "curves.png"
+    path.write_bytes(b"not a png")
+    plot.arps_learning_curves(_series(6), path, title="t", window=10)
+    digest = Image.open(path).info[plot.DIGEST_KEY]
+    assert plot.already_drawn(path, digest) and not plot.already_drawn(path, "0" * 64)
+    assert not plot.already_drawn(tmp_path / "missing.png", digest)
+    svg = tmp_path / "curves.svg"  # other formats carry no digest: always drawn
+    plot.arps_learning_curves(_series(6), svg, title="t", window=10)
+    assert not plot.already_drawn(svg, digest) and svg.read_text().startswith("<?xml")
+
+
+def test_the_digest_tells_arrays_apart_by_value_dtype_and_shape():
+    base = plot.figure_digest("x", np.arange(4.0))
+    assert base == plot.figure_digest("x", np.arange(4.0))
+    for other in (plot.figure_digest("x", np.arange(4.0) + 1e-12), plot.figure_digest("x", np.arange(4)),
+                  plot.figure_digest("x", np.arange(4.0).reshape(2, 2)), plot.figure_digest("y", np.arange(4.0))):
+        assert other != base
