@@ -1,6 +1,7 @@
 """The paper report's statistics (sparsecoord.experiments.stats): intervals, tests, IQM."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -175,3 +176,22 @@ def test_the_t_tails_are_scipys_bit_for_bit(x, dof):
 
     assert _t_sf(x, dof) == float(scipy_stats.t.sf(x, dof))
     assert _t_cdf(x, dof) == float(scipy_stats.t.cdf(x, dof))
+
+
+ranked = st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.0, 3.5, 7.0]) | finite, min_size=1, max_size=14)
+
+
+@settings(max_examples=300, deadline=None)
+@given(ranked, ranked)
+def test_compare_gives_the_p_values_of_scipys_public_tests_bit_for_bit(a, b):
+    """Ties, tiny and constant samples included: the unwrapped tests are the public ones."""
+    got = compare(a, b)
+    x, y = np.asarray(a), np.asarray(b)
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        return  # decided without a test
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
+        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
+    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
+    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)

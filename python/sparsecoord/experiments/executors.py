@@ -187,7 +187,10 @@ def _process_pool(count: int) -> Iterator[Pool]:
     def abort() -> None:
         holder["executor"].terminate()
 
-    pool = Pool(holder["executor"], f"{count} local worker processes", slots=count, restart=restart, abort=abort)
+    # two runs in flight per worker: a worker that finishes starts its next run at once, while
+    # this process stores the finished one (curves compressed and flushed to disk)
+    pool = Pool(holder["executor"], f"{count} local worker processes", slots=2 * count, restart=restart,
+                abort=abort)
     try:
         yield pool
     finally:

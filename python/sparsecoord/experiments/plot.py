@@ -50,8 +50,8 @@ DIGEST_KEY = "sparsecoord-figure"
 
 def figure_digest(*parts: Any) -> str:
     """A digest of everything a figure is drawn from: ``parts`` (arrays by their dtype, shape
-    and bytes; anything else by its repr), this module's source, matplotlib's version and its
-    rcParams, so that the same digest means the same pixels."""
+    and bytes; anything else by its repr) and the drawing context (``_drawing_context``), so
+    that the same digest means the same pixels."""
     import hashlib
 
     digest = hashlib.sha256(_drawing_context())
@@ -70,11 +70,14 @@ _CONTEXT: Dict[str, bytes] = {}
 
 
 def _drawing_context() -> bytes:
-    """This module's source, matplotlib's version and rcParams (read once per process)."""
+    """The drawing code's source (this module, the colours of sparsecoord.drawing),
+    matplotlib's version and rcParams (read once per process)."""
     if "context" not in _CONTEXT:
         import matplotlib
 
-        source = Path(__file__).read_bytes()
+        from sparsecoord import drawing
+
+        source = Path(__file__).read_bytes() + Path(drawing.__file__).read_bytes()
         params = repr(sorted((k, repr(v)) for k, v in matplotlib.rcParams.items())).encode()
         _CONTEXT["context"] = source + matplotlib.__version__.encode() + params
     return _CONTEXT["context"]

@@ -136,8 +136,8 @@ def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
         return Comparison(float(x.mean()), float(y.mean()), p, p)
     with warnings.catch_warnings():  # nearly equal samples: scipy warns of precision loss, the p-value stands
         warnings.simplefilter("ignore", RuntimeWarning)
-        welch = scipy_stats.ttest_ind(x, y, equal_var=False).pvalue
-        mann_whitney = scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue
+        welch = _unwrapped(scipy_stats.ttest_ind)(x, y, equal_var=False).pvalue
+        mann_whitney = _unwrapped(scipy_stats.mannwhitneyu)(x, y, alternative="two-sided").pvalue
     return Comparison(float(x.mean()), float(y.mean()), _p(welch), _p(mann_whitney))
 
 
@@ -201,6 +201,13 @@ def holm(p_values: Sequence[float]) -> np.ndarray:
     adjusted = np.empty_like(p)
     adjusted[order] = np.minimum(1.0, np.maximum.accumulate(scaled))
     return adjusted
+
+
+def _unwrapped(test: Any) -> Any:
+    """A scipy test without the wrapper that broadcasts its samples along an axis and applies
+    its NaN policy: two finite 1-D samples need neither, and the wrapper took two thirds of a
+    test's time. The same p-values (a property test holds them to the public functions)."""
+    return getattr(test, "__wrapped__", test)
 
 
 def _t_sf(x: float, dof: float) -> float:

@@ -75,6 +75,7 @@ class ResultsStore:
         self._warn = warn
         #: (the file's size, time and inode; its records; unreadable; problems) of the last read
         self._records_cache: Optional[Tuple[Tuple[int, int, int], List[Dict[str, Any]], int, List[str]]] = None
+        self._root_resolved: Optional[Path] = None
 
     def warn(self, message: str) -> None:
         """Passes ``message`` to this store's ``warn``, once per store."""
@@ -277,11 +278,17 @@ class ResultsStore:
         name = record.get(field)
         if not isinstance(name, str) or not name:
             raise ValueError(f"run {record.get('key')}: its {field!r} names no file")
-        root = self.root.resolve()
+        root = self._resolved_root()
         path = (root / name).resolve()
         if root not in path.parents:
             raise ValueError(f"run {record.get('key')}: its {field!r} file {name!r} lies outside {self.root}")
         return path
+
+    def _resolved_root(self) -> Path:
+        """The folder with its links followed, once per store (a report resolves it per run)."""
+        if self._root_resolved is None:
+            self._root_resolved = self.root.resolve()
+        return self._root_resolved
 
     def load_curves(self, record: Mapping[str, Any], names: Optional[Sequence[str]] = None) -> Dict[str, np.ndarray]:
         """The per-episode curves of a successful run (``arps``: shape (episodes, agents)), or
