@@ -22,16 +22,28 @@ def _series(seed, learners=("ddl", "cq"), runs=3, episodes=400, agents=2):
 
 
 def _drawn_on_a_new_figure(series, path, *, title, window, agent=None, prefix=None, x_label="episode"):
-    """The reference: the plot on a figure of its own, as pyplot makes it."""
+    """The reference: the plot drawn as it was before the canvas was shared, on a new pyplot
+    figure of its own (the calls of the previous release's arps_learning_curves)."""
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
 
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    canvas = plot._CurveCanvas()
-    canvas._figure = fig
+    for learner, runs in series.items():
+        points, mean, std = plot.smoothed_band(runs, window, agent)
+        every = max(1, -(-len(points) // plot.MAX_CURVE_POINTS))
+        points, mean, std = points[::every], mean[::every], std[::every]
+        (line,) = ax.plot(points, mean, label=f"{learner} ({len(runs)} runs)", linewidth=1.2)
+        ax.fill_between(points, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
+    if prefix is not None and prefix[0] > 0:
+        ax.axvspan(-prefix[0], 0, color="grey", alpha=0.15, linewidth=0, label=prefix[1])
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(f"ARPS (moving average over {window} episodes)")
+    ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
+    handles, _ = ax.get_legend_handles_labels()
+    band = Patch(facecolor="grey", alpha=0.2, label="shaded: ±1 std over runs")
+    ax.legend(handles=handles + [band], fontsize=8, loc="lower right")
     fig.subplots_adjust(left=0.11, right=0.97, bottom=0.12, top=0.92)
-    labels = (title, x_label, f"ARPS (moving average over {window} episodes)", prefix)
-    canvas.draw(plot.curve_bands(series, window, agent), *labels)
     fig.savefig(path, dpi=120)
     plt.close(fig)
 

@@ -242,3 +242,17 @@ def test_an_archive_member_that_is_no_array_or_a_pickle_is_damaged(tmp_path):
     np.savez(path, objects=np.array([{"a": 1}], dtype=object))
     with pytest.raises(ValueError, match=r"curves.npz: damaged curves file \(ValueError: .*pickle"):
         archive.read_arrays(path, "curves file")
+
+
+@given(arrays)
+@settings(max_examples=40, deadline=None)
+def test_written_arrays_are_what_savez_compressed_stores(tmp_path_factory, stored):
+    folder = tmp_path_factory.mktemp("written")
+    with open(folder / "ours.npz", "wb") as handle:
+        archive.write_arrays(handle, stored)
+    np.savez_compressed(folder / "numpy.npz", **stored)
+    with np.load(folder / "ours.npz", allow_pickle=False) as ours, np.load(folder / "numpy.npz") as theirs:
+        assert ours.files == theirs.files
+        for key in theirs.files:
+            assert ours[key].dtype == theirs[key].dtype and np.array_equal(ours[key], theirs[key])
+    assert archive.read_arrays(folder / "ours.npz", "curves file").keys() == stored.keys()

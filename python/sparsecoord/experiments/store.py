@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, 
 
 import numpy as np
 
+from sparsecoord.archive import write_arrays
 from sparsecoord._files import json_default, prepare_directory, read_error, write_atomically, write_error
 
 if TYPE_CHECKING:
@@ -112,7 +113,7 @@ class ResultsStore:
                 continue
             prepare_directory(self.root / folder, f"{folder} directory")
             path = self.root / folder / f"{run_id(record['key'])}.npz"
-            write_atomically(path, lambda handle, a=arrays: np.savez_compressed(handle, **a))
+            write_atomically(path, lambda handle, a=arrays: write_arrays(handle, a))
             record[field] = f"{folder}/{path.name}"
         line = json.dumps(record, default=json_default) + "\n"
         try:
