@@ -110,16 +110,17 @@ def seconds(values: List[float]) -> str:
 
 
 def table(results: Dict[Tuple[str, str], Dict[str, List[float]]], baseline: bool, repeat: int) -> str:
-    header = ["command", "what is timed", "this version"] + (["previous release", "ratio"] if baseline else [])
+    header = ["command", "what is timed", "this version"] + (["previous release", "previous / this"] if baseline else [])
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     for (case, what), times in results.items():
         row = [f"`{case}`", what, seconds(times["this"])]
         if baseline:
             before = times.get("baseline")
             ratio = statistics.median(before) / statistics.median(times["this"]) if before else None
-            row += [seconds(before) if before else "-", f"{ratio:.2f}x faster" if ratio else "-"]
+            row += [seconds(before) if before else "-", f"{ratio:.2f}x" if ratio else "-"]
         lines.append("| " + " | ".join(row) + " |")
-    rounds = "once each" if repeat == 1 else f"{repeat} times each, alternating (median, range)"
+    rounds = ("once each, alternating" if repeat == 1 else f"{repeat} times each, alternating (median, range)"
+              ) if baseline else ("once each" if repeat == 1 else f"{repeat} times each (median, range)")
     lines += ["", f"Measured by `python benchmarks/bench_paper.py` on this {os.cpu_count()}-core machine, {rounds}: "
                   "each command from the start of its process to its end (CPU: with its worker processes); "
                   "the \"claims and figures\" rows are the report's own timing of that part."]
