@@ -1,6 +1,7 @@
 """The paper report's statistics (sparsecoord.experiments.stats): intervals, tests, IQM."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -154,3 +155,43 @@ def test_holm_adjustment_follows_its_definition(p):
         running = max(running, min(1.0, (m - rank) * p[index]))
         expected[index] = running
     assert np.allclose(adjusted, expected) and np.all(adjusted >= np.asarray(p) - 1e-15)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(finite, min_size=2, max_size=12), st.integers(0, 2**32 - 1), st.integers(1, 500))
+def test_the_bootstrap_interval_is_the_one_drawn_afresh_for_each_sample(values, seed, resamples):
+    """The shared index matrix gives bit for bit the interval of a generator seeded anew."""
+    array = np.asarray(values)
+    index = np.random.default_rng(seed).integers(0, array.size, size=(resamples, array.size))
+    tail = (1.0 - 0.95) / 2.0  # as the interval computes it (not exactly 0.025)
+    expected = np.quantile(array[index].mean(axis=1), [tail, 1.0 - tail])
+    for _ in range(2):  # the second call reads the cached matrix
+        assert bootstrap_ci(values, seed=seed, resamples=resamples) == (float(expected[0]), float(expected[1]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-1e3, 1e3), st.one_of(st.floats(0.5, 1e4), st.just(math.inf)))
+def test_the_t_tails_are_scipys_bit_for_bit(x, dof):
+    from sparsecoord.experiments.stats import _t_cdf, _t_sf
+
+    assert _t_sf(x, dof) == float(scipy_stats.t.sf(x, dof))
+    assert _t_cdf(x, dof) == float(scipy_stats.t.cdf(x, dof))
+
+
+ranked = st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.0, 3.5, 7.0]) | finite, min_size=1, max_size=14)
+
+
+@settings(max_examples=300, deadline=None)
+@given(ranked, ranked)
+def test_compare_gives_the_p_values_of_scipys_public_tests_bit_for_bit(a, b):
+    """Ties, tiny and constant samples included: the unwrapped tests are the public ones."""
+    got = compare(a, b)
+    x, y = np.asarray(a), np.asarray(b)
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        return  # decided without a test
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
+        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
+    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
+    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)

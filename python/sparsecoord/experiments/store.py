@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Mapping, 
 
 import numpy as np
 
+from sparsecoord.archive import write_arrays
 from sparsecoord._files import json_default, prepare_directory, read_error, write_atomically, write_error
 
 if TYPE_CHECKING:
@@ -75,6 +76,7 @@ class ResultsStore:
         self._warn = warn
         #: (the file's size, time and inode; its records; unreadable; problems) of the last read
         self._records_cache: Optional[Tuple[Tuple[int, int, int], List[Dict[str, Any]], int, List[str]]] = None
+        self._root_resolved: Optional[Path] = None
 
     def warn(self, message: str) -> None:
         """Passes ``message`` to this store's ``warn``, once per store."""
@@ -111,7 +113,7 @@ class ResultsStore:
                 continue
             prepare_directory(self.root / folder, f"{folder} directory")
             path = self.root / folder / f"{run_id(record['key'])}.npz"
-            write_atomically(path, lambda handle, a=arrays: np.savez_compressed(handle, **a))
+            write_atomically(path, lambda handle, a=arrays: write_arrays(handle, a))
             record[field] = f"{folder}/{path.name}"
         line = json.dumps(record, default=json_default) + "\n"
         try:
@@ -277,11 +279,17 @@ class ResultsStore:
         name = record.get(field)
         if not isinstance(name, str) or not name:
             raise ValueError(f"run {record.get('key')}: its {field!r} names no file")
-        root = self.root.resolve()
+        root = self._resolved_root()
         path = (root / name).resolve()
         if root not in path.parents:
             raise ValueError(f"run {record.get('key')}: its {field!r} file {name!r} lies outside {self.root}")
         return path
+
+    def _resolved_root(self) -> Path:
+        """The folder with its links followed, once per store (a report resolves it per run)."""
+        if self._root_resolved is None:
+            self._root_resolved = self.root.resolve()
+        return self._root_resolved
 
     def load_curves(self, record: Mapping[str, Any], names: Optional[Sequence[str]] = None) -> Dict[str, np.ndarray]:
         """The per-episode curves of a successful run (``arps``: shape (episodes, agents)), or
