@@ -89,6 +89,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/ddl.cpp
   cpp/src/student_t.cpp
   cpp/src/cq.cpp
+  cpp/src/changed_similarity.cpp
   cpp/src/mtga.cpp
   cpp/src/baselines.cpp
   cpp/src/presets.cpp

@@ -409,14 +409,15 @@ def test_a_replay_of_a_livelocked_policy_stops_at_its_step_bound():
         run.policy.play(game, episodes=MAX_REPLAY_STEPS // 50_000 + 1)
 
 
-def test_mtga_refuses_a_map_whose_state_pairs_would_not_fit_before_sampling():
+def test_mtga_fixed_point_refuses_a_map_whose_state_pairs_would_not_fit_before_sampling():
     from sparsecoord import _core
 
-    side = 101  # 10,201 free cells, one more than MTGA serves
+    side = 101  # 10,201 free cells, one more than the fixed-point distance serves
     rows = ["." * side for _ in range(side)]
     rows[0], rows[-1] = "1" + "." * (side - 2) + "a", "2" + "." * (side - 2) + "b"
     game = sparsecoord.make_game(sparsecoord.parse_layout("map:\n" + "\n".join(rows) + "\n", "open.txt"))
     started = time.monotonic()
     with pytest.raises(ValueError, match=f"at most {_core.MAX_MTGA_STATES} states, this one has 10201"):
-        sparsecoord.train("mtga", game, episodes=1, knowledge="solo_q_learning", solo_episodes=MAX_COUNT)
+        sparsecoord.train("mtga", game, episodes=1, knowledge="solo_q_learning", solo_episodes=MAX_COUNT,
+                          distance="fixed_point")
     assert time.monotonic() - started < 5  # a liveness bound: refused before the endless set-up

@@ -69,6 +69,7 @@ nb::dict mtga_model_dict(const MtgaModel& model, int n_agents, int n_states) {
   out["related"] =
       to_numpy(std::move(related), {static_cast<std::size_t>(n_agents), static_cast<std::size_t>(n_states)});
   out["related_states"] = bindings::identified_counts(model.coordination, n_agents);
+  out["changed_states"] = model.changed_states;
   out["degrees"] = bindings::degrees_dict(similarity_entries(model));
   out["sampling_steps"] = model.sampling_steps;
   out["sampled_groups"] = model.sampled_groups;
@@ -102,6 +103,15 @@ MatrixRM mtga_solo_distances(const Game& game, int agent, const MtgaConfig& conf
                               : MatrixRM();
   return bindings::without_gil(
       [&](const InterruptCheck& check) { return state_distances(solo[agent], metric, config, check); });
+}
+
+// The similarities from the two full tables of state distances, agents x states.
+MatrixRM mtga_dense_similarity(Game& game, const MtgaConfig& config, std::uint64_t seed) {
+  const std::vector<Vector> rows = bindings::without_gil(
+      [&](const InterruptCheck& check) { return dense_similarities(game, config, seed, check); });
+  MatrixRM similarity(game.n_agents(), game.n_states());
+  for (int i = 0; i < game.n_agents(); ++i) similarity.row(i) = rows[i].transpose();
+  return similarity;
 }
 
 using BaselineRun = LearningResult (*)(Game&, const BaselineConfig&, std::uint64_t, const InterruptCheck&);
@@ -197,6 +207,9 @@ void bind_competitors(nb::module_& m) {
         "MTGA: related states, then learning over the joint state of the related agents, and evaluation.");
   m.def("mtga_solo_distances", &mtga_solo_distances, "game"_a, "agent"_a, "config"_a,
         "MTGA's state distances d(s, t) in the agent's solo model.");
+  m.def("mtga_dense_similarity", &mtga_dense_similarity, "game"_a, "config"_a, "seed"_a,
+        "MTGA's similarities (agents x states) as the definition reads, from the full S x S tables of state "
+        "distances: identify_mtga's, which skips the pairs whose gap is exactly 0, equal them bit for bit.");
   m.def("run_independent", [](Game& g, const BaselineConfig& c, std::uint64_t s) {
         return run_baseline(g, c, s, &run_independent);
       }, "game"_a, "config"_a, "seed"_a, "Independent Q-learning and greedy evaluation.");

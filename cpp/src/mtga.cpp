@@ -1,5 +1,6 @@
 #include "sparsecoord/mtga.hpp"
 
+#include "sparsecoord/changed_similarity.hpp"
 #include "sparsecoord/errors.hpp"
 #include "sparsecoord/progress.hpp"
 #include "sparsecoord/stopwatch.hpp"
@@ -10,11 +11,6 @@
 #include <string>
 
 namespace sparsecoord {
-namespace {
-
-constexpr double kRoundOff = 1e-9;  // distance differences below this are solver noise
-
-}  // namespace
 
 void validate(const MtgaConfig& c) {
   if (c.knowledge == IndividualKnowledge::Sampling)
@@ -102,43 +98,92 @@ Vector state_similarity(const MatrixRM& sampled, const MatrixRM& solo) {
     double squares = 0.0;
     for (Eigen::Index t = 0; t < n; ++t) {
       const double gap = sampled(s, t) - solo(s, t);
-      if (std::abs(gap) > kRoundOff) squares += gap * gap;
+      if (std::abs(gap) > kDistanceRoundOff) squares += gap * gap;
     }
     similarity[s] = std::sqrt(squares) / static_cast<double>(n);
   }
   return similarity;
 }
 
+namespace {
+
+void check_fits(const Game& game, const MtgaConfig& config) {
+  if (config.distance == StateDistance::FixedPoint && game.n_states() > kMaxMtgaStates)
+    throw InputError("distance='fixed_point' compares every pair of states (two S x S tables of distances, 16 bytes "
+                     "a pair): it serves maps of at most " + std::to_string(kMaxMtgaStates) + " states, this one has " +
+                     std::to_string(game.n_states()) + " (the bound is kMaxMtgaStates in mtga.hpp, fixed at build "
+                     "time); use distance='one_step', which keeps no S x S table, or a smaller map");
+  if (config.distance == StateDistance::OneStep) check_metric_fits(config.metric, game.n_states());
+}
+
+// Step 1: the prior knowledge and the samples.
+KnowledgeAndSamples sample_checked(Game& game, const MtgaConfig& config, std::uint64_t seed,
+                                   const InterruptCheck& interrupted) {
+  validate(config);
+  check_fits(game, config);
+  return sample_with_knowledge(game, config.knowledge, config.solo_episodes, config.sampling, seed, interrupted);
+}
+
+std::vector<SoloModel> empirical_models(const KnowledgeAndSamples& sampled, std::int64_t min_samples) {
+  std::vector<SoloModel> models;
+  for (std::size_t i = 0; i < sampled.solo.size(); ++i)
+    models.push_back(empirical_model(sampled.samples.agents[i], sampled.solo[i], min_samples));
+  return models;
+}
+
+std::vector<GroundCost> one_step_metrics(const Game& game, const std::vector<SoloModel>& solo,
+                                         const MtgaConfig& config) {
+  if (config.distance != StateDistance::OneStep) return std::vector<GroundCost>(solo.size());
+  return ground_metrics(game, solo, config.metric, config.metric_options);
+}
+
+// Step 3 for one agent: only the pairs with a changed state for the one-step distance
+// (changed_similarity.hpp), both full tables for the fixed point.
+Vector agent_similarity(const SoloModel& sampled, const SoloModel& solo, const GroundCost& metric,
+                        const MtgaConfig& config, const InterruptCheck& interrupted) {
+  if (config.distance == StateDistance::OneStep)
+    return one_step_similarity(sampled, solo, metric, config.metric, config.gamma, interrupted);
+  const MatrixRM unused;
+  return state_similarity(state_distances(sampled, unused, config, interrupted),
+                          state_distances(solo, unused, config, interrupted));
+}
+
+}  // namespace
+
+std::vector<Vector> dense_similarities(Game& game, const MtgaConfig& config, std::uint64_t seed,
+                                       const InterruptCheck& interrupted) {
+  const KnowledgeAndSamples sampled = sample_checked(game, config, seed, interrupted);
+  const std::vector<SoloModel> empirical = empirical_models(sampled, config.min_samples);
+  const std::vector<GroundCost> metrics = one_step_metrics(game, sampled.solo, config);
+  std::vector<Vector> similarity;
+  for (int i = 0; i < game.n_agents(); ++i) {
+    MatrixRM storage;
+    const MatrixRM& metric = config.distance == StateDistance::OneStep ? metrics[i].matrix(storage) : storage;
+    similarity.push_back(state_similarity(state_distances(empirical[i], metric, config, interrupted),
+                                          state_distances(sampled.solo[i], metric, config, interrupted)));
+  }
+  return similarity;
+}
+
 MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t seed,
                            const InterruptCheck& interrupted) {
-  validate(config);
-  if (game.n_states() > kMaxMtgaStates)
-    throw InputError("MTGA compares every pair of states (three S x S tables, 24 bytes a pair): it serves maps "
-                     "of at most " + std::to_string(kMaxMtgaStates) + " states, this one has " +
-                     std::to_string(game.n_states()));
-  if (config.distance == StateDistance::OneStep) check_metric_fits(config.metric, game.n_states());
-  const int n = game.n_agents();
-  MtgaModel model{{}, {}, {}, JointCoordination(n, game.n_states())};
-  KnowledgeAndSamples sampled =
-      sample_with_knowledge(game, config.knowledge, config.solo_episodes, config.sampling, seed, interrupted);
+  KnowledgeAndSamples sampled = sample_checked(game, config, seed, interrupted);
   const std::vector<SoloModel>& solo = sampled.solo;
-  const SampleSet& samples = sampled.samples;
+  const int n = game.n_agents();
+  MtgaModel model{{}, {}, {}, {}, JointCoordination(n, game.n_states())};
   model.individual_q = std::move(sampled.individual_q);
-  model.sampling_steps = samples.steps;
-  model.sampled_groups = samples.groups;
+  model.sampling_steps = sampled.samples.steps;
+  model.sampled_groups = sampled.samples.groups;
   model.sampling_seconds = sampled.seconds;
 
   const Stopwatch clock;
-  const std::vector<GroundCost> metrics = config.distance == StateDistance::OneStep
-                                              ? ground_metrics(game, solo, config.metric, config.metric_options)
-                                              : std::vector<GroundCost>(n);
+  const std::vector<SoloModel> empirical = empirical_models(sampled, config.min_samples);
+  const std::vector<GroundCost> metrics = one_step_metrics(game, solo, config);
   for (int i = 0; i < n; ++i) {
     report_progress(Phase::Identification, i, n);
-    MatrixRM storage;  // the one-step distance is n x n anyway: a discrete metric is written out here
-    const MatrixRM& metric = config.distance == StateDistance::OneStep ? metrics[i].matrix(storage) : storage;
-    const MatrixRM sampled = state_distances(empirical_model(samples.agents[i], solo[i], config.min_samples),
-                                             metric, config, interrupted);
-    model.similarity.push_back(state_similarity(sampled, state_distances(solo[i], metric, config, interrupted)));
+    const std::vector<std::uint8_t> changed = changed_states(empirical[i], solo[i]);
+    model.changed_states.push_back(std::count(changed.begin(), changed.end(), 1));
+    model.similarity.push_back(agent_similarity(empirical[i], solo[i], metrics[i], config, interrupted));
     model.threshold.push_back(config.tau * model.similarity.back().maxCoeff());
   }
   if (config.scope == ThresholdScope::Global)

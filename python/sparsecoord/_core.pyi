@@ -799,6 +799,11 @@ def run_mtga(game: Game, config: MtgaConfig, seed: int) -> dict:
 def mtga_solo_distances(game: Game, agent: int, config: MtgaConfig) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
     """MTGA's state distances d(s, t) in the agent's solo model."""
 
+def mtga_dense_similarity(game: Game, config: MtgaConfig, seed: int) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+    """
+    MTGA's similarities (agents x states) as the definition reads, from the full S x S tables of state distances: identify_mtga's, which skips the pairs whose gap is exactly 0, equal them bit for bit.
+    """
+
 def run_independent(game: Game, config: BaselineConfig, seed: int) -> dict:
     """Independent Q-learning and greedy evaluation."""
 

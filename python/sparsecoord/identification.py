@@ -161,8 +161,9 @@ def degrees(game: Union[str, Game], *, seed: int = 0, variant: str = "ddl", pres
 def similarities(game: Union[str, Game], *, seed: int = 0, preset: str = "default",
                  **params: Any) -> Dict[str, np.ndarray]:
     """MTGA's identification alone (steps 1-4): ``similarity`` (agents, states), ``threshold``
-    per agent, ``related`` (agents, states) and ``related_states`` per agent. ``params`` are
-    MTGA's parameters, the others ``preset``'s."""
+    per agent, ``related`` (agents, states), ``related_states`` per agent and ``changed_states``
+    per agent (states with an action whose sampled reward or transitions differ from the solo
+    model's). ``params`` are MTGA's parameters, the others ``preset``'s."""
     learner = _identifying_learner("mtga", ("mtga",))
     if not isinstance(game, Game):
         game = make_game(game, preset=preset)
@@ -170,7 +171,8 @@ def similarities(game: Union[str, Game], *, seed: int = 0, preset: str = "defaul
     raw = _core.identify_mtga(game.core, learner.core_config(resolved, episodes=0, eval_episodes=0),
                               check_seed(seed))
     return {"similarity": np.asarray(raw["similarity"]), "threshold": np.asarray(raw["threshold"]),
-            "related": np.asarray(raw["related"], dtype=bool), "related_states": np.asarray(raw["related_states"])}
+            "related": np.asarray(raw["related"], dtype=bool), "related_states": np.asarray(raw["related_states"]),
+            "changed_states": np.asarray(raw["changed_states"])}
 
 
 def _identifying_learner(name: str, allowed: Tuple[str, ...]) -> Any:

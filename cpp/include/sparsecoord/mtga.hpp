@@ -6,7 +6,9 @@
 //      local states, d(s, t) = max_a |R(s,a) - R(t,a)| + gamma K(T(s,a), T(t,a)), either in one
 //      step with K under the ground metric (DDL's choice, discrete by default: K is then the
 //      total variation), or at the Ferns et al. fixed point (K under d itself);
-//   3. the "relative state distance" similarity sim(s) = ||d'(s, .) - d^(s, .)||_2 / |S|;
+//   3. the "relative state distance" similarity sim(s) = ||d'(s, .) - d^(s, .)||_2 / |S|
+//      (for the one-step distance over the pairs with a changed state only, exactly:
+//      changed_similarity.hpp);
 //   4. the agent is related in s when sim(s) > tau * max sim;
 //   5. learning: where two or more related agents meet, each acts on the joint state of all of
 //      them (JointCoordination), with the four-case update (5)-(8).
@@ -33,8 +35,9 @@ enum class StateDistance {
   FixedPoint,  // the Ferns et al. bisimulation fixed point (the MTGA authors' code)
 };
 
-// MTGA's state distances are S x S tables (the metric, the sampled and the solo distances
-// coexist: 24 bytes per pair of states): maps of more states are refused before sampling.
+// The fixed-point distances are S x S tables (the sampled and the solo distances coexist:
+// 16 bytes per pair of states): with distance=FixedPoint, maps of more states are refused
+// before sampling. The one-step distance keeps no S x S table (changed_similarity.hpp).
 inline constexpr int kMaxMtgaStates = 10'000;
 
 struct MtgaConfig {
@@ -77,6 +80,7 @@ struct MtgaModel {
   std::vector<MatrixRM> individual_q;
   std::vector<Vector> similarity;  // per agent, per local state
   std::vector<double> threshold;   // per agent: related where similarity > threshold
+  std::vector<std::int64_t> changed_states;  // per agent: states with a row the samples changed
   JointCoordination coordination;
   std::int64_t sampling_steps = 0;
   std::int64_t sampled_groups = 0;  // grouped statistics sampling kept
@@ -88,6 +92,11 @@ struct MtgaResult {
   MtgaModel model;
   LearningResult learning;
 };
+
+// sim(s) of every agent from the two full S x S tables of state distances, as the definition
+// reads (state_similarity): what identify_related's similarities equal, bit for bit.
+std::vector<Vector> dense_similarities(Game& game, const MtgaConfig& config, std::uint64_t seed,
+                                       const InterruptCheck& interrupted = {});
 
 // Steps 1-4. Sampling runs on derive_seed(seed, 0), individual knowledge on derive_seed(seed, 2).
 MtgaModel identify_related(Game& game, const MtgaConfig& config, std::uint64_t seed,
