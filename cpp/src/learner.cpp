@@ -33,6 +33,9 @@ std::string entry_limit_message(std::int64_t max_entries, int n_agents, std::int
 struct AgentView {
   bool coordinated = false;
   AugmentedState key;
+  // The key's entry while coordinated (nullptr: not in the table): looked up once, as hash
+  // lookups dominated learning with many joint states; nodes of the table never move.
+  ActionValues* values = nullptr;
 };
 
 class EpisodeRunner {
@@ -158,7 +161,7 @@ class EpisodeRunner {
     const auto& absorbed = game_.absorbed();
     for (int i = 0; i < n_; ++i) {
       view[i].coordinated = !absorbed[i] && coordination_.augmented(i, states, absorbed, view[i].key);
-      if (view[i].coordinated && create) entry(i, view[i].key);
+      view[i].values = view[i].coordinated ? (create ? &entry(i, view[i].key) : find(i, view[i].key)) : nullptr;
     }
   }
 
@@ -168,7 +171,7 @@ class EpisodeRunner {
     for (int i = 0; i < n_; ++i) {
       view_[i].coordinated =
           !absorbed_before_[i] && coordination_.augmented(i, states_before_, absorbed_before_, view_[i].key);
-      if (view_[i].coordinated) entry(i, view_[i].key);
+      view_[i].values = view_[i].coordinated ? &entry(i, view_[i].key) : nullptr;
     }
   }
 
@@ -180,6 +183,11 @@ class EpisodeRunner {
       if (averaging()) average_->created(it->second, episode_);
     }
     return it->second;
+  }
+
+  ActionValues* find(int agent, const AugmentedState& key) {
+    const auto it = tables_.augmented[agent].find(key);
+    return it == tables_.augmented[agent].end() ? nullptr : &it->second;
   }
 
   // Only insertions are counted, so the bound costs one comparison per new entry.
@@ -219,10 +227,8 @@ class EpisodeRunner {
   int choose(int agent, double epsilon, bool learning, Rng& policy) {
     const AgentView& v = view_[agent];
     if (v.coordinated) {
-      if (learning)
-        return epsilon_greedy(entry(agent, v.key).data(), epsilon, config_.augmented_tie_scale, policy);
-      const auto it = tables_.augmented[agent].find(v.key);
-      if (it != tables_.augmented[agent].end()) return greedy(it->second.data(), config_.augmented_tie_scale, policy);
+      if (learning) return epsilon_greedy(v.values->data(), epsilon, config_.augmented_tie_scale, policy);
+      if (v.values) return greedy(v.values->data(), config_.augmented_tie_scale, policy);
       // never entered: the own Q or the worst of the partners' entries (compared as the local
       // table), or all 0 (a tie whatever the scale)
       const ActionValues values = initial_values(agent, v.key, config_.unvisited);
@@ -244,7 +250,7 @@ class EpisodeRunner {
     const AgentView& next = next_view_[agent];
     const bool rule_7 = !view_[agent].coordinated;
     if (next.coordinated && config_.rule != UpdateRule::CQ && (config_.local_from_augmented || !rule_7))
-      return max_value(entry(agent, next.key));  // (5), (7)
+      return max_value(*next.values);  // (5), (7)
     return tables_.local[agent].row(game_.states()[agent]).maxCoeff();  // (6), (8), CQ
   }
 
@@ -252,7 +258,7 @@ class EpisodeRunner {
     const double target = game_.rewards()[agent] + config_.gamma * next_value(agent);
     const ActionIndex a = actions_[agent];
     if (view_[agent].coordinated) {
-      ActionValues& values = entry(agent, view_[agent].key);
+      ActionValues& values = *view_[agent].values;
       if (averaging()) average_->before_augmented_update(values, episode_);
       values[a] += config_.alpha * (target - values[a]);
     } else if (config_.rule == UpdateRule::Paper) {
