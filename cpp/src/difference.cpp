@@ -92,6 +92,20 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
   return out;
 }
 
+DegreeEntry triple_degree(int agent, const GroupKey& triple, GroupedStats& grouped, DegreeTerm& term,
+                          std::int64_t min_samples) {
+  DegreeEntry entry{agent, triple.state, triple.partner, triple.partner_state, 0.0, 0, 0};
+  for (int a = 0; a < kNumActions; ++a) {  // in key order, as add_triple_degrees sums them
+    const TransitionStats* observed =
+        grouped.find(GroupKey{triple.state, triple.partner, triple.partner_state, a}.packed());
+    if (!observed || observed->count < min_samples) continue;
+    entry.degree += term(triple.state, a, *observed);
+    entry.samples += observed->count;
+    ++entry.actions;
+  }
+  return entry;
+}
+
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
                                            const std::vector<GroundCost>& metrics, const DegreeConfig& config) {
   check_inputs(samples, solo, metrics, config);

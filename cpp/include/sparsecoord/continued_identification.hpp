@@ -6,6 +6,10 @@
 // same grouped statistics, and every K learning episodes eq. (4) and the tau threshold are
 // applied again to all of them; newly coordinated (s_i, j, s_j) are added (never removed).
 // K = 0 is the paper's one-shot identification.
+//
+// A degree depends only on its own group's statistics, so each identification after the first
+// recomputes the degrees of the groups (i, s_i, j, s_j) that learning recorded since the last
+// one and keeps the others: the same degrees, in the same order, as computing them all again.
 #pragma once
 
 #include "sparsecoord/coordination.hpp"
@@ -41,6 +45,10 @@ class ContinuedIdentification final : public StepObserver {
 
  private:
   void identify_again();
+  void note_changed(int agent, std::uint64_t triple);
+  std::vector<DegreeEntry> updated_degrees(int agent, std::vector<std::uint64_t>& changed,
+                                           std::vector<DegreeEntry>::const_iterator from,
+                                           std::vector<DegreeEntry>::const_iterator to);
 
   SampleSet& samples_;
   const std::vector<SoloModel>& solo_;
@@ -50,7 +58,12 @@ class ContinuedIdentification final : public StepObserver {
   std::int64_t interval_;
   std::int64_t episodes_ = 0;
   std::int64_t identifications_ = 0;
-  std::vector<DegreeEntry> degrees_;
+  std::vector<DegreeEntry> degrees_;  // by agent, s_i, j, s_j, as grouped_degrees orders them
+  bool computed_ = false;              // degrees_ holds every group's degree as of the last identification
+  // Per agent, the groups (keys with action 0) recorded since then, with repeats until
+  // note_changed compacts them.
+  std::vector<std::vector<std::uint64_t>> changed_;
+  std::vector<std::size_t> compacted_size_;
 };
 
 // Adds every (s_i, j, s_j) of `from` to `to`; returns how many were new.

@@ -40,6 +40,12 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
                                          const InterruptCheck& interrupted = {});
 inline constexpr int kStatesBetweenPolls = 1024;
 
+// D(s_i | j, s_j) of one group, as grouped_degrees computes it (`triple`: its key with any
+// action); no entry (actions == 0) when no action has min_samples samples under it.
+class DegreeTerm;
+DegreeEntry triple_degree(int agent, const GroupKey& triple, GroupedStats& grouped, DegreeTerm& term,
+                          std::int64_t min_samples);
+
 // D(s_i) of Definition 3 with the other agents marginalised out (no grouping).
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
                                            const std::vector<GroundCost>& metrics, const DegreeConfig& config);
