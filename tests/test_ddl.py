@@ -9,6 +9,7 @@ import pytest
 import sparsecoord
 from sparsecoord import _core
 from sparsecoord.cli import main
+from sparsecoord.limits import DEFAULT_MAX_GROUPS
 
 from conftest import snake_rows
 
@@ -356,3 +357,114 @@ def test_a_result_holding_nan_equals_itself():
     result = sparsecoord.train("ddl", "TTG", seed=3, episodes=50, eval_episodes=2)
     result.summary["learner_specific"] = [float("nan"), np.array([np.nan, 1.0])]
     assert result == result
+
+
+# -- continued identification recomputes only what learning changed ------------------------
+def test_continued_identification_gives_the_degrees_of_computing_them_all_again():
+    """With tau = 1 no degree passes the threshold, so identifying again changes nothing in
+    learning: identifying every 25 episodes (each time only the groups learning fed since) and
+    once after 100 (every group) must end with the same degree table, to the last bit."""
+    from sparsecoord import core
+
+    game = sparsecoord.make_game("CIT", rho=0.8, sigma=-10.0)
+
+    def final_degrees(every):
+        config = core.DdlConfig.ni_defaults()
+        config.reidentify_every, config.coordinate_collisions, config.tau = every, False, 1.0
+        config.sampling.episodes = 50
+        learning = config.learning
+        learning.episodes, learning.eval_episodes = 100, 0
+        config.learning = learning
+        raw = core.run_ddl(game.core, config, 11)
+        assert raw["identifications"] == 1 + 100 // every
+        return {k: np.asarray(v) for k, v in raw["degrees"].items()}
+
+    often, once = final_degrees(25), final_degrees(100)
+    assert often.keys() == once.keys()
+    for column in once:
+        assert np.array_equal(often[column], once[column]), column
+    # and the learning steps did reach new groups, so the incremental path had work to do
+    sampled_only = sparsecoord.identification.degrees(game, seed=11, variant="ddl-ni", sampling_episodes=50)
+    assert len(once["degree"]) > sampled_only.triples
+
+
+# -- DDL-NI's partner radius ------------------------------------------------------------------
+def _manhattan(layout, states, partner_states):
+    cells = np.asarray(layout.cells)
+    return np.abs(cells[states] - cells[partner_states]).sum(axis=1)
+
+
+def test_the_paper_groups_every_partner_and_ddl_ni_decides_by_the_map():
+    declared = {p.name: p for p in sparsecoord.get_learner("ddl-ni").parameters}["partner_radius"]
+    assert (declared.kind, declared.low, declared.default, declared.paper) == ("int", -1, -1, 0)
+    assert _core.DdlConfig.ni_paper().sampling.partner_radius == 0
+    assert _core.DdlConfig.defaults().sampling.partner_radius == 0  # DDL keeps every partner
+    assert "partner_radius" not in {p.name for p in sparsecoord.get_learner("ddl").parameters}
+
+
+@pytest.mark.parametrize("radius", [1, 2, 4])
+def test_sampling_groups_only_partners_within_the_radius_and_keeps_their_statistics_unchanged(radius):
+    game = sparsecoord.make_game("CMU", rho=0.8, sigma=-10.0)
+    every = sparsecoord.identification.degrees(game, seed=4, variant="ddl-ni", sampling_episodes=40,
+                                               partner_radius=0)
+    near = sparsecoord.identification.degrees(game, seed=4, variant="ddl-ni", sampling_episodes=40,
+                                              partner_radius=radius)
+    distance = _manhattan(game.layout, near.state, near.partner_state)
+    assert distance.max() <= radius
+    assert every.sampling_steps == near.sampling_steps  # the walks themselves do not change
+    # the groups within the radius are exactly those of grouping by every partner, same numbers
+    within = _manhattan(game.layout, every.state, every.partner_state) <= radius
+    assert 0 < within.sum() < len(every.degree)
+    for column in ("agent", "state", "partner", "partner_state", "degree", "samples", "actions"):
+        assert np.array_equal(getattr(near, column), getattr(every, column)[within]), column
+    assert near.sampled_groups < every.sampled_groups
+
+
+def test_a_radius_as_wide_as_the_map_changes_nothing():
+    game = sparsecoord.make_game("TR", rho=0.8, sigma=-10.0)
+    widest = int(game.layout.rows + game.layout.cols)
+    every = sparsecoord.train("ddl-ni", game, seed=2, episodes=300, eval_episodes=20, partner_radius=0)
+    wide = sparsecoord.train("ddl-ni", game, seed=2, episodes=300, eval_episodes=20, partner_radius=widest)
+    assert all(np.array_equal(every.curves[k], wide.curves[k]) for k in every.curves)
+    assert every.summary["sampled_groups"] == wide.summary["sampled_groups"]
+
+
+def test_learning_steps_are_grouped_within_the_radius_too():
+    game = sparsecoord.make_game("CMU", rho=0.8, sigma=-10.0)
+    result = sparsecoord.train("ddl-ni", game, seed=1, episodes=600, eval_episodes=5, partner_radius=1,
+                               reidentify_every=300)
+    table = {k: np.asarray(v) for k, v in result.degrees.items()}
+    assert _manhattan(game.layout, table["state"], table["partner_state"]).max() <= 1
+
+
+def test_by_default_every_partner_is_kept_exactly_where_all_groups_fit_in_the_default_bound():
+    def sampled(name, **params):
+        game = sparsecoord.make_game(name, rho=0.8, sigma=-10.0, max_steps=3000)
+        return sparsecoord.identification.degrees(game, seed=6, variant="ddl-ni", sampling_episodes=3, **params)
+
+    for name, fits in (("TTG", True), ("rooms-30x30-a4-s0", False)):
+        layout = sparsecoord.make_game(name).layout
+        n, cells = layout.n_agents, layout.n_states
+        assert (n * (n - 1) * cells ** 2 * 4 <= DEFAULT_MAX_GROUPS) == fits, name
+        decided, every, near = (sampled(name, partner_radius=r) for r in (-1, 0, 2))
+        assert near.sampled_groups < every.sampled_groups
+        expected = every if fits else near
+        assert decided.sampled_groups == expected.sampled_groups
+        assert np.array_equal(decided.degree, expected.degree) and np.array_equal(decided.state, expected.state)
+        # max_groups does not move the decision: below the bound nothing changes
+        bounded = sampled(name, partner_radius=-1, max_groups=decided.sampled_groups)
+        assert np.array_equal(bounded.degree, decided.degree)
+
+
+def test_the_default_radius_keeps_every_partner_on_every_paper_map():
+    for name in ("TTG", "TR", "HG", "ISR", "CIT", "CMU", "NJU", "NTU"):
+        layout = sparsecoord.make_game(name).layout
+        n, cells = layout.n_agents, layout.n_states
+        assert n * (n - 1) * cells ** 2 * 4 <= DEFAULT_MAX_GROUPS, name
+
+
+@pytest.mark.parametrize("text", ["-2", "1.5"])
+def test_the_cli_refuses_a_bad_partner_radius_naming_its_range(capsys, text):
+    assert main(["run", "ddl-ni", "TTG", "--set", f"partner_radius={text}"]) == 2
+    assert capsys.readouterr().err == (f"sparsecoord: error: partner_radius must be an integer in [-1, 1000000000], "
+                                       f"got '{text}'\n")

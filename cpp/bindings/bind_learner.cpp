@@ -68,7 +68,8 @@ void bind_learner(nb::module_& m) {
       .def_rw("learn", &SamplingConfig::learn)
       .def_rw("alpha", &SamplingConfig::alpha)
       .def_rw("gamma", &SamplingConfig::gamma)
-      .def_rw("max_groups", &SamplingConfig::max_groups);
+      .def_rw("max_groups", &SamplingConfig::max_groups)
+      .def_rw("partner_radius", &SamplingConfig::partner_radius);
   nb::class_<DegreeConfig>(m, "DegreeConfig")
       .def(nb::init<>())
       .def_rw("gamma", &DegreeConfig::gamma)

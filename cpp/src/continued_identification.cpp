@@ -28,7 +28,8 @@ bool ContinuedIdentification::observe(const std::vector<int>& states_before,
     for (int i = 0; i < samples_.n_agents; ++i) {
       if (absorbed_before[i]) continue;
       for (int j = 0; j < samples_.n_agents; ++j)
-        if (j != i && !absorbed_before[j]) note_changed(i, GroupKey{states_before[i], j, states_before[j], 0}.packed());
+        if (j != i && !absorbed_before[j] && groups_partner(samples_, game.layout(), states_before[i], states_before[j]))
+          note_changed(i, GroupKey{states_before[i], j, states_before[j], 0}.packed());
     }
   ++samples_.steps;
   if (!game.over()) return false;

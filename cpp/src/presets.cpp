@@ -54,10 +54,16 @@ DdlConfig DdlConfig::ni_defaults() {
   // Rule (7) as the paper writes it: DDL-NI's learned local values are not lifted by it
   // (docs/fidelity.md), so the defaults keep the paper's rule here.
   config.learning.local_from_augmented = true;
+  // Every partner where all groups fit in max_groups, the near ones elsewhere (sampling.hpp).
+  config.sampling.partner_radius = kAutoPartnerRadius;
   return config;
 }
 
-DdlConfig DdlConfig::ni_paper() { return paper_identification(ni_defaults()); }
+DdlConfig DdlConfig::ni_paper() {
+  DdlConfig config = paper_identification(ni_defaults());
+  config.sampling.partner_radius = 0;  // every partner
+  return config;
+}
 
 CqConfig CqConfig::defaults() { return CqConfig{}; }
 

@@ -5,6 +5,7 @@
 #include "sparsecoord/qtable.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 namespace sparsecoord {
@@ -19,7 +20,8 @@ std::string group_limit_message(const SampleSet& set) {
          " grouped statistics (s_i, a_i, j, s_j), summed over the " + std::to_string(set.n_agents) +
          " agents, after " + std::to_string(set.steps) + " recorded steps and " + std::to_string(set.episodes) +
          " complete episodes; raise max_groups (about " + std::to_string(kPeakBytesPerGroup) +
-         " bytes of peak memory each), lower sampling_episodes or use fewer agents or a smaller map";
+         " bytes of peak memory each), lower sampling_episodes, group by near partners only (DDL-NI: "
+         "partner_radius=2) or use fewer agents or a smaller map";
 }
 
 // The grouped statistic under `key`, new if none was recorded; past set.max_groups, an error.
@@ -32,14 +34,30 @@ TransitionStats& grouped_at(SampleSet& set, AgentSamples& agent, std::uint64_t k
 
 }  // namespace
 
+int effective_partner_radius(const SamplingConfig& config, const Game& game) {
+  if (config.partner_radius != kAutoPartnerRadius) return config.partner_radius;
+  const double n = game.n_agents();
+  const double cells = game.n_states();
+  const double every_group = n * (n - 1.0) * cells * cells * kNumActions;  // exact in a double up to 2^53
+  return every_group <= static_cast<double>(kDefaultMaxGroups) ? 0 : kNearPartnerRadius;
+}
+
+bool groups_partner(const SampleSet& set, const Layout& layout, int state, int partner_state) {
+  if (set.partner_radius <= 0) return true;
+  const Cell& a = layout.cells[static_cast<std::size_t>(state)];
+  const Cell& b = layout.cells[static_cast<std::size_t>(partner_state)];
+  return std::abs(a.row - b.row) + std::abs(a.col - b.col) <= set.partner_radius;
+}
+
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
                  const std::vector<std::uint8_t>& absorbed_before, const std::vector<ActionIndex>& actions) {
   const int n = set.n_agents;
   // Calls visit(key) for agent i's grouped statistic beside each other agent still acting
-  // (an absorbed partner influences nothing).
+  // (an absorbed partner influences nothing) and near enough (partner_radius).
   auto for_each_group = [&](int i, auto&& visit) {
     for (int j = 0; j < n; ++j)
-      if (j != i && !absorbed_before[j]) visit(GroupKey{before[i], j, before[j], actions[i]}.packed());
+      if (j != i && !absorbed_before[j] && groups_partner(set, game.layout(), before[i], before[j]))
+        visit(GroupKey{before[i], j, before[j], actions[i]}.packed());
   };
   for (int i = 0; i < n; ++i)  // the step's lookups are all under way before the first is read
     if (!absorbed_before[i]) for_each_group(i, [&](std::uint64_t key) { set.agents[i].grouped.prefetch(key); });
@@ -64,6 +82,9 @@ void validate(const SamplingConfig& c) {
   probability(c.alpha, "alpha");
   if (!(c.gamma >= 0.0 && c.gamma < 1.0)) throw InputError("gamma must be in [0, 1), got " + std::to_string(c.gamma));
   if (c.max_groups < 1) throw InputError("max_groups must be >= 1, got " + std::to_string(c.max_groups));
+  if (c.partner_radius < kAutoPartnerRadius)
+    throw InputError("partner_radius must be >= -1 (0: every partner, -1: decided by the map), got " +
+                     std::to_string(c.partner_radius));
 }
 
 void check_samplable(const Game& game) {
@@ -82,6 +103,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
   set.n_agents = n;
   set.n_states = game.n_states();
   set.max_groups = config.max_groups;
+  set.partner_radius = effective_partner_radius(config, game);
   set.agents.resize(n);
   for (auto& agent : set.agents) {
     agent.local.resize(static_cast<std::size_t>(set.n_states) * kNumActions);

@@ -77,6 +77,22 @@ _DDL_ONLY = (
                  "(docs/scaling.md); on the paper's maps it changes DDL's cells by under 5%"),
 )
 
+#: DDL-NI's alone: its sampling explores from 0.9999, and on large maps its random walks meet
+#: partners everywhere (docs/scaling.md)
+_NI_ONLY = (
+    Param("partner_radius", core.DdlConfig.ni_defaults().sampling.partner_radius, "int",
+          "group a sampled or learning step by partner j only when j stands within this many cells of the "
+          "agent (Manhattan distance, before the step); 0: by every partner, as the paper; -1: by every "
+          "partner where all groups the map can have, agents x (agents - 1) x cells^2 x 4, fit in the default "
+          "max_groups (every paper map), else within 2 cells. A partner more than 2 cells away cannot take part in the "
+          "agent's move, so its groups differ from the local model by sampling noise alone", low=-1,
+          why="on large maps the exploring random walks of DDL-NI's sampling meet partners everywhere and "
+              "their groups outgrow memory: rooms-100x100-a8-s0 was refused by max_groups after 9 of 500 "
+              "sampling episodes",
+          effect="none on the paper's maps (every partner kept: the runs are bit-identical); "
+                 "DDL-NI finishes on 100x100 maps with 8 agents (docs/scaling.md)"),
+)
+
 DDL_FIELDS: Dict[str, Field] = {
     **LEARNING_FIELDS, **SAMPLING_FIELDS,
     "alpha": field("sampling.alpha", "learning.alpha"),
@@ -84,13 +100,15 @@ DDL_FIELDS: Dict[str, Field] = {
     "reidentify_every": field("reidentify_every"),
     "local_target": flag_field("learning.local_from_augmented", "augmented", "local"),
     "coordinate_collisions": field("coordinate_collisions"),
+    "partner_radius": field("sampling.partner_radius"),
 }
 
 
 def ddl_parameters(*, no_prior: bool) -> Tuple[Param, ...]:
     """DDL's parameters (``no_prior=False``) or DDL-NI's, valued from their core presets."""
     knowledge = () if no_prior else (learning_parameter("knowledge"), learning_parameter("solo_episodes"))
-    templates = knowledge + tuple(SAMPLING_PARAMETERS.values()) + _DDL_ONLY + tuple(
+    ni_only = _NI_ONLY if no_prior else ()
+    templates = knowledge + tuple(SAMPLING_PARAMETERS.values()) + ni_only + _DDL_ONLY + tuple(
         learning_parameter(name) for name in ("alpha", "gamma", "epsilon", "augmented_init", "unvisited",
                                               "average_last", "max_entries"))
     presets = (core.DdlConfig.ni_defaults(), core.DdlConfig.ni_paper()) if no_prior else (

@@ -26,6 +26,10 @@ struct AgentSamples {
 inline constexpr int kPeakBytesPerGroup = 105;
 // The default bound on grouped statistics: 20 million keep them near 2 GB.
 inline constexpr std::int64_t kDefaultMaxGroups = 20'000'000;
+// SamplingConfig::partner_radius: decided per game (effective_partner_radius), and the radius
+// within which a partner can take part in an agent's move.
+inline constexpr int kAutoPartnerRadius = -1;
+inline constexpr int kNearPartnerRadius = 2;
 
 struct SampleSet {
   int n_agents = 0;
@@ -39,6 +43,7 @@ struct SampleSet {
   // EntryLimitExceeded.
   std::int64_t groups = 0;
   std::int64_t max_groups = kDefaultMaxGroups;
+  int partner_radius = 0;  // SamplingConfig::partner_radius
 };
 
 struct SamplingConfig {
@@ -50,10 +55,25 @@ struct SamplingConfig {
   double alpha = 0.05;
   double gamma = 0.9;
   std::int64_t max_groups = kDefaultMaxGroups;  // SampleSet::max_groups
+  // Group a step by partner j only when j stands within this many cells of the agent
+  // (Manhattan distance, before the step); 0: by every partner, as the paper. A partner more
+  // than 2 cells away cannot take part in the agent's move (each moves one cell at most), so
+  // its groups differ from the local model by sampling noise alone (docs/scaling.md).
+  // kAutoPartnerRadius: decided by the map's size (effective_partner_radius).
+  int partner_radius = 0;
   double tie_scale = kLearnedTieScale;  // greedy ties (qtable.hpp); set from the knowledge sampled with
 };
 
 void validate(const SamplingConfig& config);
+
+// The radius sampling uses on `game`: config.partner_radius, or for kAutoPartnerRadius 0 (every
+// partner) where even every (s_i, a_i, j, s_j) there is, n (n - 1) S^2 x 4, fits in the default
+// max_groups (the paper's maps), else kNearPartnerRadius. It does not depend on max_groups itself,
+// so that the bound changes nothing below it.
+int effective_partner_radius(const SamplingConfig& config, const Game& game);
+
+// Whether record_step groups agent i's step (from `state`) by a partner in `partner_state`.
+bool groups_partner(const SampleSet& set, const Layout& layout, int state, int partner_state);
 
 // Records one game step (taken from `before` with `actions`) into `set`: per local (s_i, a_i)
 // and grouped by each other agent still acting. Does not count the step. Throws
