@@ -2,7 +2,6 @@
 
 #include "sparsecoord/errors.hpp"
 
-#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -12,8 +11,7 @@ ContinuedIdentification::ContinuedIdentification(SampleSet& samples, const std::
                                                  const std::vector<GroundCost>& metrics, const IdentificationRule& rule,
                                                  PairwiseCoordination& coordination, std::int64_t interval)
     : samples_(samples), solo_(solo), metrics_(metrics), rule_(rule), coordination_(coordination),
-      interval_(interval), changed_(static_cast<std::size_t>(samples.n_agents)),
-      compacted_size_(static_cast<std::size_t>(samples.n_agents), 0) {
+      interval_(interval) {
   if (interval < 0) throw InputError("reidentify_every must be >= 0, got " + std::to_string(interval));
 }
 
@@ -24,13 +22,6 @@ bool ContinuedIdentification::observe(const std::vector<int>& states_before,
                                       std::vector<AugmentedTable>&) {
   if (interval_ == 0) return false;
   record_step(samples_, game, states_before, absorbed_before, actions);
-  if (computed_)  // the groups record_step fed
-    for (int i = 0; i < samples_.n_agents; ++i) {
-      if (absorbed_before[i]) continue;
-      for (int j = 0; j < samples_.n_agents; ++j)
-        if (j != i && !absorbed_before[j] && groups_partner(samples_, game.layout(), states_before[i], states_before[j]))
-          note_changed(i, GroupKey{states_before[i], j, states_before[j], 0}.packed());
-    }
   ++samples_.steps;
   if (!game.over()) return false;
   ++samples_.episodes;
@@ -40,72 +31,65 @@ bool ContinuedIdentification::observe(const std::vector<int>& states_before,
 
 namespace {
 
-void sort_unique(std::vector<std::uint64_t>& keys) {
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-}
-
-// The order of degrees_ and of packed keys: s_i, then j, then s_j.
-bool before(const DegreeEntry& entry, const GroupKey& key) {
+// Whether the degree entry comes before the group `key` in grouped_degrees's order.
+bool precedes(const DegreeEntry& entry, const GroupKey& key) {
   if (entry.state != key.state) return entry.state < key.state;
   if (entry.partner != key.partner) return entry.partner < key.partner;
   return entry.partner_state < key.partner_state;
 }
 
-bool same_group(const DegreeEntry& entry, const GroupKey& key) {
+bool is_group(const DegreeEntry& entry, const GroupKey& key) {
   return entry.state == key.state && entry.partner == key.partner && entry.partner_state == key.partner_state;
+}
+
+std::int64_t samples_of(const StateGroups& groups, std::size_t begin, std::size_t end) {
+  std::int64_t total = 0;
+  for (std::size_t k = begin; k < end; ++k) total += groups[k].second->count;
+  return total;
 }
 
 }  // namespace
 
-// The repeats are compacted whenever the list doubles, so it holds at most about twice the
-// groups it names (64 Ki at least, so that short lists are not sorted over and over).
-void ContinuedIdentification::note_changed(int agent, std::uint64_t triple) {
-  std::vector<std::uint64_t>& keys = changed_[agent];
-  keys.push_back(triple);
-  if (keys.size() < std::max<std::size_t>(2 * compacted_size_[agent], 1 << 16)) return;
-  sort_unique(keys);
-  compacted_size_[agent] = keys.size();
-}
-
-// Agent's degrees [from, to) with those of the `changed` groups recomputed (new groups
-// inserted in their place).
-std::vector<DegreeEntry> ContinuedIdentification::updated_degrees(int agent, std::vector<std::uint64_t>& changed,
-                                                                 std::vector<DegreeEntry>::const_iterator from,
-                                                                 std::vector<DegreeEntry>::const_iterator to) {
-  sort_unique(changed);
+void ContinuedIdentification::update_agent(int agent, std::size_t from, std::size_t to,
+                                           std::vector<DegreeEntry>& next_degrees,
+                                           std::vector<std::int64_t>& next_totals) {
   DegreeTerm term(solo_[agent], metrics_[agent], rule_.degree.gamma);
-  std::vector<DegreeEntry> out;
-  out.reserve(static_cast<std::size_t>(to - from) + changed.size());
-  for (const std::uint64_t packed : changed) {
-    const GroupKey key = GroupKey::unpack(packed);
-    for (; from != to && before(*from, key); ++from) out.push_back(*from);
-    if (from != to && same_group(*from, key)) ++from;
-    const DegreeEntry entry = triple_degree(agent, key, samples_.agents[agent].grouped, term, rule_.degree.min_samples);
-    if (entry.actions > 0) out.push_back(entry);
+  StateGroups groups;
+  std::size_t old = from;
+  for (int s = 0; s < samples_.n_states; ++s) {
+    collect_state_groups(samples_.agents[agent].grouped, s, groups);
+    for (std::size_t k = 0; k < groups.size();) {
+      const std::size_t end = group_end(groups, k);
+      const GroupKey key = GroupKey::unpack(groups[k].first);
+      const std::int64_t total = samples_of(groups, k, end);
+      while (old < to && precedes(degrees_[old], key)) ++old;
+      if (old < to && is_group(degrees_[old], key) && totals_[old] == total) {
+        next_degrees.push_back(degrees_[old]);
+        next_totals.push_back(total);
+      } else if (const DegreeEntry entry = group_degree(agent, groups, k, end, term, rule_.degree.min_samples);
+                 entry.actions > 0) {
+        next_degrees.push_back(entry);
+        next_totals.push_back(total);
+      }
+      k = end;
+    }
   }
-  out.insert(out.end(), from, to);
-  changed.clear();
-  compacted_size_[agent] = 0;
-  return out;
 }
 
 void ContinuedIdentification::identify_again() {
-  if (!computed_) {
-    degrees_ = grouped_degrees(samples_, solo_, metrics_, rule_.degree);
-    computed_ = true;
-  } else {
-    std::vector<DegreeEntry> next;
-    next.reserve(degrees_.size());
-    auto from = degrees_.cbegin();
-    for (int i = 0; i < samples_.n_agents; ++i) {
-      const auto to = std::find_if(from, degrees_.cend(), [i](const DegreeEntry& e) { return e.agent != i; });
-      const std::vector<DegreeEntry> agent = updated_degrees(i, changed_[i], from, to);
-      next.insert(next.end(), agent.begin(), agent.end());
-      from = to;
-    }
-    degrees_ = std::move(next);
+  std::vector<DegreeEntry> next_degrees;
+  std::vector<std::int64_t> next_totals;
+  next_degrees.reserve(degrees_.size());
+  next_totals.reserve(degrees_.size());
+  std::size_t from = 0;
+  for (int i = 0; i < samples_.n_agents; ++i) {
+    std::size_t to = from;
+    while (to < degrees_.size() && degrees_[to].agent == i) ++to;
+    update_agent(i, from, to, next_degrees, next_totals);
+    from = to;
   }
+  degrees_ = std::move(next_degrees);
+  totals_ = std::move(next_totals);
   const PairwiseCoordination now =
       coordinated_states(degrees_, samples_.n_agents, samples_.n_states, rule_.tau, rule_.scope);
   merge_into(coordination_, now);

@@ -24,25 +24,49 @@ void check_inputs(const SampleSet& samples, const std::vector<SoloModel>& solo, 
 }
 
 // Eq. (4) summed over the actions of each (s_i, j, s_j) in `groups` (sorted by key).
-void add_triple_degrees(int agent, const std::vector<std::pair<std::uint64_t, const TransitionStats*>>& groups,
-                        DegreeTerm& term, std::int64_t min_samples, std::vector<DegreeEntry>& out) {
+void add_triple_degrees(int agent, const StateGroups& groups, DegreeTerm& term, std::int64_t min_samples,
+                        std::vector<DegreeEntry>& out) {
   for (std::size_t k = 0; k < groups.size();) {
-    const GroupKey first = GroupKey::unpack(groups[k].first);
-    DegreeEntry entry{agent, first.state, first.partner, first.partner_state, 0.0, 0, 0};
-    for (; k < groups.size(); ++k) {
-      const GroupKey key = GroupKey::unpack(groups[k].first);
-      if (key.partner != first.partner || key.partner_state != first.partner_state) break;
-      const TransitionStats& observed = *groups[k].second;
-      if (observed.count < min_samples) continue;
-      entry.degree += term(key.state, key.action, observed);
-      entry.samples += observed.count;
-      ++entry.actions;
-    }
+    const std::size_t end = group_end(groups, k);
+    const DegreeEntry entry = group_degree(agent, groups, k, end, term, min_samples);
     if (entry.actions > 0) out.push_back(entry);
+    k = end;
   }
 }
 
 }  // namespace
+
+void collect_state_groups(const GroupedStats& grouped, int state, StateGroups& out) {
+  // The sort is of one state's statistics, which are contiguous: it stays in cache however
+  // many there are.
+  out.clear();
+  for (const GroupedStats::Entry& entry : grouped.of_state(state)) out.emplace_back(entry.key, &entry.stats);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+std::size_t group_end(const StateGroups& groups, std::size_t begin) {
+  const GroupKey first = GroupKey::unpack(groups[begin].first);
+  std::size_t k = begin + 1;
+  for (; k < groups.size(); ++k) {
+    const GroupKey key = GroupKey::unpack(groups[k].first);
+    if (key.partner != first.partner || key.partner_state != first.partner_state) break;
+  }
+  return k;
+}
+
+DegreeEntry group_degree(int agent, const StateGroups& groups, std::size_t begin, std::size_t end, DegreeTerm& term,
+                         std::int64_t min_samples) {
+  const GroupKey first = GroupKey::unpack(groups[begin].first);
+  DegreeEntry entry{agent, first.state, first.partner, first.partner_state, 0.0, 0, 0};
+  for (std::size_t k = begin; k < end; ++k) {
+    const TransitionStats& observed = *groups[k].second;
+    if (observed.count < min_samples) continue;
+    entry.degree += term(first.state, GroupKey::unpack(groups[k].first).action, observed);
+    entry.samples += observed.count;
+    ++entry.actions;
+  }
+  return entry;
+}
 
 DegreeTerm::DegreeTerm(const SoloModel& solo, const GroundCost& metric, double gamma)
     : solo_(solo), metric_(metric), gamma_(gamma) {}
@@ -75,35 +99,16 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
                                          const InterruptCheck& interrupted) {
   check_inputs(samples, solo, metrics, config);
   std::vector<DegreeEntry> out;
-  std::vector<std::pair<std::uint64_t, const TransitionStats*>> groups;
+  StateGroups groups;
   for (int i = 0; i < samples.n_agents; ++i) {
     DegreeTerm term(solo[i], metrics[i], config.gamma);
     for (int s = 0; s < samples.n_states; ++s) {
       if (s % kStatesBetweenPolls == 0) poll_interrupt(interrupted);
-      // Sorted by key, the actions of one (s_i, j, s_j) become adjacent. The sort is of one
-      // state's statistics, which are contiguous: it stays in cache however many there are.
-      groups.clear();
-      for (const GroupedStats::Entry& entry : samples.agents[i].grouped.of_state(s))
-        groups.emplace_back(entry.key, &entry.stats);
-      std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      collect_state_groups(samples.agents[i].grouped, s, groups);
       add_triple_degrees(i, groups, term, config.min_samples, out);
     }
   }
   return out;
-}
-
-DegreeEntry triple_degree(int agent, const GroupKey& triple, GroupedStats& grouped, DegreeTerm& term,
-                          std::int64_t min_samples) {
-  DegreeEntry entry{agent, triple.state, triple.partner, triple.partner_state, 0.0, 0, 0};
-  for (int a = 0; a < kNumActions; ++a) {  // in key order, as add_triple_degrees sums them
-    const TransitionStats* observed =
-        grouped.find(GroupKey{triple.state, triple.partner, triple.partner_state, a}.packed());
-    if (!observed || observed->count < min_samples) continue;
-    entry.degree += term(triple.state, a, *observed);
-    entry.samples += observed->count;
-    ++entry.actions;
-  }
-  return entry;
 }
 
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,

@@ -7,9 +7,11 @@
 // applied again to all of them; newly coordinated (s_i, j, s_j) are added (never removed).
 // K = 0 is the paper's one-shot identification.
 //
-// A degree depends only on its own group's statistics, so each identification after the first
-// recomputes the degrees of the groups (i, s_i, j, s_j) that learning recorded since the last
-// one and keeps the others: the same degrees, in the same order, as computing them all again.
+// A degree depends only on its own group's statistics, which change only by adding samples.
+// So each identification keeps the degree of every group whose sample count has not changed
+// since the last one and computes only the others: the same degrees, in the same order, as
+// computing them all again, without eq. (4)'s transport solves for the groups learning did
+// not visit, and without any work in the learning steps themselves.
 #pragma once
 
 #include "sparsecoord/coordination.hpp"
@@ -45,10 +47,10 @@ class ContinuedIdentification final : public StepObserver {
 
  private:
   void identify_again();
-  void note_changed(int agent, std::uint64_t triple);
-  std::vector<DegreeEntry> updated_degrees(int agent, std::vector<std::uint64_t>& changed,
-                                           std::vector<DegreeEntry>::const_iterator from,
-                                           std::vector<DegreeEntry>::const_iterator to);
+  // Appends agent's degrees to next_degrees (and their groups' sample counts to next_totals),
+  // reusing those of [from, to) in degrees_ whose counts did not change.
+  void update_agent(int agent, std::size_t from, std::size_t to, std::vector<DegreeEntry>& next_degrees,
+                    std::vector<std::int64_t>& next_totals);
 
   SampleSet& samples_;
   const std::vector<SoloModel>& solo_;
@@ -59,11 +61,7 @@ class ContinuedIdentification final : public StepObserver {
   std::int64_t episodes_ = 0;
   std::int64_t identifications_ = 0;
   std::vector<DegreeEntry> degrees_;  // by agent, s_i, j, s_j, as grouped_degrees orders them
-  bool computed_ = false;              // degrees_ holds every group's degree as of the last identification
-  // Per agent, the groups (keys with action 0) recorded since then, with repeats until
-  // note_changed compacts them.
-  std::vector<std::vector<std::uint64_t>> changed_;
-  std::vector<std::size_t> compacted_size_;
+  std::vector<std::int64_t> totals_;  // per entry of degrees_: its group's samples over all actions
 };
 
 // Adds every (s_i, j, s_j) of `from` to `to`; returns how many were new.

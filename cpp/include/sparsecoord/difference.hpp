@@ -12,7 +12,9 @@
 #include "sparsecoord/solo_model.hpp"
 #include "sparsecoord/types.hpp"
 
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace sparsecoord {
@@ -40,11 +42,18 @@ std::vector<DegreeEntry> grouped_degrees(const SampleSet& samples, const std::ve
                                          const InterruptCheck& interrupted = {});
 inline constexpr int kStatesBetweenPolls = 1024;
 
-// D(s_i | j, s_j) of one group, as grouped_degrees computes it (`triple`: its key with any
-// action); no entry (actions == 0) when no action has min_samples samples under it.
+// One agent's grouped statistics of one state s_i, sorted by key: the actions of each
+// (s_i, j, s_j) adjacent, in action order.
+using StateGroups = std::vector<std::pair<std::uint64_t, const TransitionStats*>>;
+void collect_state_groups(const GroupedStats& grouped, int state, StateGroups& out);
+// Where the group starting at groups[begin] ends (one past its last action).
+std::size_t group_end(const StateGroups& groups, std::size_t begin);
+
 class DegreeTerm;
-DegreeEntry triple_degree(int agent, const GroupKey& triple, GroupedStats& grouped, DegreeTerm& term,
-                          std::int64_t min_samples);
+// D(s_i | j, s_j) of the group groups[begin, end), as grouped_degrees computes it; no entry
+// (actions == 0) when no action has min_samples samples.
+DegreeEntry group_degree(int agent, const StateGroups& groups, std::size_t begin, std::size_t end, DegreeTerm& term,
+                         std::int64_t min_samples);
 
 // D(s_i) of Definition 3 with the other agents marginalised out (no grouping).
 std::vector<DegreeEntry> ungrouped_degrees(const SampleSet& samples, const std::vector<SoloModel>& solo,
