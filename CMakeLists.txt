@@ -128,6 +128,11 @@ if(SKBUILD)
   )
   nanobind_add_module(_core NB_STATIC ${SPARSECOORD_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE sparsecoord_core)
+  # The core's calls to itself bind inside the module (no PLT indirection for interposition
+  # the module never needs): its hot loops call small functions of other files every step.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+    target_link_options(_core PRIVATE -Wl,-Bsymbolic-functions)
+  endif()
   target_compile_options(_core PRIVATE ${SPARSECOORD_WARNINGS})
   if(SPARSECOORD_SANITIZE)
     target_compile_options(_core PRIVATE ${SPARSECOORD_SANITIZE_FLAGS})
