@@ -356,3 +356,62 @@ def test_a_result_holding_nan_equals_itself():
     result = sparsecoord.train("ddl", "TTG", seed=3, episodes=50, eval_episodes=2)
     result.summary["learner_specific"] = [float("nan"), np.array([np.nan, 1.0])]
     assert result == result
+
+
+# -- continued identification recomputes only what learning changed ------------------------
+def test_continued_identification_gives_the_degrees_of_computing_them_all_again():
+    """With tau = 1 no degree passes the threshold, so identifying again changes nothing in
+    learning: identifying every 25 episodes (each time only the groups learning fed since) and
+    once after 100 (every group) must end with the same degree table, to the last bit."""
+    from sparsecoord import core
+
+    game = sparsecoord.make_game("CIT", rho=0.8, sigma=-10.0)
+
+    def final_degrees(every):
+        config = core.DdlConfig.ni_defaults()
+        config.reidentify_every, config.coordinate_collisions, config.tau = every, False, 1.0
+        config.sampling.episodes = 50
+        learning = config.learning
+        learning.episodes, learning.eval_episodes = 100, 0
+        config.learning = learning
+        raw = core.run_ddl(game.core, config, 11)
+        assert raw["identifications"] == 1 + 100 // every
+        return {k: np.asarray(v) for k, v in raw["degrees"].items()}
+
+    often, once = final_degrees(25), final_degrees(100)
+    assert often.keys() == once.keys()
+    for column in once:
+        assert np.array_equal(often[column], once[column]), column
+    # and the learning steps did reach new groups, so the incremental path had work to do
+    sampled_only = sparsecoord.identification.degrees(game, seed=11, variant="ddl-ni", sampling_episodes=50)
+    assert len(once["degree"]) > sampled_only.triples
+
+
+# -- DDL-NI's partner radius ------------------------------------------------------------------
+def _manhattan(layout, states, partner_states):
+    cells = np.asarray(layout.cells)
+    return np.abs(cells[states] - cells[partner_states]).sum(axis=1)
+
+
+def test_a_radius_as_wide_as_the_map_changes_nothing():
+    game = sparsecoord.make_game("TR", rho=0.8, sigma=-10.0)
+    widest = int(game.layout.rows + game.layout.cols)
+    every = sparsecoord.train("ddl-ni", game, seed=2, episodes=300, eval_episodes=20, group_radius=-1)
+    wide = sparsecoord.train("ddl-ni", game, seed=2, episodes=300, eval_episodes=20, group_radius=widest)
+    assert all(np.array_equal(every.curves[k], wide.curves[k]) for k in every.curves)
+    assert every.summary["sampled_groups"] == wide.summary["sampled_groups"]
+
+
+def test_learning_steps_are_grouped_within_the_radius_too():
+    game = sparsecoord.make_game("CMU", rho=0.8, sigma=-10.0)
+    result = sparsecoord.train("ddl-ni", game, seed=1, episodes=600, eval_episodes=5, group_radius=1,
+                               reidentify_every=300)
+    table = {k: np.asarray(v) for k, v in result.degrees.items()}
+    assert _manhattan(game.layout, table["state"], table["partner_state"]).max() <= 1
+
+
+@pytest.mark.parametrize("text", ["-2", "1.5"])
+def test_the_cli_refuses_a_bad_group_radius_naming_its_range(capsys, text):
+    assert main(["run", "ddl-ni", "TTG", "--set", f"group_radius={text}"]) == 2
+    assert capsys.readouterr().err == (f"sparsecoord: error: group_radius must be an integer in [-1, 1000000000], "
+                                       f"got '{text}'\n")

@@ -6,6 +6,12 @@
 // same grouped statistics, and every K learning episodes eq. (4) and the tau threshold are
 // applied again to all of them; newly coordinated (s_i, j, s_j) are added (never removed).
 // K = 0 is the paper's one-shot identification.
+//
+// A degree depends only on its own group's statistics, which change only by adding samples.
+// So each identification keeps the degree of every group whose sample count has not changed
+// since the last one and computes only the others: the same degrees, in the same order, as
+// computing them all again, without eq. (4)'s transport solves for the groups learning did
+// not visit, and without any work in the learning steps themselves.
 #pragma once
 
 #include "sparsecoord/coordination.hpp"
@@ -41,6 +47,10 @@ class ContinuedIdentification final : public StepObserver {
 
  private:
   void identify_again();
+  // Appends agent's degrees to next_degrees (and their groups' sample counts to next_totals),
+  // reusing those of [from, to) in degrees_ whose counts did not change.
+  void update_agent(int agent, std::size_t from, std::size_t to, std::vector<DegreeEntry>& next_degrees,
+                    std::vector<std::int64_t>& next_totals);
 
   SampleSet& samples_;
   const std::vector<SoloModel>& solo_;
@@ -50,7 +60,8 @@ class ContinuedIdentification final : public StepObserver {
   std::int64_t interval_;
   std::int64_t episodes_ = 0;
   std::int64_t identifications_ = 0;
-  std::vector<DegreeEntry> degrees_;
+  std::vector<DegreeEntry> degrees_;  // by agent, s_i, j, s_j, as grouped_degrees orders them
+  std::vector<std::int64_t> totals_;  // per entry of degrees_: its group's samples over all actions
 };
 
 // Adds every (s_i, j, s_j) of `from` to `to`; returns how many were new.
