@@ -228,9 +228,11 @@ def test_a_window_that_never_fills_detects_nothing(ttg):
 
 def test_a_huge_window_costs_memory_for_the_rewards_seen_only():
     # Windows used to be allocated at full size: window=10**9 reached 5 GB within seconds.
-    script = ("import resource, sparsecoord\n"
+    # The child's own peak (VmHWM): ru_maxrss keeps, across exec, the peak of the process that
+    # forked it, a test runner that may hold hundreds of MB.
+    script = ("import re, sparsecoord\n"
               "sparsecoord.train('cq', 'TTG', seed=0, episodes=200, eval_episodes=5, window=10**9)\n"
-              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+              "print(re.search(r'VmHWM:\\s+(\\d+)', open('/proc/self/status').read()).group(1))\n")
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=True)
     peak_mib = int(out.stdout.split()[-1]) / 1024
     assert peak_mib < 400, f"peak resident memory {peak_mib:.0f} MiB"
