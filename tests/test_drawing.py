@@ -391,3 +391,16 @@ def test_without_pillow_saving_asks_for_the_plot_extra(tmp_path, monkeypatch):
         with pytest.raises(ImportError, match=r"pictures need the 'plot' extra: pip install 'sparsecoord\[plot\]'"):
             save([frame], tmp_path / "x")
     assert not (tmp_path / "x").exists()
+
+
+def test_agents_past_the_eighth_get_colours_of_their_own():
+    colours = [drawing.agent_colour(agent) for agent in range(64)]
+    assert colours[:8] == list(AGENT_COLOURS)
+    assert len(set(colours)) == 64 and not {WALL_COLOUR, FLOOR_COLOUR} & set(colours)
+
+
+def test_a_text_frame_keeps_one_character_a_cell_past_the_ninth_agent():
+    game = sparsecoord.make_game("warehouse-30x30-a12-s1")
+    rows = drawing.frame_ansi(game.layout, list(game.layout.starts), colour=False).splitlines()
+    assert {len(row) for row in rows} == {game.layout.cols}
+    assert "".join(rows).count("@") == 3 and "".join(rows).count("%") == 3

@@ -24,20 +24,20 @@ seen.last = "idle"
 print("started", flush=True)
 try:
     with watching(seen, 0.05):
-        sparsecoord.train({learner!r}, {game!r}, episodes={episodes}, eval_episodes=0)
+        sparsecoord.train({learner!r}, {game!r}, episodes={episodes}, eval_episodes=0, **{params!r})
 except KeyboardInterrupt:
     print("interrupted", flush=True)
     sys.exit(3)
 """
 
 
-@pytest.mark.parametrize("learner, game, episodes, phase, within", [
-    ("ddl", "CMU", 10_000_000, "learning", 10.0),
-    # MTGA's one-step state distances: about 10 s for the 4,264 states of this map, checked per state
-    ("mtga", "rooms-70x70-a2-s0", 0, "identification", 5.0),
+@pytest.mark.parametrize("learner, game, episodes, params, phase, within", [
+    ("ddl", "CMU", 10_000_000, {}, "learning", 10.0),
+    # MTGA's fixed-point state distances: over a minute for the two agents of this map, checked per sweep
+    ("mtga", "rooms-30x30-a2-s0", 0, {"distance": "fixed_point"}, "identification", 5.0),
 ])
-def test_ctrl_c_interrupts_a_training_run_promptly(learner, game, episodes, phase, within):
-    script = TRAINING.format(learner=learner, game=game, episodes=episodes)
+def test_ctrl_c_interrupts_a_training_run_promptly(learner, game, episodes, params, phase, within):
+    script = TRAINING.format(learner=learner, game=game, episodes=episodes, params=params)
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, preexec_fn=default_sigint)
     assert proc.stdout.readline().strip() == "started"

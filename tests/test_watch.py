@@ -22,10 +22,10 @@ def watched(run, interval=0.01):
 
 
 def test_identification_reports_the_agents_it_has_done():
-    # MTGA's state distances take minutes on large maps (about a second here): a watcher sees
+    # MTGA's fixed-point state distances take a second or two here: a watcher sees
     # identification, not sampling
-    seen = watched(lambda: train("mtga", "rooms-30x30-a4-s0", seed=1, episodes=0, eval_episodes=0,
-                                 sampling_episodes=20))
+    seen = watched(lambda: train("mtga", "rooms-10x10-a4-s0", seed=1, episodes=0, eval_episodes=0,
+                                 sampling_episodes=20, distance="fixed_point"))
     identification = [s for s in seen if s.phase == "identification"]
     assert identification and all(s.total == 4 and 0 <= s.done <= 4 for s in identification)
 
