@@ -84,6 +84,7 @@ set(SPARSECOORD_CORE_SOURCES
   cpp/src/policy.cpp
   cpp/src/learner.cpp
   cpp/src/q_average.cpp
+  cpp/src/repeated_sum.cpp
   cpp/src/cycle.cpp
   cpp/src/collision_coordination.cpp
   cpp/src/ddl.cpp

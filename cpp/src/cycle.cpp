@@ -1,5 +1,7 @@
 #include "sparsecoord/cycle.hpp"
 
+#include "sparsecoord/repeated_sum.hpp"
+
 namespace sparsecoord {
 
 void CycleWatch::start(bool enabled, int n_agents) {
@@ -42,16 +44,33 @@ void CycleWatch::record(const std::vector<int>& states, const std::vector<std::u
   next_step_ = step + 1;
 }
 
-std::size_t CycleWatch::slot(std::int64_t first, std::int64_t offset, int agent) const {
-  return static_cast<std::size_t>(first - base_step_ + offset) * n_ + agent;
+std::size_t CycleWatch::slot(std::int64_t step, int agent) const {
+  return static_cast<std::size_t>(step - base_step_) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(agent);
 }
 
-double CycleWatch::reward(std::int64_t first, std::int64_t offset, int agent) const {
-  return rewards_[slot(first, offset, agent)];
-}
-
-std::uint8_t CycleWatch::events(std::int64_t first, std::int64_t offset, int agent) const {
-  return events_[slot(first, offset, agent)];
+CycleWatch::Tally CycleWatch::tally(std::int64_t first, int agent, std::int64_t steps, double reward_so_far) const {
+  const std::int64_t length = period(first);
+  const std::int64_t laps = steps / length, rest = steps % length;
+  std::int64_t per_lap[3] = {0, 0, 0}, in_rest[3] = {0, 0, 0};  // collisions, bumps, failed moves
+  lap_rewards_.clear();
+  for (std::int64_t offset = 0; offset < length; ++offset) {
+    const std::size_t at = slot(first + offset, agent);
+    lap_rewards_.push_back(rewards_[at]);
+    const std::uint8_t happened = events_[at];
+    int bit = 0;
+    for (const std::uint8_t event : {kCollided, kBumped, kFailed}) {
+      const bool yes = (happened & event) != 0;
+      per_lap[bit] += yes;
+      if (offset < rest) in_rest[bit] += yes;
+      ++bit;
+    }
+  }
+  Tally t;
+  t.collisions = laps * per_lap[0] + in_rest[0];
+  t.bumps = laps * per_lap[1] + in_rest[1];
+  t.failed = laps * per_lap[2] + in_rest[2];
+  t.reward = repeated_sum(reward_so_far, lap_rewards_, steps);
+  return t;
 }
 
 std::size_t CycleWatch::KeyHash::operator()(const std::vector<int>& key) const {

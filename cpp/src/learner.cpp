@@ -111,19 +111,15 @@ class EpisodeRunner {
   // The episode cycles from here to its step limit through the steps recorded since `first`:
   // account for them as playing them would (cycle.hpp). Who is absorbed cannot change in a cycle.
   void play_out_cycle(std::int64_t first, EpisodeRecords& records, std::size_t row) {
-    const std::int64_t period = cycle_.period(first);
     const std::int64_t left = game_.options().max_steps - game_.steps();
-    for (std::int64_t j = 0; j < left; ++j) {
-      const std::int64_t offset = j % period;
-      for (int i = 0; i < n_; ++i) {
-        if (absorbed_before_[i]) continue;
-        records.steps[row + i] += 1;
-        records.reward[row + i] += cycle_.reward(first, offset, i);
-        const std::uint8_t events = cycle_.events(first, offset, i);
-        records.collisions[row + i] += (events & CycleWatch::kCollided) != 0;
-        records.bumps[row + i] += (events & CycleWatch::kBumped) != 0;
-        records.failed_moves[row + i] += (events & CycleWatch::kFailed) != 0;
-      }
+    for (int i = 0; i < n_; ++i) {
+      if (absorbed_before_[i]) continue;
+      const CycleWatch::Tally tally = cycle_.tally(first, i, left, records.reward[row + i]);
+      records.steps[row + i] += left;
+      records.reward[row + i] = tally.reward;
+      records.collisions[row + i] += tally.collisions;
+      records.bumps[row + i] += tally.bumps;
+      records.failed_moves[row + i] += tally.failed;
     }
   }
 

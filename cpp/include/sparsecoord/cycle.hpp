@@ -1,9 +1,11 @@
-// Greedy play in a deterministic game (rho 0 or 1) is a function of the joint state alone as
-// long as no greedy choice is a tie (a tie draws from the generator). Once a joint state
-// repeats, the episode cycles until its step limit: a livelock that the paper's protocol plays
-// out to 50,000 steps (Figure 4: CQ and MTGA without a collision penalty). CycleWatch spots
-// the repeat; the steps left are then accounted from the recorded cycle, adding its rewards in
-// the order playing them would have, so the records are bit-identical to playing them out.
+// Greedy play in a deterministic game (rho 0 or 1, no reward noise) is a function of the joint
+// state alone as long as no greedy choice is a tie (a tie draws from the generator). Once a
+// joint state repeats, the episode cycles until its step limit: a livelock that the paper's
+// protocol plays out to 50,000 steps (Figure 4: CQ and MTGA without a collision penalty).
+// CycleWatch spots the repeat; the steps left are then accounted from the recorded cycle in a
+// number of operations that grows with the cycle, not with the steps left: whole laps times
+// each lap's counts, then the partial lap, and the rewards summed as playing them would have,
+// to the last bit (repeated_sum.hpp).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +16,7 @@ namespace sparsecoord {
 
 class CycleWatch {
  public:
-  // What happened to an agent in a recorded step, as bits of events().
+  // What happened to an agent in a recorded step, as bits.
   static constexpr std::uint8_t kCollided = 1, kBumped = 2, kFailed = 4;
 
   // A new episode of `n_agents`; watches only when `enabled`.
@@ -33,15 +35,20 @@ class CycleWatch {
 
   // Steps from `first` to the last recorded one: the cycle, `period()` steps long.
   std::int64_t period(std::int64_t first) const { return next_step_ - first; }
-  double reward(std::int64_t first, std::int64_t offset, int agent) const;
-  std::uint8_t events(std::int64_t first, std::int64_t offset, int agent) const;
+
+  // What `steps` more steps round the cycle from `first` add to an agent's records.
+  struct Tally {
+    std::int64_t collisions = 0, bumps = 0, failed = 0;
+    double reward = 0.0;  // the agent's reward sum so far plus the steps' rewards, in playing order
+  };
+  Tally tally(std::int64_t first, int agent, std::int64_t steps, double reward_so_far) const;
 
  private:
   struct KeyHash {
     std::size_t operator()(const std::vector<int>& key) const;
   };
   void fill_key(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
-  std::size_t slot(std::int64_t first, std::int64_t offset, int agent) const;
+  std::size_t slot(std::int64_t step, int agent) const;
 
   bool enabled_ = false;
   int n_ = 0;
@@ -51,6 +58,7 @@ class CycleWatch {
   std::vector<double> rewards_;           // per recorded step, per agent
   std::vector<std::uint8_t> events_;      // per recorded step, per agent: kCollided | kBumped | kFailed
   mutable std::vector<int> key_;          // scratch: the joint state as a key
+  mutable std::vector<double> lap_rewards_;  // scratch: one agent's rewards round the cycle
 };
 
 }  // namespace sparsecoord
