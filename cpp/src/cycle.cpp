@@ -48,29 +48,34 @@ std::size_t CycleWatch::slot(std::int64_t step, int agent) const {
   return static_cast<std::size_t>(step - base_step_) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(agent);
 }
 
+namespace {
+
+void count_events(std::uint8_t happened, CycleWatch::Tally& tally) {
+  tally.collisions += (happened & CycleWatch::kCollided) != 0;
+  tally.bumps += (happened & CycleWatch::kBumped) != 0;
+  tally.failed += (happened & CycleWatch::kFailed) != 0;
+}
+
+}  // namespace
+
+// `steps` = laps whole laps of the cycle, then its first `rest` steps.
 CycleWatch::Tally CycleWatch::tally(std::int64_t first, int agent, std::int64_t steps, double reward_so_far) const {
   const std::int64_t length = period(first);
   const std::int64_t laps = steps / length, rest = steps % length;
-  std::int64_t per_lap[3] = {0, 0, 0}, in_rest[3] = {0, 0, 0};  // collisions, bumps, failed moves
+  Tally lap, partial;
   lap_rewards_.clear();
   for (std::int64_t offset = 0; offset < length; ++offset) {
     const std::size_t at = slot(first + offset, agent);
     lap_rewards_.push_back(rewards_[at]);
-    const std::uint8_t happened = events_[at];
-    int bit = 0;
-    for (const std::uint8_t event : {kCollided, kBumped, kFailed}) {
-      const bool yes = (happened & event) != 0;
-      per_lap[bit] += yes;
-      if (offset < rest) in_rest[bit] += yes;
-      ++bit;
-    }
+    count_events(events_[at], lap);
+    if (offset < rest) count_events(events_[at], partial);
   }
-  Tally t;
-  t.collisions = laps * per_lap[0] + in_rest[0];
-  t.bumps = laps * per_lap[1] + in_rest[1];
-  t.failed = laps * per_lap[2] + in_rest[2];
-  t.reward = repeated_sum(reward_so_far, lap_rewards_, steps);
-  return t;
+  Tally total;
+  total.collisions = laps * lap.collisions + partial.collisions;
+  total.bumps = laps * lap.bumps + partial.bumps;
+  total.failed = laps * lap.failed + partial.failed;
+  total.reward = repeated_sum(reward_so_far, lap_rewards_, steps);
+  return total;
 }
 
 std::size_t CycleWatch::KeyHash::operator()(const std::vector<int>& key) const {
