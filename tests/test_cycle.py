@@ -65,8 +65,8 @@ def intermittent(records):
 
 @pytest.mark.parametrize("sigma", [-10.0, -0.1, -1 / 3])
 def test_a_livelock_is_accounted_as_playing_every_step_would(game_from, sigma):
-    # -10: every partial reward sum is an integer, summed arithmetically; -0.1 and -1/3 round
-    # at every addition, so they are added one by one in playing order
+    # -10: every partial reward sum is an integer, summed arithmetically; sums of -0.1 and -1/3
+    # round, so they are added one by one in playing order
     game = game_from(ROOM, rho=1.0, sigma=sigma, max_steps=6_007)
     mixed = 0
     for walls in (True, False):  # without avoiding walls, the cycles bump too
