@@ -1,5 +1,7 @@
 #include "sparsecoord/cycle.hpp"
 
+#include "sparsecoord/repeated_sum.hpp"
+
 namespace sparsecoord {
 
 void CycleWatch::start(bool enabled, int n_agents) {
@@ -42,16 +44,38 @@ void CycleWatch::record(const std::vector<int>& states, const std::vector<std::u
   next_step_ = step + 1;
 }
 
-std::size_t CycleWatch::slot(std::int64_t first, std::int64_t offset, int agent) const {
-  return static_cast<std::size_t>(first - base_step_ + offset) * n_ + agent;
+std::size_t CycleWatch::slot(std::int64_t step, int agent) const {
+  return static_cast<std::size_t>(step - base_step_) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(agent);
 }
 
-double CycleWatch::reward(std::int64_t first, std::int64_t offset, int agent) const {
-  return rewards_[slot(first, offset, agent)];
+namespace {
+
+void count_events(std::uint8_t happened, CycleWatch::Tally& tally) {
+  tally.collisions += (happened & CycleWatch::kCollided) != 0;
+  tally.bumps += (happened & CycleWatch::kBumped) != 0;
+  tally.failed += (happened & CycleWatch::kFailed) != 0;
 }
 
-std::uint8_t CycleWatch::events(std::int64_t first, std::int64_t offset, int agent) const {
-  return events_[slot(first, offset, agent)];
+}  // namespace
+
+// `steps` = laps whole laps of the cycle, then its first `rest` steps.
+CycleWatch::Tally CycleWatch::tally(std::int64_t first, int agent, std::int64_t steps, double reward_so_far) const {
+  const std::int64_t length = period(first);
+  const std::int64_t laps = steps / length, rest = steps % length;
+  Tally lap, partial;
+  lap_rewards_.clear();
+  for (std::int64_t offset = 0; offset < length; ++offset) {
+    const std::size_t at = slot(first + offset, agent);
+    lap_rewards_.push_back(rewards_[at]);
+    count_events(events_[at], lap);
+    if (offset < rest) count_events(events_[at], partial);
+  }
+  Tally total;
+  total.collisions = laps * lap.collisions + partial.collisions;
+  total.bumps = laps * lap.bumps + partial.bumps;
+  total.failed = laps * lap.failed + partial.failed;
+  total.reward = repeated_sum(reward_so_far, lap_rewards_, steps);
+  return total;
 }
 
 std::size_t CycleWatch::KeyHash::operator()(const std::vector<int>& key) const {
