@@ -74,6 +74,7 @@ MtgaConfig MtgaConfig::defaults() { return MtgaConfig{}; }
 
 MtgaConfig MtgaConfig::paper() {
   MtgaConfig config;
+  config.sampling.group_radius = kEveryPartner;  // MTGA reads no grouped statistic: only their count moves
   config.tau = 0.2;
   config.learning = paper_learning(config.learning);
   return config;

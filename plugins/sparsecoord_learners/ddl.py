@@ -36,8 +36,9 @@ SAMPLING_PARAMETERS: Dict[str, Param] = {p.name: p for p in (
           low=-1,
           why="agents more than 2 cells apart cannot meet in one step, so their grouped statistics hold the solo "
               "model and sampling noise; with 16 agents on a 200x200 map they pass max_groups in sampling",
-          effect="the same greedy outcomes on the six 2-agent games (DDL and DDL-NI, seeds 7100-7109, 10,000 + "
-                 "1,000 episodes at rho 0.8); NJU and NTU within 1.1% of the steps; rooms-200x200-a16: 0.18 "
+          effect="the paper sweep's default runs (root seed 0): the same steps, rewards and reach on the six "
+                 "2-agent games (5 of 240 DDL-NI runs keep 0.2 fewer augmented states), NJU and NTU within 1.5% "
+                 "of the steps with fewer augmented states (DDL on NTU 299 -> 88); rooms-200x200-a16: 0.18 "
                  "million grouped statistics instead of more than 20 million (docs/scaling.md)"),
     Param("metric", _DEFAULTS.metric.name, "choice", "ground metric of the Kantorovich term", choices=METRICS),
     Param("min_samples", _DEFAULTS.degree.min_samples, "int",
