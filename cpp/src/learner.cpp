@@ -78,7 +78,7 @@ class EpisodeRunner {
       tied_ = false;
       for (int i = 0; i < n_; ++i)
         actions_[i] = absorbed_before_[i] ? 0 : choose(i, learning ? config_.epsilon : 0.0, learning, policy);
-      if (config_.give_way == GiveWay::ToLowerIndex) give_way_to_lower_indices(learning);
+      if (config_.give_way == GiveWay::ToLowerIndex) give_way_to_lower_indices();
       const std::int64_t step = game_.steps();
       game_.step(actions_.data());
       if (tied_) cycle_.forget();
@@ -235,10 +235,10 @@ class EpisodeRunner {
   // GiveWay::ToLowerIndex (learner.hpp): agent by agent from the second, an action that could
   // meet a lower-numbered agent still acting becomes the agent's best one that cannot (the
   // first of equals: no random draw), where it has one.
-  void give_way_to_lower_indices(bool learning) {
+  void give_way_to_lower_indices() {
     for (int i = 1; i < n_; ++i) {
       if (absorbed_before_[i] || gives_way_clear(i, actions_[i])) continue;
-      const ActionValues values = values_acted_on(i, learning);
+      const ActionValues values = values_acted_on(i);
       int best = -1;
       for (int a = 0; a < kNumActions; ++a)
         if (gives_way_clear(i, a) && (best < 0 || values[a] > values[best])) best = a;
@@ -266,13 +266,9 @@ class EpisodeRunner {
   }
 
   // The values agent i chooses by in the state the step begins in (see choose).
-  ActionValues values_acted_on(int agent, bool learning) {
+  ActionValues values_acted_on(int agent) const {
     const AgentView& v = view_[agent];
-    if (v.coordinated) {
-      if (learning) return entry(agent, v.key);
-      const auto it = tables_.augmented[agent].find(v.key);
-      return it != tables_.augmented[agent].end() ? it->second : initial_values(agent, v.key, config_.unvisited);
-    }
+    if (v.coordinated) return v.values ? *v.values : initial_values(agent, v.key, config_.unvisited);
     ActionValues local{};
     for (int a = 0; a < kNumActions; ++a) local[a] = tables_.local[agent](states_before_[agent], a);
     return local;
