@@ -8,6 +8,8 @@ start-up and the report count):
 
 - ``paper --quick`` into an empty directory;
 - with --full, ``paper`` (both presets, the whole protocol) into an empty directory;
+- for both, the report's own split of the runs' wall time: §4's experiments, and the two
+  studies of the paper's literal rules (CQ-learning's own setting, imperfect priors);
 - the report rebuilt from stored runs (``paper --out COPY`` on a copy of a complete results
   directory, which runs nothing): the process and its own "claims and figures" part (from the
   report.json it writes), first with no figures on disk, then again over the figures the first
@@ -36,6 +38,8 @@ import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
+from sparsecoord.experiments.claims import STUDY_PARTS
+
 START = "<!-- timings: benchmarks/bench_paper.py -->"
 END = "<!-- /timings -->"
 ROOT = Path(__file__).resolve().parent.parent
@@ -62,17 +66,31 @@ def _children_cpu() -> float:
 
 
 def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None) -> Case:
-    """``paper ARGUMENTS`` into an empty directory; the results are moved to ``keep`` (the
-    last measurement's) for the rebuild cases."""
+    """``paper ARGUMENTS`` into an empty directory, and the report's own split of its runs'
+    wall time (§4's experiments, the two studies); the results are moved to ``keep`` (the last
+    measurement's) for the rebuild cases."""
     def case(python: str) -> Dict[str, float]:
         with tempfile.TemporaryDirectory() as scratch:
             out = Path(scratch) / "results"
             wall, cpu = paper(python, out, arguments)
+            split = runs_split(json.loads((out / "report.json").read_text()).get("timing", {}))
             if keep is not None:
                 shutil.rmtree(keep, ignore_errors=True)
                 shutil.move(str(out), keep)
-        return {"process, wall": wall, "process, CPU": cpu}
+        return {"process, wall": wall, "process, CPU": cpu, **split}
     return case
+
+
+def runs_split(timing: Dict[str, float]) -> Dict[str, float]:
+    """The report's wall seconds of the runs of §4's experiments (1,280 with both presets)
+    and of the two studies of the paper's literal rules (CQ-learning's own setting, imperfect
+    priors: 350 runs), from its timing table."""
+    studies = [part for part in STUDY_PARTS if part in timing]
+    if not studies:
+        return {}
+    section4 = [part for part in timing if part not in (*STUDY_PARTS, PART, "total")]
+    return {"runs of §4's experiments (wall)": sum(timing[part] for part in section4),
+            "runs of the two studies (wall)": sum(timing[part] for part in studies)}
 
 
 def rebuild(stored: Callable[[], Path], arguments: Sequence[str]) -> Case:

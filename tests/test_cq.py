@@ -125,6 +125,53 @@ def test_window_t_statistic_and_test_match_scipy(values, expected):
         assert test.rejects(t) == (reference.pvalue < 0.01)
 
 
+class _SlotWindow:
+    """A reference ring buffer: the window's slots in the order the core keeps them, its sums
+    taken in that order with Python's (IEEE double) arithmetic, as the core takes them."""
+
+    def __init__(self, capacity):
+        self.capacity, self.slots, self.next = capacity, [], 0
+
+    def push(self, value):
+        if len(self.slots) < self.capacity:
+            self.slots.append(value)
+        else:
+            self.slots[self.next] = value
+            self.next = (self.next + 1) % self.capacity
+
+    def mean(self):
+        total = 0.0
+        for v in self.slots:
+            total += v
+        return total / len(self.slots)
+
+    def variance(self):
+        if all(v == self.slots[0] for v in self.slots):
+            return 0.0
+        m, squares = self.mean(), 0.0
+        for v in self.slots:
+            squares += (v - m) * (v - m)
+        return squares / (len(self.slots) - 1)
+
+
+@FAST
+@given(values=st.lists(st.sampled_from([0.0, -0.0, 0.0, 0.0, 31.25, -10.0, 0.1, 250.0]), min_size=1, max_size=80),
+       capacity=st.sampled_from([2, 3, 20]))
+def test_window_sums_are_those_of_its_slots_after_every_push(values, capacity):
+    """The window keeps its sums between pushes and reuses them when a value overwrites an
+    equal one: after every push they are exactly (bit for bit) the sums of what its slots hold,
+    taken in slot order (a -0.0 in place of 0.0 changes no sum: they start from +0.0)."""
+    window, reference = _core.RewardWindow(capacity), _SlotWindow(capacity)
+    for v in values:
+        window.push(v)
+        reference.push(v)
+        assert math.copysign(1.0, window.mean()) == math.copysign(1.0, reference.mean())
+        assert window.mean() == reference.mean()
+        assert window.constant == all(x == reference.slots[0] for x in reference.slots)
+        if len(reference.slots) >= 2:
+            assert window.variance() == reference.variance()
+
+
 def test_constant_window_equal_to_the_expectation_never_rejects():
     window = _core.RewardWindow(20)
     for _ in range(20):

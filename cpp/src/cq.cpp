@@ -29,40 +29,68 @@ void RewardWindow::push(double value) {
   if (capacity_ == 0) return;
   if (size() < capacity_) {
     values_.push_back(value);
+    cached_ = false;
     return;
   }
-  values_[static_cast<std::size_t>(next_)] = value;
-  next_ = (next_ + 1) % capacity_;
+  double& slot = values_[static_cast<std::size_t>(next_)];
+  // Overwriting a value with an equal one leaves every slot as it was (most windows of a
+  // solo cell hold one reward throughout): the sums stay what they were.
+  if (!(slot == value)) {
+    slot = value;
+    cached_ = false;
+  }
+  if (++next_ == capacity_) next_ = 0;
 }
 
-double RewardWindow::mean() const {
-  if (values_.empty()) return std::numeric_limits<double>::quiet_NaN();
+// One sweep sums the values (in slot order) and checks whether they are all equal; a second
+// sums the squares, only when they are not. mean(), variance() and t_statistic() all read
+// these sums, kept until a value changes, so each is computed the same way whichever asks.
+const RewardWindow::Moments& RewardWindow::moments() const {
+  if (!cached_) {
+    moments_ = sweep();
+    cached_ = true;
+  }
+  return moments_;
+}
+
+RewardWindow::Moments RewardWindow::sweep() const {
+  Moments m;
+  if (values_.empty()) return m;
+  const double first = values_[0];
   double sum = 0.0;
-  for (int k = 0; k < size(); ++k) sum += values_[static_cast<std::size_t>(k)];
-  return sum / size();
-}
-
-bool RewardWindow::constant() const {
-  if (values_.empty()) return false;
-  return std::all_of(values_.begin(), values_.end(), [&](double v) { return v == values_[0]; });
-}
-
-double RewardWindow::variance() const {
-  if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
-  if (constant()) return 0.0;
-  const double m = mean();
+  bool same = true;
+  for (const double v : values_) {
+    sum += v;
+    same = same & (v == first);
+  }
+  const double n = static_cast<double>(values_.size());
+  m.mean = sum / n;
+  m.constant = same;
+  if (values_.size() < 2) return m;
+  if (same) {
+    m.variance = 0.0;
+    return m;
+  }
   double squares = 0.0;
-  for (int k = 0; k < size(); ++k) {
-    const double d = values_[static_cast<std::size_t>(k)] - m;
+  for (const double v : values_) {
+    const double d = v - m.mean;
     squares += d * d;
   }
-  return squares / (size() - 1);
+  m.variance = squares / (n - 1.0);
+  return m;
 }
+
+double RewardWindow::mean() const { return moments().mean; }
+
+bool RewardWindow::constant() const { return moments().constant; }
+
+double RewardWindow::variance() const { return moments().variance; }
 
 double RewardWindow::t_statistic(double expected, double variance_floor) const {
   if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
-  const double spread = std::max(variance(), variance_floor);
-  const double gap = mean() - expected;
+  const Moments& m = moments();
+  const double spread = std::max(m.variance, variance_floor);
+  const double gap = m.mean - expected;
   if (spread > 0.0) return gap / std::sqrt(spread / size());
   if (std::abs(gap) <= kEqualRewardTolerance * std::max(1.0, std::abs(expected))) return 0.0;
   return gap > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();

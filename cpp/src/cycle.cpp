@@ -7,10 +7,10 @@ namespace sparsecoord {
 void CycleWatch::start(bool enabled, int n_agents) {
   enabled_ = enabled;
   n_ = n_agents;
-  forget();
+  clear();
 }
 
-void CycleWatch::forget() {
+void CycleWatch::clear() {
   seen_.clear();
   rewards_.clear();
   events_.clear();
@@ -23,17 +23,15 @@ void CycleWatch::fill_key(const std::vector<int>& states, const std::vector<std:
   for (int i = 0; i < n_; ++i) key_[i] = absorbed[i] ? -1 - states[i] : states[i];
 }
 
-std::int64_t CycleWatch::first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const {
-  if (!enabled_ || seen_.empty()) return -1;
+std::int64_t CycleWatch::lookup(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const {
   fill_key(states, absorbed);
   const auto it = seen_.find(key_);
   return it == seen_.end() ? -1 : it->second;
 }
 
-void CycleWatch::record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
+void CycleWatch::append(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
                         const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided,
                         const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed) {
-  if (!enabled_) return;
   if (seen_.empty()) base_step_ = next_step_ = step;
   fill_key(states, absorbed);
   seen_.emplace(key_, step);

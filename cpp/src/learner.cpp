@@ -291,13 +291,15 @@ class EpisodeRunner {
   }
 
   void update(int agent) {
+    const bool local_learns = config_.rule == UpdateRule::Paper;
+    if (!view_[agent].coordinated && !local_learns) return;  // CQ: the local Q stays as it started
     const double target = game_.rewards()[agent] + config_.gamma * next_value(agent);
     const ActionIndex a = actions_[agent];
     if (view_[agent].coordinated) {
       ActionValues& values = *view_[agent].values;
       if (averaging()) average_->before_augmented_update(values, episode_);
       values[a] += config_.alpha * (target - values[a]);
-    } else if (config_.rule == UpdateRule::Paper) {
+    } else {
       const int s = states_before_[agent];
       if (averaging()) average_->before_local_update(agent, s, tables_.local[agent], episode_);
       double& q = tables_.local[agent](s, a);

@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -53,9 +54,19 @@ class RewardWindow {
   double t_statistic(double expected, double variance_floor = 0.0) const;
 
  private:
+  struct Moments {
+    double mean = std::numeric_limits<double>::quiet_NaN();      // NaN when empty
+    double variance = std::numeric_limits<double>::quiet_NaN();  // NaN below two values
+    bool constant = false;
+  };
+  const Moments& moments() const;
+  Moments sweep() const;
+
   std::vector<double> values_;
   int capacity_ = 0;
   int next_ = 0;  // the slot the next value overwrites, once full
+  mutable Moments moments_;  // of values_, while cached_
+  mutable bool cached_ = false;
 };
 
 // A one-sample two-sided t-test with a fixed number of samples: p < significance exactly

@@ -25,13 +25,20 @@ class CycleWatch {
 
   // The step at which the joint state (states, absorbed) was left by a tie-free choice, with
   // no tie since; -1 if none.
-  std::int64_t first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
+  // (Inline while not watching: learning calls these at every step.)
+  std::int64_t first_seen(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const {
+    return enabled_ && !seen_.empty() ? lookup(states, absorbed) : -1;
+  }
   // A tie-free step taken at `step` from (states, absorbed), what it paid and what happened.
   void record(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
               const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided,
-              const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed);
+              const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed) {
+    if (enabled_) append(states, absorbed, step, rewards, collided, bumped, failed);
+  }
   // A tie was broken: what was played so far says nothing about what follows.
-  void forget();
+  void forget() {
+    if (enabled_) clear();
+  }
 
   // Steps from `first` to the last recorded one: the cycle, `period()` steps long.
   std::int64_t period(std::int64_t first) const { return next_step_ - first; }
@@ -47,6 +54,11 @@ class CycleWatch {
   struct KeyHash {
     std::size_t operator()(const std::vector<int>& key) const;
   };
+  std::int64_t lookup(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
+  void append(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed, std::int64_t step,
+              const std::vector<double>& rewards, const std::vector<std::uint8_t>& collided,
+              const std::vector<std::uint8_t>& bumped, const std::vector<std::uint8_t>& failed);
+  void clear();
   void fill_key(const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed) const;
   std::size_t slot(std::int64_t step, int agent) const;
 

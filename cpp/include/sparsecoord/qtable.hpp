@@ -43,18 +43,29 @@ inline constexpr double kLearnedTieScale = 1.0;
 inline constexpr double kExactTieScale = kValueFloor;
 
 // `tied`, when given, is set to whether the choice was a tie (so it drew from `rng`).
+// The actions within the tolerance are gathered as bits first, without a branch per action:
+// most choices have a single best action, and those draw nothing and return its index.
 inline int greedy_action(const double* q, double tie_scale, Rng& rng, bool* tied = nullptr) {
   double best = q[0];
   for (int a = 1; a < kNumActions; ++a) best = std::max(best, q[a]);
   const double floor = best - kTieTolerance * std::max(std::abs(best), tie_scale);
+  unsigned candidates = 0;
+  for (int a = 0; a < kNumActions; ++a) candidates |= static_cast<unsigned>(!(q[a] < floor)) << a;
+  const bool single = (candidates & (candidates - 1)) == 0;
+  if (tied) *tied = !single;
+  if (single) {
+    static_assert(kNumActions == 4, "the table below lists the lowest set bit of 4 bits");
+    static constexpr std::array<std::int8_t, 1 << kNumActions> kLowestBit = {0, 0, 1, 0, 2, 0, 1, 0,
+                                                                             3, 0, 1, 0, 2, 0, 1, 0};
+    return kLowestBit[candidates];  // none (only if a value is NaN): action 0, as the loop below
+  }
   int chosen = 0;
   std::uint32_t ties = 0;
   for (int a = 0; a < kNumActions; ++a) {
-    if (q[a] < floor) continue;
+    if (!(candidates >> a & 1u)) continue;
     ++ties;
     if (ties == 1 || rng.below(ties) == 0) chosen = a;  // reservoir choice: uniform over the ties
   }
-  if (tied) *tied = ties > 1;
   return chosen;
 }
 
