@@ -44,7 +44,7 @@ class EpisodeRunner {
                 const LearningConfig& config, const InterruptCheck& interrupted, QAverage* average = nullptr)
       : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
         interrupted_(interrupted), average_(average),
-        n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_) {
+        n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_), states_before_(n_), absorbed_before_(n_) {
     for (const AugmentedTable& table : tables_.augmented) entries_ += static_cast<std::int64_t>(table.size());
   }
 
@@ -68,8 +68,7 @@ class EpisodeRunner {
     bool cycled = false;
     while (!game_.over()) {
       poll_interrupt_at_step(interrupted_, game_.steps());
-      states_before_ = game_.states();
-      absorbed_before_ = game_.absorbed();
+      game_.copy_joint_state(states_before_, absorbed_before_);
       if (const std::int64_t first = cycle_.first_seen(states_before_, absorbed_before_); first >= 0) {
         play_out_cycle(first, records, row);
         cycled = true;

@@ -110,8 +110,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
     Rng policy(derive_seed(seed, 2 * e + 1));
     while (!game.over()) {
       poll_interrupt_at_step(interrupted, game.steps());
-      before = game.states();
-      absorbed_before = game.absorbed();
+      game.copy_joint_state(before, absorbed_before);
       for (int i = 0; i < n; ++i)
         actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, config.tie_scale, policy);
       game.step(actions.data());

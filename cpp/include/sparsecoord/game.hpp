@@ -77,6 +77,17 @@ class Game {
   // ...and its move failed (probability 1 - rho): it stayed where it was.
   const std::vector<std::uint8_t>& failed() const { return failed_; }
   const std::vector<std::uint8_t>& absorbed() const { return absorbed_; }
+  // states() and absorbed() into `states` and `absorbed` (resized to n_agents() elements if
+  // they differ), element by element: at a few agents, cheaper per step than assigning vectors
+  // (the learning and sampling loops).
+  void copy_joint_state(std::vector<int>& states, std::vector<std::uint8_t>& absorbed) const {
+    states.resize(position_.size());
+    absorbed.resize(absorbed_.size());
+    for (std::size_t i = 0; i < position_.size(); ++i) {
+      states[i] = position_[i];
+      absorbed[i] = absorbed_[i];
+    }
+  }
   bool done() const { return n_active_ == 0; }
   bool truncated() const { return !done() && steps_ >= options_.max_steps; }
   bool over() const { return done() || truncated(); }
