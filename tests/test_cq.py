@@ -153,14 +153,22 @@ class _SlotWindow:
             squares += (v - m) * (v - m)
         return squares / (len(self.slots) - 1)
 
+    def t_statistic(self, expected, floor):
+        spread, gap = max(self.variance(), floor), self.mean() - expected
+        if spread > 0.0:
+            return gap / math.sqrt(spread / len(self.slots))
+        if abs(gap) <= 1e-9 * max(1.0, abs(expected)):
+            return 0.0
+        return math.copysign(math.inf, gap)
+
 
 @FAST
 @given(values=st.lists(st.sampled_from([0.0, -0.0, 0.0, 0.0, 31.25, -10.0, 0.1, 250.0]), min_size=1, max_size=80),
        capacity=st.sampled_from([2, 3, 20]))
 def test_window_sums_are_those_of_its_slots_after_every_push(values, capacity):
-    """The window keeps its sums between pushes and reuses them when a value overwrites an
-    equal one: after every push they are exactly (bit for bit) the sums of what its slots hold,
-    taken in slot order (a -0.0 in place of 0.0 changes no sum: they start from +0.0)."""
+    """The window keeps its sums (and its last t statistic) between pushes and reuses them
+    when a value overwrites an equal one: after every push they are exactly (bit for bit) the
+    sums of what its slots hold, taken in slot order (a -0.0 in place of 0.0 changes no sum: they start from +0.0)."""
     window, reference = _core.RewardWindow(capacity), _SlotWindow(capacity)
     for v in values:
         window.push(v)
@@ -170,6 +178,8 @@ def test_window_sums_are_those_of_its_slots_after_every_push(values, capacity):
         assert window.constant == all(x == reference.slots[0] for x in reference.slots)
         if len(reference.slots) >= 2:
             assert window.variance() == reference.variance()
+            for expected, floor in ((0.0, 0.0), (31.25 * 0.8, 2.5), (0.0, 0.0)):  # the last repeats the first
+                assert window.t_statistic(expected, floor) == reference.t_statistic(expected, floor)
 
 
 def test_constant_window_equal_to_the_expectation_never_rejects():

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -49,6 +50,7 @@ const RewardWindow::Moments& RewardWindow::moments() const {
   if (!cached_) {
     moments_ = sweep();
     cached_ = true;
+    last_t_.valid = false;
   }
   return moments_;
 }
@@ -86,9 +88,27 @@ bool RewardWindow::constant() const { return moments().constant; }
 
 double RewardWindow::variance() const { return moments().variance; }
 
+namespace {
+bool same_bits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+}  // namespace
+
+// CQ tests a window at every visit once it is full, most often against the same expectation
+// with the same values: the last statistic is kept with what it was computed from.
 double RewardWindow::t_statistic(double expected, double variance_floor) const {
   if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
   const Moments& m = moments();
+  if (last_t_.valid && same_bits(last_t_.expected, expected) && same_bits(last_t_.floor, variance_floor))
+    return last_t_.t;
+  last_t_ = {true, expected, variance_floor, t_of(m, expected, variance_floor)};
+  return last_t_.t;
+}
+
+double RewardWindow::t_of(const Moments& m, double expected, double variance_floor) const {
   const double spread = std::max(m.variance, variance_floor);
   const double gap = m.mean - expected;
   if (spread > 0.0) return gap / std::sqrt(spread / size());

@@ -59,14 +59,20 @@ class RewardWindow {
     double variance = std::numeric_limits<double>::quiet_NaN();  // NaN below two values
     bool constant = false;
   };
+  struct LastStatistic {
+    bool valid = false;
+    double expected = 0.0, floor = 0.0, t = 0.0;
+  };
   const Moments& moments() const;
   Moments sweep() const;
+  double t_of(const Moments& m, double expected, double variance_floor) const;
 
   std::vector<double> values_;
   int capacity_ = 0;
   int next_ = 0;  // the slot the next value overwrites, once full
   mutable Moments moments_;  // of values_, while cached_
   mutable bool cached_ = false;
+  mutable LastStatistic last_t_;  // for moments_
 };
 
 // A one-sample two-sided t-test with a fixed number of samples: p < significance exactly
