@@ -10,6 +10,8 @@ start-up and the report count):
 - with --full, ``paper`` (both presets, the whole protocol) into an empty directory;
 - for both, the report's own split of the runs' wall time: §4's experiments, and the two
   studies of the paper's literal rules (CQ-learning's own setting, imperfect priors);
+- with --full or --stored, where the learning is: per part and learner, the learning
+  agent-steps of the runs (exact, from their learning curves);
 - the report rebuilt from stored runs (``paper --out COPY`` on a copy of a complete results
   directory, which runs nothing): the process and its own "claims and figures" part (from the
   report.json it writes), first with no figures on disk, then again over the figures the first
@@ -38,7 +40,12 @@ import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-from sparsecoord.experiments.claims import STUDY_PARTS
+import numpy as np
+
+from sparsecoord.experiments.paper import EXPERIMENTS
+
+#: the report's parts that study the paper's literal rules (one preset), by scenario
+STUDIES = {e.scenario.name: e.serves for e in EXPERIMENTS if e.only_one_preset}
 
 START = "<!-- timings: benchmarks/bench_paper.py -->"
 END = "<!-- /timings -->"
@@ -85,10 +92,10 @@ def runs_split(timing: Dict[str, float]) -> Dict[str, float]:
     """The report's wall seconds of the runs of §4's experiments (1,280 with both presets)
     and of the two studies of the paper's literal rules (CQ-learning's own setting, imperfect
     priors: 350 runs), from its timing table."""
-    studies = [part for part in STUDY_PARTS if part in timing]
+    studies = set(STUDIES.values()) & set(timing)
     if not studies:
         return {}
-    section4 = [part for part in timing if part not in (*STUDY_PARTS, PART, "total")]
+    section4 = [part for part in timing if part not in studies and part not in (PART, "total")]
     return {"runs of §4's experiments (wall)": sum(timing[part] for part in section4),
             "runs of the two studies (wall)": sum(timing[part] for part in studies)}
 
@@ -145,6 +152,34 @@ def table(results: Dict[Tuple[str, str], Dict[str, List[float]]], baseline: bool
     return "\n".join(lines)
 
 
+def learning_steps(results: Path) -> str:
+    """Where the learning is: per part and learner, the runs and their learning agent-steps,
+    exactly (each run's learning curve holds every agent's steps per episode). These do not
+    depend on the machine: they are what any implementation of the same runs must play."""
+    counts: Dict[Tuple[str, str], List[int]] = {}
+    for line in (results / "runs.jsonl").read_text().splitlines():
+        record = json.loads(line)
+        if record.get("status") != "ok" or not record.get("curves"):
+            continue
+        with np.load(results / record["curves"]) as curves:
+            steps = int(curves["steps"].sum())
+        learner = record["learner"] + ("@paper" if record.get("preset") == "paper" else "")
+        entry = counts.setdefault((part_of(record["scenario"]), learner), [0, 0])
+        entry[0] += 1
+        entry[1] += steps
+    total = sum(steps for _, steps in counts.values())
+    lines = ["| part | learner | runs | learning agent-steps | share |", "| --- | --- | --- | --- | --- |"]
+    for (part, learner), (runs, steps) in sorted(counts.items(), key=lambda item: -item[1][1]):
+        lines.append(f"| {part} | {learner} | {runs:,} | {steps / 1e6:,.1f} M | {100 * steps / total:.1f}% |")
+    lines += ["", f"In all {total / 1e9:.2f} billion learning agent-steps (`@paper`: the paper preset), "
+                  "counted from the runs' learning curves by the same benchmark."]
+    return "\n".join(lines)
+
+
+def part_of(scenario: str) -> str:
+    return STUDIES.get(scenario, "§4")
+
+
 def write(path: Path, block: str) -> None:
     text = path.read_text()
     if START not in text or END not in text:
@@ -186,6 +221,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         rebuilt = "paper" if args.stored or args.full else "paper --quick"
         cases[f"{rebuilt} (report from stored runs)"] = rebuild(lambda: stored, [] if rebuilt == "paper" else ["--quick"])
         block = table(measure(pythons, cases, args.repeat), baseline=bool(args.baseline_python), repeat=args.repeat)
+        if args.stored or args.full:
+            block += "\n\n" + learning_steps(stored)
     print(block)
     if args.write:
         write(args.write, block)
