@@ -72,16 +72,16 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None) -> Case:
+def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None, keep_of: Optional[str] = None) -> Case:
     """``paper ARGUMENTS`` into an empty directory, and the report's own split of its runs'
-    wall time (§4's experiments, the two studies); the results are moved to ``keep`` (the last
-    measurement's) for the rebuild cases."""
+    wall time (§4's experiments, the two studies); the results of the python ``keep_of`` (this
+    version) are moved to ``keep`` (the last measurement's) for the rebuild cases."""
     def case(python: str) -> Dict[str, float]:
         with tempfile.TemporaryDirectory() as scratch:
             out = Path(scratch) / "results"
             wall, cpu = paper(python, out, arguments)
             split = runs_split(json.loads((out / "report.json").read_text()).get("timing", {}))
-            if keep is not None:
+            if keep is not None and python == keep_of:
                 shutil.rmtree(keep, ignore_errors=True)
                 shutil.move(str(out), keep)
         return {"process, wall": wall, "process, CPU": cpu, **split}
@@ -205,6 +205,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--fresh-install", action="store_true", help="time a new installation of this tree")
     parser.add_argument("--repeat", type=int, default=1, help="rounds of every measurement (default 1)")
     parser.add_argument("--write", type=Path, help="replace the timing block of this Markdown file")
+    parser.add_argument("--keep", type=Path, help="move the results the timed runs made (this version's) here")
     args = parser.parse_args(argv)
     if args.repeat < 1:
         parser.error(f"--repeat must be an integer >= 1, got {args.repeat}")
@@ -214,15 +215,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         this = fresh_install(Path(scratch) / "venv") if args.fresh_install else sys.executable
         pythons = {"this": this, **({"baseline": args.baseline_python} if args.baseline_python else {})}
         made = Path(scratch) / "made"
-        cases: Dict[str, Case] = {"paper --quick": from_scratch(["--quick"], None if args.full else made)}
+        cases: Dict[str, Case] = {"paper --quick": from_scratch(["--quick"], None if args.full else made, this)}
         if args.full:
-            cases["paper"] = from_scratch([], made)
+            cases["paper"] = from_scratch([], made, this)
         stored = args.stored or made
         rebuilt = "paper" if args.stored or args.full else "paper --quick"
         cases[f"{rebuilt} (report from stored runs)"] = rebuild(lambda: stored, [] if rebuilt == "paper" else ["--quick"])
         block = table(measure(pythons, cases, args.repeat), baseline=bool(args.baseline_python), repeat=args.repeat)
         if args.stored or args.full:
             block += "\n\n" + learning_steps(stored)
+        if args.keep is not None and made.is_dir():
+            shutil.rmtree(args.keep, ignore_errors=True)
+            shutil.move(str(made), args.keep)
     print(block)
     if args.write:
         write(args.write, block)
