@@ -286,7 +286,7 @@ class EpisodeRunner {
     const bool rule_7 = !view_[agent].coordinated;
     if (next.coordinated && config_.rule != UpdateRule::CQ && (config_.local_from_augmented || !rule_7))
       return max_value(*next.values);  // (5), (7)
-    return tables_.local[agent].row(game_.states()[agent]).maxCoeff();  // (6), (8), CQ
+    return max_value(tables_.local[agent].row(game_.states()[agent]).data());  // (6), (8), CQ
   }
 
   void update(int agent) {

@@ -12,7 +12,7 @@ namespace sparsecoord {
 namespace {
 
 double learning_target(const MatrixRM& q, double reward, int next, bool terminal, double gamma) {
-  return reward + (terminal ? 0.0 : gamma * q.row(next).maxCoeff());
+  return reward + (terminal ? 0.0 : gamma * max_value(q.row(next).data()));
 }
 
 std::string group_limit_message(const SampleSet& set) {

@@ -18,11 +18,15 @@ using ActionValues = std::array<double, kNumActions>;
 
 using AugmentedTable = std::unordered_map<AugmentedState, ActionValues, AugmentedStateHash>;
 
-inline double max_value(const ActionValues& q) {
+// The largest of kNumActions values (an entry, or a row of a local table: for four values a
+// plain loop costs less than Eigen's vectorised maxCoeff with its alignment checks).
+inline double max_value(const double* q) {
   double best = q[0];
   for (int a = 1; a < kNumActions; ++a) best = q[a] > best ? q[a] : best;
   return best;
 }
+
+inline double max_value(const ActionValues& q) { return max_value(q.data()); }
 
 // Greedy ties: actions whose value is within kTieTolerance * max(|best|, tie_scale) of the
 // best are tied, and the tie is broken uniformly at random by the agent's seeded generator.
