@@ -83,30 +83,48 @@ def command_line(out: Path, report: Optional[str], protocol: Protocol, presets: 
 
 
 def handle(args: argparse.Namespace) -> int:
-    from sparsecoord.experiments.plot import _pyplot
+    from contextlib import nullcontext
+
+    from sparsecoord.experiments.figure_pool import open_drawer
     from sparsecoord.experiments.stats import _scipy_stats
     from sparsecoord.watch import check_interval
 
     protocol = protocol_from_args(args)
     progress = check_interval(args.progress)
-    _scipy_stats()  # a missing extra fails before any run
-    if not args.no_figures:
-        _pyplot()
+    require_extras(figures=not args.no_figures)  # a missing extra fails before any run
     out = Path(args.out)
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
     presets = args.preset
-    if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
-                           presets=presets):
-        print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
-        return 130
-    written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
-                                 presets, with_figures=not args.no_figures)
+    # the figures' helper starts now: its start-up overlaps with this process's and the runs
+    with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+        _scipy_stats()  # the claims' tests: imported while the helper starts
+        if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
+                               presets=presets):
+            print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
+            return 130
+        written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
+                                     presets, with_figures=not args.no_figures, drawer=drawer)
     print_verdicts(written, presets)
     if protocol.runs < 10 or protocol.episodes < 10_000:
         print("caution: a smaller budget than the paper's; the verdicts say little about the paper")
     print("wrote " + ", ".join(str(p) for p in written["paths"]))
     return 0
+
+
+def require_extras(figures: bool) -> None:
+    """ImportError (as the first use would raise it) when scipy, or with ``figures``
+    matplotlib, is not installed: found without importing them (a second of start-up), which
+    happens where they are used."""
+    from importlib.util import find_spec
+
+    from sparsecoord.experiments.plot import _matplotlib
+    from sparsecoord.experiments.stats import _scipy_stats
+
+    if find_spec("scipy") is None:
+        _scipy_stats()
+    if figures and find_spec("matplotlib") is None:
+        _matplotlib()
 
 
 def print_verdicts(written: dict, presets: Sequence[str]) -> None:

@@ -314,18 +314,21 @@ def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES
 
 # -- figures ----------------------------------------------------------------------------------
 def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path, window: int,
-                 suffix: str = "") -> Dict[str, List[Tuple[Path, str]]]:
+                 suffix: str = "", drawer: Optional[Any] = None) -> Dict[str, List[Tuple[Path, str]]]:
     """Every figure of §4 as PNG files in ``figures`` (names ending in ``suffix``), by part:
-    (path, caption). Figure 3 only with ``tables``."""
-    from sparsecoord.experiments.plot import arps_learning_curves, degree_heatmap
+    (path, caption). Figure 3 only with ``tables``. With ``drawer`` (figure_pool.FigureDrawer)
+    each figure is handed to it as soon as its inputs are read (on disk after its ``finish``);
+    without, each is drawn here."""
+    from sparsecoord.experiments.plot import curve_figure, heatmap_figure
     from sparsecoord._files import prepare_directory
 
     prepare_directory(figures, "figures directory")
+    draw = drawer.submit if drawer is not None else _draw_unless_kept
     drawn: Dict[str, List[Tuple[Path, str]]] = {}
     for name, table in tables.items():
         path = figures / f"figure3_{name}.png"
         caption = f"Figure 3 ({name}): largest model difference degree per cell, agent 1 (rho 1, sigma 0)"
-        degree_heatmap(table.game, table.cell_map(0), path, title=f"{name}: degrees of agent 1 (rho 1, sigma 0)")
+        draw(heatmap_figure([(table.game, table.cell_map(0), f"{name}: degrees of agent 1 (rho 1, sigma 0)")], path))
         drawn.setdefault("Figure 3", []).append((path, caption))
     for part, scenario, games, agents in (("Figure 4", "no-penalty", FIGURE_GAMES, (None,)),
                                           ("Figure 5", "unilateral", FIGURE_GAMES, (0,)),
@@ -343,9 +346,14 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
                 path = figures / f"{part.lower().replace(' ', '')}_{game}{tail}.png"
                 caption = (f"{part} ({game}, {SCENARIOS[scenario].describe()}): ARPS, {who}, "
                            f"{evidence.preset} preset")
-                arps_learning_curves(series, path, title=caption, window=window, agent=agent)
+                draw(curve_figure(series, path, title=caption, window=window, agent=agent))
                 drawn.setdefault(part, []).append((path, caption))
     return drawn
+
+
+def _draw_unless_kept(figure: Any) -> None:
+    if not figure.kept():
+        figure.draw()
 
 
 # -- the report -------------------------------------------------------------------------------
@@ -724,10 +732,15 @@ def stand_ins() -> Dict[str, bool]:
 
 def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timing,
                        command: str = "sparsecoord paper", presets: Sequence[str] = SHOWN,
-                       with_figures: bool = True) -> Dict[str, Any]:
+                       with_figures: bool = True, drawer: Optional[Any] = None) -> Dict[str, Any]:
     """Judges every claim under both presets against the runs in ``out`` and writes ``report``
     (Markdown), the HTML beside it and (``with_figures``) the figures in ``<report
-    stem>-figures``; returns the verdict counts per preset."""
+    stem>-figures``; returns the verdict counts per preset. The figures are drawn by
+    ``drawer`` (a figure_pool.FigureDrawer; default: one opened here) while the claims are
+    judged."""
+    from contextlib import nullcontext
+
+    from sparsecoord.experiments.figure_pool import open_drawer
     from sparsecoord.experiments.report import write_text
     from sparsecoord.experiments.store import ResultsStore
 
@@ -737,15 +750,21 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     timing.add("Figure 3 (degrees and similarities)", time.perf_counter() - start)
     start = time.perf_counter()
     store, maps = ResultsStore(out), stand_ins()
-    judgements = {preset: judge_preset(RunEvidence(store, peaks, maps, preset)) for preset in presets}
+    evidence = {preset: RunEvidence(store, peaks, maps, preset) for preset in presets}
     figures_dir = report.parent / f"{report.stem}-figures"
     window = max(1, min(100, protocol.episodes // 20))
     figures: Dict[str, List[Tuple[Path, str]]] = {}
-    for preset in presets if with_figures else ():
-        drawn = draw_figures(judgements[preset].evidence, tables if preset == presets[0] else {}, figures_dir, window,
-                             "" if preset == "default" else f"_{preset}")
-        for part, items in drawn.items():
-            figures.setdefault(part, []).extend(items)
+    opened = nullcontext(drawer) if drawer is not None or not with_figures else open_drawer()
+    with opened as drawing:
+        for preset in presets if with_figures else ():
+            # handed over as their curves are read: the helpers draw while this process judges
+            drawn = draw_figures(evidence[preset], tables if preset == presets[0] else {}, figures_dir, window,
+                                 "" if preset == "default" else f"_{preset}", drawing)
+            for part, items in drawn.items():
+                figures.setdefault(part, []).extend(items)
+        judgements = {preset: judge_preset(evidence[preset]) for preset in presets}
+        if drawing is not None:
+            drawing.finish()
     timing.add("claims and figures", time.perf_counter() - start)
     doc = build_report(judgements, figures, protocol, timing, reference_arps(), command)
     html_path = report.with_suffix(".html")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -16,14 +17,21 @@ MAX_CURVE_POINTS = 1_000  # points per learning curve (a 6.4-inch figure is 768 
 
 
 def _pyplot():
+    _matplotlib()
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _matplotlib():
+    """matplotlib set to draw off screen (Agg), without pyplot (a third of its import time:
+    enough to digest a figure's inputs)."""
     try:
         import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
     except ImportError as exc:
         raise ImportError("plots need the 'plot' extra: pip install 'sparsecoord[plot]'") from exc
-    return plt
+    matplotlib.use("Agg")
+    return matplotlib
 
 
 def _save(plt, fig, path: Union[str, PathLike], digest: Optional[str] = None, close: bool = True) -> None:
@@ -73,9 +81,9 @@ def _drawing_context() -> bytes:
     """The drawing code's source (this module, the colours of sparsecoord.drawing),
     matplotlib's version and rcParams (read once per process)."""
     if "context" not in _CONTEXT:
-        import matplotlib
-
         from sparsecoord import drawing
+
+        matplotlib = _matplotlib()
 
         source = Path(__file__).read_bytes() + Path(drawing.__file__).read_bytes()
         params = repr(sorted((k, repr(v)) for k, v in matplotlib.rcParams.items())).encode()
@@ -107,7 +115,57 @@ def degree_heatmap(game: Game, grid: np.ndarray, path: Union[str, PathLike], tit
 def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[str, PathLike],
                     title: str = "") -> None:
     """Several degree heatmaps side by side in one figure (as the paper's Figure 3): each
-    panel is (game, grid of the game's map shape, subtitle), with its own colour scale."""
+    panel is (game, grid of the game's map shape, subtitle), with its own colour scale.
+    A PNG already at ``path`` drawn from the same inputs is kept as it is (``already_drawn``)."""
+    figure = heatmap_figure(panels, path, title)
+    if not figure.kept():
+        figure.draw()
+
+
+@dataclass(frozen=True)
+class HeatmapPanel:
+    """One panel of a heatmap figure, in plain data (a Game does not pickle): the map's
+    overlay (``map_overlay``), its shape and agents, the grid and the subtitle."""
+
+    overlay: Mapping[str, Any]
+    rows: int
+    cols: int
+    agents: int
+    grid: np.ndarray
+    subtitle: str
+
+
+@dataclass(frozen=True)
+class HeatmapFigure:
+    """A figure of degree heatmaps to draw (``heatmap_figure``), in any process."""
+
+    path: Path
+    panels: Tuple[HeatmapPanel, ...]
+    title: str
+    digest: str
+
+    def kept(self) -> bool:
+        return already_drawn(self.path, self.digest)
+
+    def draw(self) -> None:
+        plt = _pyplot()
+        sizes = [_panel_inches((panel.rows, panel.cols)) for panel in self.panels]
+        shrink = min(1.0, MAX_PANELS_INCHES / sum(w for w, _ in sizes))  # many panels: smaller, not wider
+        widths = [w * shrink for w, _ in sizes]
+        height = max(h for _, h in sizes) * shrink + (0.4 if self.title else 0.0)
+        fig, axes = plt.subplots(1, len(self.panels), figsize=(sum(widths), max(2.5, height)),
+                                 gridspec_kw={"width_ratios": widths}, squeeze=False)
+        for ax, panel, (w, _) in zip(axes[0], self.panels, sizes):
+            _degree_panel(fig, ax, panel, w * shrink)
+        if self.title:
+            fig.suptitle(self.title, fontsize=10)
+        fig.tight_layout()
+        _save(plt, fig, self.path, self.digest)
+
+
+def heatmap_figure(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[str, PathLike],
+                   title: str = "") -> HeatmapFigure:
+    """What ``degree_heatmaps`` draws, checked, with its digest: a figure any process can draw."""
     panels = list(panels)
     if not panels:
         raise ValueError("panels must hold at least one (game, grid, subtitle), got none")
@@ -116,30 +174,16 @@ def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[
         if np.shape(grid) != shape:
             raise ValueError(f"panels[{k}]: the grid must have the shape of {game.name}'s map {shape}, "
                              f"got {np.shape(grid)}")
-    plt = _pyplot()
-    digest = figure_digest("degree_heatmaps", title, *(part for game, grid, subtitle in panels
-                                                        for part in _panel_inputs(game, grid, subtitle)))
-    if already_drawn(path, digest):
-        return
-    sizes = [_panel_inches(np.shape(grid)) for _, grid, _ in panels]
-    shrink = min(1.0, MAX_PANELS_INCHES / sum(w for w, _ in sizes))  # many panels: smaller, not wider
-    widths = [w * shrink for w, _ in sizes]
-    height = max(h for _, h in sizes) * shrink + (0.4 if title else 0.0)
-    fig, axes = plt.subplots(1, len(panels), figsize=(sum(widths), max(2.5, height)),
-                             gridspec_kw={"width_ratios": widths}, squeeze=False)
-    for ax, (game, grid, subtitle), (w, _) in zip(axes[0], panels, sizes):
-        _degree_panel(fig, ax, game, np.asarray(grid, dtype=np.float64), subtitle, w * shrink)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    _save(plt, fig, path, digest)
+    plain = tuple(HeatmapPanel(map_overlay(game.layout), game.layout.rows, game.layout.cols, game.layout.n_agents,
+                               np.asarray(grid, dtype=np.float64), subtitle) for game, grid, subtitle in panels)
+    digest = figure_digest("degree_heatmaps", title, *(part for panel in plain for part in _panel_inputs(panel)))
+    return HeatmapFigure(Path(path), plain, title, digest)
 
 
-def _panel_inputs(game: Game, grid: np.ndarray, subtitle: str) -> list:
+def _panel_inputs(panel: HeatmapPanel) -> list:
     """What one heatmap panel is drawn from: the grid, the subtitle and the map's overlay."""
-    overlay = map_overlay(game.layout)
-    return [np.asarray(grid, dtype=np.float64), subtitle, overlay["walls"], overlay["thin_walls"],
-            overlay["goals"], overlay["starts"]]
+    overlay = panel.overlay
+    return [panel.grid, panel.subtitle, overlay["walls"], overlay["thin_walls"], overlay["goals"], overlay["starts"]]
 
 
 MAX_PANELS_INCHES = 2 * MAX_FIGURE_INCHES  # the width of a figure of several heatmaps, at most
@@ -151,7 +195,8 @@ def _panel_inches(shape: Tuple[int, int]) -> Tuple[float, float]:
     return max(3.0, cell * cols + 1.5), max(2.5, cell * rows + 1.0)
 
 
-def _degree_panel(fig, ax, game: Game, grid: np.ndarray, subtitle: str, inches: float) -> None:
+def _degree_panel(fig, ax, panel: HeatmapPanel, inches: float) -> None:
+    grid = panel.grid
     rows, cols = grid.shape
     masked = np.ma.masked_invalid(grid)
     image = ax.imshow(masked, cmap="viridis", vmin=0.0, interpolation="nearest")
@@ -161,10 +206,11 @@ def _degree_panel(fig, ax, game: Game, grid: np.ndarray, subtitle: str, inches: 
         for r, c in zip(*np.nonzero(np.isfinite(grid))):
             ax.text(c, r, f"{grid[r, c]:.2f}", ha="center", va="center", fontsize=7,
                     color="white" if grid[r, c] < 0.6 * top else "black")
-    draw_map(ax, game.layout, cell_points=72.0 * max(0.2, inches - 1.5) / max(cols, 1))
+    _draw_overlay(ax, panel.overlay, panel.rows, panel.cols, panel.agents,
+                  cell_points=72.0 * max(0.2, inches - 1.5) / max(cols, 1))
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title(subtitle, fontsize=9)
+    ax.set_title(panel.subtitle, fontsize=9)
     fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
 
 
@@ -203,13 +249,17 @@ def draw_map(ax, layout, cell_points: float = 40.0) -> None:
     walls as thick lines, each goal as an outline (nested ones for a shared goal) labelled
     G1 and each start labelled S1, in the agent's colour; ``cell_points`` is a cell's width
     in points (for line widths)."""
+    _draw_overlay(ax, map_overlay(layout), layout.rows, layout.cols, layout.n_agents, cell_points)
+
+
+def _draw_overlay(ax, overlay: Mapping[str, Any], rows: int, cols: int, agents: int, cell_points: float) -> None:
+    """``draw_map`` from a map's overlay (``map_overlay``), its shape and its agent count."""
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Rectangle
 
     from sparsecoord.drawing import WALL_COLOUR, agent_colour
 
-    overlay = map_overlay(layout)
-    colours = [tuple(v / 255.0 for v in agent_colour(i)) for i in range(layout.n_agents)]
+    colours = [tuple(v / 255.0 for v in agent_colour(i)) for i in range(agents)]
     ax.imshow(overlay["walls"], interpolation="nearest", zorder=2)
     if overlay["thin_walls"]:
         ax.add_collection(LineCollection(overlay["thin_walls"], colors=[tuple(v / 255.0 for v in WALL_COLOUR)],
@@ -225,8 +275,8 @@ def draw_map(ax, layout, cell_points: float = 40.0) -> None:
         _tag(ax, c, r + 0.28, label, colours[agents[0]] if len(agents) == 1 else (1.0, 1.0, 1.0))
     for r, c, agent in overlay["starts"]:
         _tag(ax, c, r - 0.3, f"S{agent + 1}", colours[agent])
-    ax.set_xlim(-0.5, layout.cols - 0.5)
-    ax.set_ylim(layout.rows - 0.5, -0.5)
+    ax.set_xlim(-0.5, cols - 0.5)
+    ax.set_ylim(rows - 0.5, -0.5)
 
 
 def _tag(ax, x: float, y: float, text: str, colour) -> None:
@@ -281,14 +331,47 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     label) shades [-width, 0]: what came before the curve (e.g. sampling episodes).
 
     A PNG already at ``path`` drawn from the same inputs is kept as it is (``already_drawn``)."""
-    plt = _pyplot()
-    bands = curve_bands(series, window, agent, xs)
+    figure = curve_figure(series, path, title=title, window=window, agent=agent, xs=xs, x_label=x_label,
+                          y_label=y_label, prefix=prefix)
+    if not figure.kept():
+        figure.draw()
+
+
+@dataclass(frozen=True)
+class CurveFigure:
+    """A learning-curve figure to draw (``curve_figure``), in any process: per learner its
+    legend label and the points, mean and std plotted; the labels; the digest of it all."""
+
+    path: Path
+    bands: Tuple[Tuple[str, np.ndarray, np.ndarray, np.ndarray], ...]
+    title: str
+    x_label: str
+    y_label: str
+    prefix: Optional[Tuple[float, str]]
+    digest: str
+
+    def kept(self) -> bool:
+        return already_drawn(self.path, self.digest)
+
+    def draw(self) -> None:
+        plt = _pyplot()
+        _CURVE_CANVAS.draw(self.bands, self.title, self.x_label, self.y_label, self.prefix)
+        _save(plt, _CURVE_CANVAS.figure, self.path, self.digest, close=False)
+
+
+def curve_figure(series: Mapping[str, Sequence[np.ndarray]], path: Union[str, PathLike], *, title: str = "",
+                 window: int = 100, agent: Optional[int] = None,
+                 xs: Optional[Mapping[str, Sequence[np.ndarray]]] = None, x_label: str = "episode",
+                 y_label: Optional[str] = None, prefix: Optional[Tuple[float, str]] = None) -> CurveFigure:
+    """What ``arps_learning_curves`` draws (the same arguments), smoothed and with its digest."""
+    bands = tuple(curve_bands(series, window, agent, xs))
     labels = (title, x_label, y_label or f"ARPS (moving average over {window} episodes)", prefix)
     digest = figure_digest("arps_learning_curves", *labels, *(part for band in bands for part in band))
-    if already_drawn(path, digest):
-        return
-    _CURVE_CANVAS.draw(bands, *labels)
-    _save(plt, _CURVE_CANVAS.figure, path, digest, close=False)
+    return CurveFigure(Path(path), bands, *labels, digest)
+
+
+#: a figure ready to draw in any process
+DrawableFigure = Union[CurveFigure, HeatmapFigure]
 
 
 def curve_bands(series: Mapping[str, Sequence[np.ndarray]], window: int, agent: Optional[int] = None,

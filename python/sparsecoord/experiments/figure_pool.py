@@ -1,0 +1,114 @@
+"""Figures drawn while this process does other work: a helper process draws the figures handed
+to it, in the order given, and what it has not started when this process asks for the rest
+(``finish``) this process draws itself. Each figure is drawn from its inputs alone
+(plot.CurveFigure, plot.HeatmapFigure), so the PNG files are the same bytes whichever process
+draws which figure (the tests compare them with serial drawing).
+
+The helper is started as soon as the drawer is opened (``open_drawer``), so that its start-up
+(Python, numpy, matplotlib and a first drawing to load the fonts: about a second) overlaps
+with this process's own start-up or runs; its pixels owe nothing to that first drawing.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import Future
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+from typing import Any, Iterator, List, Optional, Tuple
+
+from sparsecoord.experiments.executors import LocalProcessExecutor, cpu_count
+
+
+class FigureDrawer:
+    """Draws figures in ``helpers`` helper processes and in this one; 0 helpers: all here,
+    at ``finish``."""
+
+    def __init__(self, helpers: int):
+        if helpers < 0:
+            raise ValueError(f"helpers must be an integer >= 0, got {helpers}")
+        self._executor: Optional[LocalProcessExecutor] = LocalProcessExecutor(helpers) if helpers else None
+        self._handed: List[Tuple[Any, Future]] = []
+        self._here: List[Any] = []
+        self.helpers = helpers
+        self.drawn_here = 0  # figures this process drew (the others: the helpers)
+        if self._executor is not None:
+            for _ in range(helpers):  # each starts its process at once and loads matplotlib
+                self._executor.submit(_warm_up)
+
+    def submit(self, figure: Any) -> None:
+        """Draws ``figure`` (a plot.CurveFigure or HeatmapFigure) unless a PNG drawn from the
+        same inputs is at its path: in a helper as soon as one is free, or here at ``finish``."""
+        if figure.kept():
+            return
+        if self._executor is not None:
+            try:
+                self._handed.append((figure, self._executor.submit(_draw, figure)))
+                return
+            except BrokenProcessPool:  # the helper died: this process draws the rest
+                self._executor = None
+        self._here.append(figure)
+
+    def finish(self) -> None:
+        """Every figure submitted is on disk when this returns: this process draws, from the
+        last one back, those no helper has started (the helpers take them from the first one
+        on), then waits for the helpers'. A helper's error is raised here, as drawing here
+        would raise it."""
+        here, self._here = self._here, []
+        for figure in here:
+            self._draw_here(figure)
+        handed, self._handed = self._handed, []
+        for figure, future in reversed(handed):
+            if future.cancel():  # not started yet: drawn here while the helpers draw theirs
+                self._draw_here(figure)
+        for figure, future in handed:
+            if future.cancelled():
+                continue
+            try:
+                future.result()
+            except BrokenProcessPool:  # the helper died (killed, out of memory): drawn here instead
+                self._draw_here(figure)
+
+    def _draw_here(self, figure: Any) -> None:
+        figure.draw()
+        self.drawn_here += 1
+
+    def close(self, *, abort: bool = False) -> None:
+        """Ends the helpers (at once with ``abort``: work in progress is dropped)."""
+        if self._executor is None:
+            return
+        if abort:
+            self._executor.terminate()
+        else:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+        self._executor = None
+
+
+def drawing_helpers() -> int:
+    """How many helper processes draw beside this one: one fewer than the CPUs (0 on one CPU)."""
+    return cpu_count() - 1
+
+
+@contextmanager
+def open_drawer(helpers: Optional[int] = None) -> Iterator[FigureDrawer]:
+    """A FigureDrawer with ``helpers`` helper processes (default ``drawing_helpers()``), ended
+    on leaving (at once on an error or Ctrl-C)."""
+    drawer = FigureDrawer(drawing_helpers() if helpers is None else helpers)
+    try:
+        yield drawer
+    except BaseException:
+        drawer.close(abort=True)
+        raise
+    drawer.close()
+
+
+def _warm_up() -> None:
+    """A helper's first task: matplotlib imported and the fonts loaded by drawing an empty
+    learning-curve canvas (every plot clears it first: its pixels owe nothing to this)."""
+    from sparsecoord.experiments.plot import _CURVE_CANVAS, _pyplot
+
+    _pyplot()
+    _CURVE_CANVAS.figure.canvas.draw()
+
+
+def _draw(figure: Any) -> None:
+    figure.draw()
