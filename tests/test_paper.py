@@ -297,3 +297,49 @@ def test_one_preset_alone_runs_and_judges_only_that_reading(tmp_path, capsys):
     assert "`sparsecoord paper --out " in text and "--preset default" in text  # the command that remakes it
     assert main(["paper", "--out", str(tmp_path), "--preset", "literal"]) == 2
     assert "--preset must be among default, paper, got literal" in capsys.readouterr().err
+
+
+def _figure_bytes(folder):
+    return {path.name: path.read_bytes() for path in sorted(folder.glob("*.png"))}
+
+
+def test_figures_drawn_with_a_helper_are_the_bytes_of_drawing_each_here(tiny_paper, tmp_path):
+    """The command drew its figures with a helper process (Figures 4 and 5 read their curves
+    there); drawn here one by one from the evidence they are the same files."""
+    from sparsecoord.experiments.paper import RunEvidence, draw_figures, figure3_peaks, stand_ins
+    from sparsecoord.experiments.protocol import Protocol
+    from sparsecoord.experiments.store import ResultsStore
+
+    protocol = Protocol(runs=2, episodes=60, eval_episodes=5, max_steps=300)
+    _, tables = figure3_peaks(protocol)
+    store = ResultsStore(tiny_paper)
+    for preset, suffix in (("paper", "_paper"), ("default", "")):
+        evidence = RunEvidence(store, {}, stand_ins(), preset)
+        draw_figures(evidence, tables if preset == "paper" else {}, tmp_path, window=3, suffix=suffix)
+    serial = _figure_bytes(tmp_path)
+    assert serial == _figure_bytes(tiny_paper / "report-figures") and len(serial) == 41
+
+
+def test_a_figure_without_a_readable_curve_is_left_out_of_the_report(tiny_paper, tmp_path, capfd):
+    """Every curves file of the no-penalty runs on TTG under the paper preset is damaged: the
+    helper that reads them says so, and Figure 4's TTG panel of that preset is not linked."""
+    import shutil
+
+    from sparsecoord.experiments.paper import Timing, write_paper_report
+    from sparsecoord.experiments.protocol import Protocol
+    from sparsecoord.experiments.store import ResultsStore
+
+    out = tmp_path / "results"
+    shutil.copytree(tiny_paper, out, ignore=shutil.ignore_patterns("report*"))
+    damaged = [r for r in ResultsStore(out).records() if r.get("status") == "ok" and r["scenario"] == "no-penalty"
+               and r["game"] == "TTG" and r.get("preset") == "paper"]
+    assert damaged
+    for record in damaged:
+        (out / record["curves"]).write_bytes(b"PK not an archive")
+    protocol = Protocol(runs=2, episodes=60, eval_episodes=5, max_steps=300)
+    write_paper_report(out, protocol, out / "report.md", Timing())
+    names = {path.name for path in (out / "report-figures").glob("*.png")}
+    assert "figure4_TTG_paper.png" not in names and {"figure4_TTG.png", "figure4_HG_paper.png"} <= names
+    text = (out / "report.md").read_text()
+    assert "figure4_TTG_paper.png" not in text and "(report-figures/figure4_TTG.png)" in text
+    assert f"run {damaged[0]['key']}: no readable arps curve" in capfd.readouterr().err  # told by the helper

@@ -4,6 +4,8 @@ with a verdict for each claim (sparsecoord.experiments.paper does the work)."""
 from __future__ import annotations
 
 import argparse
+import importlib
+import threading
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, Optional, Sequence, Tuple
@@ -86,7 +88,6 @@ def handle(args: argparse.Namespace) -> int:
     from contextlib import nullcontext
 
     from sparsecoord.experiments.figure_pool import open_drawer
-    from sparsecoord.experiments.stats import _scipy_stats
     from sparsecoord.watch import check_interval
 
     protocol = protocol_from_args(args)
@@ -96,20 +97,39 @@ def handle(args: argparse.Namespace) -> int:
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
     presets = args.preset
+    # the claims' tests are imported while the runs go (a second of this process's time), and
     # the figures' helper starts now: its start-up overlaps with this process's and the runs
-    with (nullcontext() if args.no_figures else open_drawer()) as drawer:
-        _scipy_stats()  # the claims' tests: imported while the helper starts
-        if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
-                               presets=presets):
-            print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
-            return 130
-        written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
-                                     presets, with_figures=not args.no_figures, drawer=drawer)
+    scipy_import = import_in_background("scipy.stats")
+    try:
+        with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+            if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,
+                                   timing=timing, presets=presets):
+                print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
+                return 130
+            written = write_paper_report(out, protocol, report, timing,
+                                         command_line(out, args.report, protocol, presets), presets,
+                                         with_figures=not args.no_figures, drawer=drawer)
+    finally:
+        scipy_import.join()
     print_verdicts(written, presets)
     if protocol.runs < 10 or protocol.episodes < 10_000:
         print("caution: a smaller budget than the paper's; the verdicts say little about the paper")
     print("wrote " + ", ".join(str(p) for p in written["paths"]))
     return 0
+
+
+def import_in_background(module: str) -> threading.Thread:
+    """Imports ``module`` in a thread of its own, started here: a first use elsewhere waits
+    for it on Python's import lock. A failure is left to that use to raise."""
+    def load() -> None:
+        try:
+            importlib.import_module(module)
+        except Exception:  # noqa: BLE001 - the first use raises it where it is needed
+            pass
+
+    thread = threading.Thread(target=load, name=f"import {module}", daemon=True)
+    thread.start()
+    return thread
 
 
 def require_extras(figures: bool) -> None:

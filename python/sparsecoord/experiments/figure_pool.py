@@ -14,7 +14,8 @@ from __future__ import annotations
 from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
-from typing import Any, Iterator, List, Optional, Tuple
+from pathlib import Path
+from typing import Any, Iterator, List, Optional, Set, Tuple
 
 from sparsecoord.experiments.executors import LocalProcessExecutor, cpu_count
 
@@ -31,13 +32,16 @@ class FigureDrawer:
         self._here: List[Any] = []
         self.helpers = helpers
         self.drawn_here = 0  # figures this process drew (the others: the helpers)
+        self.undrawn: Set[Path] = set()  # figures that found nothing to draw (their draw said False)
         if self._executor is not None:
             for _ in range(helpers):  # each starts its process at once and loads matplotlib
                 self._executor.submit(_warm_up)
 
     def submit(self, figure: Any) -> None:
-        """Draws ``figure`` (a plot.CurveFigure or HeatmapFigure) unless a PNG drawn from the
-        same inputs is at its path: in a helper as soon as one is free, or here at ``finish``."""
+        """Draws ``figure`` (anything with ``path``, ``kept()`` and ``draw()`` that pickles:
+        plot.CurveFigure, HeatmapFigure, paper.StoredCurveFigure) unless it is kept (a PNG
+        drawn from the same inputs is at its path): in a helper as soon as one is free, or
+        here at ``finish``. A figure whose ``draw`` returns False is listed in ``undrawn``."""
         if figure.kept():
             return
         if self._executor is not None:
@@ -64,12 +68,16 @@ class FigureDrawer:
             if future.cancelled():
                 continue
             try:
-                future.result()
+                drew = future.result()
             except BrokenProcessPool:  # the helper died (killed, out of memory): drawn here instead
                 self._draw_here(figure)
+                continue
+            if drew is False:
+                self.undrawn.add(figure.path)
 
     def _draw_here(self, figure: Any) -> None:
-        figure.draw()
+        if figure.draw() is False:
+            self.undrawn.add(figure.path)
         self.drawn_here += 1
 
     def close(self, *, abort: bool = False) -> None:
@@ -110,5 +118,5 @@ def _warm_up() -> None:
     _CURVE_CANVAS.figure.canvas.draw()
 
 
-def _draw(figure: Any) -> None:
-    figure.draw()
+def _draw(figure: Any) -> Any:
+    return figure.draw()

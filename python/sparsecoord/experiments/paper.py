@@ -235,22 +235,37 @@ class RunEvidence:
 
     def _read_curves(self, record: Mapping[str, Any], name: str) -> None:
         """``name`` and every curve of EVIDENCE_CURVES from one read of the record's curves
-        file: each checked curve, or why it is unreadable, or None without a curves file."""
+        file (``read_run_curves``)."""
         names = tuple(dict.fromkeys((*EVIDENCE_CURVES, name)))
-        values: Dict[str, Any] = dict.fromkeys(names)
-        if record.get("curves"):
-            try:
-                curves = self.store.load_curves(record, names)
-            except ValueError as exc:
-                values = dict.fromkeys(names, str(exc))
-            else:
-                for each in names:
-                    try:
-                        values[each] = self.store.checked_curve(record, curves, each)
-                    except ValueError as exc:
-                        values[each] = str(exc)
-        for each, value in values.items():
+        for each, value in read_run_curves(self.store, record, names).items():
             self._curves.setdefault((record["key"], each), value)
+
+
+def read_run_curves(store: Any, record: Mapping[str, Any], names: Sequence[str]) -> Dict[str, Any]:
+    """The curves ``names`` of a run from one read of its curves file: each checked curve, or
+    why it is unreadable (a string), or None without a curves file."""
+    values: Dict[str, Any] = dict.fromkeys(names)
+    if record.get("curves"):
+        try:
+            curves = store.load_curves(record, names)
+        except ValueError as exc:
+            values = dict.fromkeys(names, str(exc))
+        else:
+            for each in names:
+                try:
+                    values[each] = store.checked_curve(record, curves, each)
+                except ValueError as exc:
+                    values[each] = str(exc)
+    return values
+
+
+def readable_arps(store: Any, record: Mapping[str, Any], value: Any) -> Optional[np.ndarray]:
+    """A run's ARPS curve as ``read_run_curves`` gave it, or None: why it is unreadable is told
+    once per store."""
+    if isinstance(value, str):
+        store.warn(f"run {record['key']}: no readable arps curve ({value})")
+        return None
+    return value
 
 
 #: measures of the learning curves, and the curve each is read from
@@ -313,12 +328,24 @@ def figure3_peaks(protocol: Protocol, games: Sequence[str] = DEGREE_GAMES
 
 
 # -- figures ----------------------------------------------------------------------------------
+#: the parts with figures, in the report's order: (part, scenario, games, agents: None is the mean)
+FIGURE_PARTS: Tuple[Tuple[str, str, Tuple[str, ...], Tuple[Optional[int], ...]], ...] = (
+    ("Figure 4", "no-penalty", FIGURE_GAMES, (None,)),
+    ("Figure 5", "unilateral", FIGURE_GAMES, (0,)),
+    ("Figure 6", "stochastic", FIGURE_GAMES, (None,)),
+    ("Figure 7", "stochastic", ("NJU",), (0, 1, 2)),
+    ("Figure 8", "stochastic", ("NTU",), (0, 1, 2, 3)))
+
+
 def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path, window: int,
-                 suffix: str = "", drawer: Optional[Any] = None) -> Dict[str, List[Tuple[Path, str]]]:
-    """Every figure of §4 as PNG files in ``figures`` (names ending in ``suffix``), by part:
-    (path, caption). Figure 3 only with ``tables``. With ``drawer`` (figure_pool.FigureDrawer)
-    each figure is handed to it as soon as its inputs are read (on disk after its ``finish``);
-    without, each is drawn here."""
+                 suffix: str = "", drawer: Optional[Any] = None,
+                 parts: Optional[Sequence[str]] = None) -> Dict[str, List[Tuple[Path, str]]]:
+    """Every figure of §4 (or of ``parts``) as PNG files in ``figures`` (names ending in
+    ``suffix``), by part: (path, caption). Figure 3 only with ``tables``. With ``drawer``
+    (figure_pool.FigureDrawer) each figure is handed to it as soon as its inputs are known
+    (on disk after its ``finish``, which says which could not be drawn); without, each is
+    drawn here. A figure whose curves no claim reads is handed over unread
+    (``StoredCurveFigure``): read where it is drawn."""
     from sparsecoord.experiments.plot import curve_figure, heatmap_figure
     from sparsecoord._files import prepare_directory
 
@@ -330,14 +357,18 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
         caption = f"Figure 3 ({name}): largest model difference degree per cell, agent 1 (rho 1, sigma 0)"
         draw(heatmap_figure([(table.game, table.cell_map(0), f"{name}: degrees of agent 1 (rho 1, sigma 0)")], path))
         drawn.setdefault("Figure 3", []).append((path, caption))
-    for part, scenario, games, agents in (("Figure 4", "no-penalty", FIGURE_GAMES, (None,)),
-                                          ("Figure 5", "unilateral", FIGURE_GAMES, (0,)),
-                                          ("Figure 6", "stochastic", FIGURE_GAMES, (None,)),
-                                          ("Figure 7", "stochastic", ("NJU",), (0, 1, 2)),
-                                          ("Figure 8", "stochastic", ("NTU",), (0, 1, 2, 3))):
+    unread = claims_curve_scenarios() if drawer is not None else frozenset()
+    for part, scenario, games, agents in FIGURE_PARTS:
+        if parts is not None and part not in parts:
+            continue
         for game in games:
-            series = {learner: evidence.arps_curves(scenario, game, learner) for learner in TABLE_ORDER}
-            series = {learner: runs for learner, runs in series.items() if runs}
+            if scenario in unread:
+                runs = {learner: evidence.runs(scenario, game, learner) for learner in TABLE_ORDER}
+                series: Mapping[str, Any] = {learner: records for learner, records in runs.items()
+                                             if any(r.get("curves") for r in records)}
+            else:
+                series = {learner: evidence.arps_curves(scenario, game, learner) for learner in TABLE_ORDER}
+                series = {learner: curves for learner, curves in series.items() if curves}
             if not series:
                 continue
             for agent in agents:
@@ -346,9 +377,56 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
                 path = figures / f"{part.lower().replace(' ', '')}_{game}{tail}.png"
                 caption = (f"{part} ({game}, {SCENARIOS[scenario].describe()}): ARPS, {who}, "
                            f"{evidence.preset} preset")
-                draw(curve_figure(series, path, title=caption, window=window, agent=agent))
+                if scenario in unread:
+                    draw(StoredCurveFigure(evidence.store.root, tuple((k, tuple(v)) for k, v in series.items()), path,
+                                           caption, window, agent))
+                else:
+                    draw(curve_figure(series, path, title=caption, window=window, agent=agent))
                 drawn.setdefault(part, []).append((path, caption))
     return drawn
+
+
+def claims_curve_scenarios() -> frozenset:
+    """The scenarios whose learning curves no claim reads (their figures alone do)."""
+    read = {claim.scenario for _, claims in paper_claims() for claim in claims
+            if getattr(claim, "measure", None) in CURVE_MEASURES}
+    return frozenset(scenario for _, scenario, _, _ in FIGURE_PARTS if scenario not in read)
+
+
+@dataclass(frozen=True)
+class StoredCurveFigure:
+    """A learning-curve figure whose ARPS curves are read where it is drawn (a helper
+    process, see figure_pool): the runs' records by learner, as RunEvidence reads them
+    (an unreadable curve is told and left out). ``draw`` returns False when no run has a
+    readable curve (the figure is then not drawn)."""
+
+    root: Path
+    runs: Tuple[Tuple[str, Tuple[Mapping[str, Any], ...]], ...]
+    path: Path
+    title: str
+    window: int
+    agent: Optional[int]
+
+    def kept(self) -> bool:
+        return False  # its digest needs its curves: found out in draw
+
+    def draw(self) -> bool:
+        from sparsecoord.experiments.plot import curve_figure
+        from sparsecoord.experiments.store import ResultsStore
+
+        store = ResultsStore(self.root)
+        series = {}
+        for learner, records in self.runs:
+            curves = [readable_arps(store, r, read_run_curves(store, r, ("arps",))["arps"]) for r in records]
+            curves = [c for c in curves if c is not None]
+            if curves:
+                series[learner] = curves
+        if not series:
+            return False
+        figure = curve_figure(series, self.path, title=self.title, window=self.window, agent=self.agent)
+        if not figure.kept():
+            figure.draw()
+        return True
 
 
 def _draw_unless_kept(figure: Any) -> None:
@@ -756,15 +834,23 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     figures: Dict[str, List[Tuple[Path, str]]] = {}
     opened = nullcontext(drawer) if drawer is not None or not with_figures else open_drawer()
     with opened as drawing:
-        for preset in presets if with_figures else ():
-            # handed over as their curves are read: the helpers draw while this process judges
-            drawn = draw_figures(evidence[preset], tables if preset == presets[0] else {}, figures_dir, window,
-                                 "" if preset == "default" else f"_{preset}", drawing)
-            for part, items in drawn.items():
-                figures.setdefault(part, []).extend(items)
+        # the helpers draw while this process judges: first the figures whose curves no claim
+        # reads (Figures 3-5), then, once the claims have read theirs, the others
+        def hand_over(parts: Sequence[str], with_tables: bool) -> None:
+            for preset in presets if with_figures else ():
+                first = with_tables and preset == presets[0]
+                drawn = draw_figures(evidence[preset], tables if first else {}, figures_dir, window,
+                                     "" if preset == "default" else f"_{preset}", drawing, parts)
+                for part, items in drawn.items():
+                    figures.setdefault(part, []).extend(items)
+
+        hand_over(("Figure 4", "Figure 5"), with_tables=True)
         judgements = {preset: judge_preset(evidence[preset]) for preset in presets}
+        hand_over(("Figure 6", "Figure 7", "Figure 8"), with_tables=False)
         if drawing is not None:
             drawing.finish()
+            figures = {part: [(path, caption) for path, caption in items if path not in drawing.undrawn]
+                       for part, items in figures.items()}
     timing.add("claims and figures", time.perf_counter() - start)
     doc = build_report(judgements, figures, protocol, timing, reference_arps(), command)
     html_path = report.with_suffix(".html")
