@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("matplotlib")
 
 import sparsecoord  # noqa: E402
-from sparsecoord.experiments import plot  # noqa: E402
+from sparsecoord.experiments import figure_pool, plot  # noqa: E402
 from sparsecoord.experiments.figure_pool import FigureDrawer, open_drawer  # noqa: E402
 
 
@@ -40,11 +40,14 @@ def _drawn(drawer, figures):
     return {figure.path.name: figure.path.read_bytes() for figure in figures}
 
 
-def test_figures_drawn_by_a_helper_and_this_process_are_the_bytes_of_serial_drawing(tmp_path):
+@pytest.mark.parametrize("forked", [True, False] if figure_pool.can_fork() else [False])  # fork: Linux
+def test_figures_drawn_by_a_helper_and_this_process_are_the_bytes_of_serial_drawing(tmp_path, monkeypatch, forked):
+    monkeypatch.setattr(figure_pool, "can_fork", lambda: forked)
     (tmp_path / "serial").mkdir()
     (tmp_path / "parallel").mkdir()
     serial = _drawn(FigureDrawer(0), _figures(tmp_path / "serial"))
     with open_drawer(1) as drawer:
+        assert drawer._executor._mp_context.get_start_method() == ("fork" if forked else "spawn")
         parallel = _drawn(drawer, _figures(tmp_path / "parallel"))
         # finish came at once: the helper drew what it had taken, this process all the others
         assert 1 <= drawer.drawn_here < len(parallel)

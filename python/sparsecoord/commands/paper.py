@@ -97,11 +97,11 @@ def handle(args: argparse.Namespace) -> int:
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
     presets = args.preset
-    # the claims' tests are imported while the runs go (a second of this process's time), and
-    # the figures' helper starts now: its start-up overlaps with this process's and the runs
-    scipy_import = import_in_background("scipy.stats")
-    try:
-        with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+    # the figures' helper starts first (a copy of this process, where it can be: before any
+    # other thread), then the claims' tests are imported in a thread while the runs go
+    with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+        scipy_import = import_in_background("scipy.stats")
+        try:
             if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,
                                    timing=timing, presets=presets):
                 print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
@@ -109,8 +109,8 @@ def handle(args: argparse.Namespace) -> int:
             written = write_paper_report(out, protocol, report, timing,
                                          command_line(out, args.report, protocol, presets), presets,
                                          with_figures=not args.no_figures, drawer=drawer)
-    finally:
-        scipy_import.join()
+        finally:
+            scipy_import.join()
     print_verdicts(written, presets)
     if protocol.runs < 10 or protocol.episodes < 10_000:
         print("caution: a smaller budget than the paper's; the verdicts say little about the paper")

@@ -92,14 +92,16 @@ def _watch_parent(parent: int) -> None:
 class LocalProcessExecutor(ProcessPoolExecutor):
     """A process pool whose workers are started fresh ('spawn': no state inherited from the
     parent's threads), ignore Ctrl-C, end when this process dies and repeat none of the plugin
-    warnings this process printed, with ``terminate`` to stop running work at once."""
+    warnings this process printed, with ``terminate`` to stop running work at once.
+    ``start_method`` 'fork' (``can_fork``) starts them as copies of this process instead, with
+    what it has imported: only safe while this process runs no other thread."""
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, start_method: str = "spawn"):
         from sparsecoord.plugins import warnings_printed
 
         # the plugin warnings are printed once per command: by this process, when it has
         # built the registry already (the sweep resolved its learners and games), not by each worker
-        super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+        super().__init__(max_workers=workers, mp_context=multiprocessing.get_context(start_method),
                          initializer=_init_worker, initargs=(os.getpid(), warnings_printed()))
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:  # type: ignore[override]
@@ -123,6 +125,13 @@ class LocalProcessExecutor(ProcessPoolExecutor):
                 process.terminate()
         for process in processes:
             process.join(timeout=5)
+
+
+def can_fork() -> bool:
+    """True where a worker can be started as a copy of this process (Linux, no other thread
+    running: a copy would inherit any lock another thread holds)."""
+    return (sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+            and threading.active_count() == 1)
 
 
 class Pool:

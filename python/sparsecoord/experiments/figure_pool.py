@@ -17,7 +17,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, List, Optional, Set, Tuple
 
-from sparsecoord.experiments.executors import LocalProcessExecutor, cpu_count
+from sparsecoord.experiments.executors import LocalProcessExecutor, can_fork, cpu_count
 
 
 class FigureDrawer:
@@ -27,15 +27,14 @@ class FigureDrawer:
     def __init__(self, helpers: int):
         if helpers < 0:
             raise ValueError(f"helpers must be an integer >= 0, got {helpers}")
-        self._executor: Optional[LocalProcessExecutor] = LocalProcessExecutor(helpers) if helpers else None
+        self._executor: Optional[LocalProcessExecutor] = None
         self._handed: List[Tuple[Any, Future]] = []
         self._here: List[Any] = []
         self.helpers = helpers
         self.drawn_here = 0  # figures this process drew (the others: the helpers)
         self.undrawn: Set[Path] = set()  # figures that found nothing to draw (their draw said False)
-        if self._executor is not None:
-            for _ in range(helpers):  # each starts its process at once and loads matplotlib
-                self._executor.submit(_warm_up)
+        if helpers:
+            self._executor = _start_helpers(helpers)
 
     def submit(self, figure: Any) -> None:
         """Draws ``figure`` (anything with ``path``, ``kept()`` and ``draw()`` that pickles:
@@ -109,13 +108,33 @@ def open_drawer(helpers: Optional[int] = None) -> Iterator[FigureDrawer]:
     drawer.close()
 
 
+def _start_helpers(helpers: int) -> LocalProcessExecutor:
+    """Helper processes with matplotlib loaded: on Linux copies of this process, once it has
+    loaded matplotlib (it draws too), at no start-up cost of their own; elsewhere new
+    processes that load it themselves (a second or so each), started at once."""
+    if can_fork():
+        _warm_up()
+        executor = LocalProcessExecutor(helpers, start_method="fork")
+        executor.submit(_warm_up)  # starts them (already warm: nothing more to do)
+        return executor
+    executor = LocalProcessExecutor(helpers)
+    for _ in range(helpers):
+        executor.submit(_warm_up)
+    return executor
+
+
 def _warm_up() -> None:
-    """A helper's first task: matplotlib imported and the fonts loaded by drawing an empty
-    learning-curve canvas (every plot clears it first: its pixels owe nothing to this)."""
+    """matplotlib imported and the fonts loaded by drawing an empty learning-curve canvas
+    (every plot clears it first: its pixels owe nothing to this)."""
     from sparsecoord.experiments.plot import _CURVE_CANVAS, _pyplot
 
-    _pyplot()
-    _CURVE_CANVAS.figure.canvas.draw()
+    if "warm" not in _WARM:
+        _pyplot()
+        _CURVE_CANVAS.figure.canvas.draw()
+        _WARM.add("warm")
+
+
+_WARM: Set[str] = set()
 
 
 def _draw(figure: Any) -> Any:
