@@ -101,3 +101,19 @@ def test_the_digest_tells_arrays_apart_by_value_dtype_and_shape():
     for other in (plot.figure_digest("x", np.arange(4.0) + 1e-12), plot.figure_digest("x", np.arange(4)),
                   plot.figure_digest("x", np.arange(4.0).reshape(2, 2)), plot.figure_digest("y", np.arange(4.0))):
         assert other != base
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_a_band_smoothed_at_every_kth_episode_holds_the_numbers_of_every_episode_then_picked(seed):
+    rng = np.random.default_rng(seed)
+    runs = [rng.normal(size=(int(rng.integers(30, 3_000)), 3)) * 10.0 ** rng.integers(-3, 4)
+            for _ in range(int(rng.integers(1, 11)))]
+    window, every = int(rng.integers(1, 200)), int(rng.integers(1, 12))
+    agent = None if seed % 2 else int(rng.integers(0, 3))
+    points, mean, std = plot.smoothed_band(runs, window, agent)
+    picked = plot.smoothed_band(runs, window, agent, every)
+    for whole, part in zip((points, mean, std), picked):
+        assert np.array_equal(whole[::every], part)  # bit for bit, not approximately
+    smoothed = plot.moving_average(np.stack([np.asarray(r)[: len(points)].mean(axis=1) if agent is None
+                                             else np.asarray(r)[: len(points), agent] for r in runs]), window)
+    assert np.array_equal(mean, smoothed.mean(axis=0))

@@ -299,11 +299,14 @@ def moving_average(values: np.ndarray, window: int) -> np.ndarray:
     return (total - shifted) / counts
 
 
-def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] = None
+def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] = None, every: int = 1
                   ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(episode numbers, mean, std) over runs of ARPS curves of shape (episodes, agents):
     each run averaged over agents (or one ``agent``, 0-based), smoothed, then the mean and
-    sample std over runs (runs of different lengths are cut to the shortest)."""
+    sample std over runs (runs of different lengths are cut to the shortest); at every
+    ``every``-th episode only (the first, then every ``every``-th after it), where a figure
+    with fewer pixels than episodes plots them: the same numbers as computed at every episode
+    and then picked, for a fraction of the work."""
     if not runs:
         raise ValueError("no runs to plot")
     length = min(len(r) for r in runs)
@@ -313,9 +316,22 @@ def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] 
         if agent is not None and not 0 <= agent < arps.shape[1]:
             raise ValueError(f"--agent must be in 1..{arps.shape[1]}, got {agent + 1}")
         per_run.append(arps.mean(axis=1) if agent is None else arps[:, agent])
-    smoothed = moving_average(np.stack(per_run), window)
-    std = smoothed.std(axis=0, ddof=1) if len(per_run) > 1 else np.zeros(length)
-    return np.arange(1, length + 1), smoothed.mean(axis=0), std
+    picked = np.arange(0, length, max(1, int(every)))
+    smoothed = _moving_average_at(np.stack(per_run), window, picked)
+    std = smoothed.std(axis=0, ddof=1) if len(per_run) > 1 else np.zeros(len(picked))
+    return picked + 1, smoothed.mean(axis=0), std
+
+
+def _moving_average_at(values: np.ndarray, window: int, picked: np.ndarray) -> np.ndarray:
+    """``moving_average(values, window)[..., picked]``, computed at ``picked`` alone (each
+    value by the same operations)."""
+    window = max(1, min(int(window), values.shape[-1] or 1))
+    total = np.cumsum(values, axis=-1)
+    shifted = np.zeros(values.shape[:-1] + picked.shape)
+    late = picked >= window
+    shifted[..., late] = total[..., picked[late] - window]
+    counts = np.minimum(picked + 1, window)
+    return (total[..., picked] - shifted) / counts
 
 
 def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union[str, PathLike], *,
@@ -381,13 +397,13 @@ def curve_bands(series: Mapping[str, Sequence[np.ndarray]], window: int, agent: 
     points, mean and std a figure plots, at most MAX_CURVE_POINTS of them."""
     bands = []
     for learner, runs in series.items():
-        points, mean, std = smoothed_band(runs, window, agent)
-        if xs is not None and learner in xs:
-            length = len(points)
-            points = np.mean([np.asarray(x, dtype=np.float64)[:length] for x in xs[learner]], axis=0)
         # The smoothed curve has far more points than the figure has pixels: plot every k-th.
-        every = max(1, -(-len(points) // MAX_CURVE_POINTS))
-        bands.append((f"{learner} ({len(runs)} runs)", points[::every], mean[::every], std[::every]))
+        length = min(len(r) for r in runs) if runs else 0
+        every = max(1, -(-length // MAX_CURVE_POINTS))
+        points, mean, std = smoothed_band(runs, window, agent, every)
+        if xs is not None and learner in xs:
+            points = np.mean([np.asarray(x, dtype=np.float64)[:length][::every] for x in xs[learner]], axis=0)
+        bands.append((f"{learner} ({len(runs)} runs)", points, mean, std))
     return bands
 
 
