@@ -1,12 +1,14 @@
 """Figures drawn while this process does other work: a helper process draws the figures handed
 to it, in the order given, and what it has not started when this process asks for the rest
-(``finish``) this process draws itself. Each figure is drawn from its inputs alone
-(plot.CurveFigure, plot.HeatmapFigure), so the PNG files are the same bytes whichever process
-draws which figure (the tests compare them with serial drawing).
+(``finish``) this process draws itself, from the last one back. Each figure is drawn from its
+inputs alone (plot.CurveFigure, plot.HeatmapFigure, paper.StoredCurveFigure), so the PNG files
+are the same bytes whichever process draws which figure (the tests compare them with serial
+drawing).
 
-The helper is started as soon as the drawer is opened (``open_drawer``), so that its start-up
-(Python, numpy, matplotlib and a first drawing to load the fonts: about a second) overlaps
-with this process's own start-up or runs; its pixels owe nothing to that first drawing.
+The helper is started when the drawer is opened (``open_drawer``). On Linux it is a copy
+(fork) of this process made once this process has loaded matplotlib and its fonts: it costs
+no start-up of its own. Elsewhere it is a new process that loads them (about a second) while
+this process goes on. Its pixels owe nothing to the empty drawing that loaded the fonts.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterator, List, Optional, Set, Tuple
 
@@ -123,18 +126,14 @@ def _start_helpers(helpers: int) -> LocalProcessExecutor:
     return executor
 
 
+@lru_cache(maxsize=None)  # once per process (a forked helper inherits it done)
 def _warm_up() -> None:
     """matplotlib imported and the fonts loaded by drawing an empty learning-curve canvas
     (every plot clears it first: its pixels owe nothing to this)."""
     from sparsecoord.experiments.plot import _CURVE_CANVAS, _pyplot
 
-    if "warm" not in _WARM:
-        _pyplot()
-        _CURVE_CANVAS.figure.canvas.draw()
-        _WARM.add("warm")
-
-
-_WARM: Set[str] = set()
+    _pyplot()
+    _CURVE_CANVAS.figure.canvas.draw()
 
 
 def _draw(figure: Any) -> Any:
