@@ -4,6 +4,8 @@ with a verdict for each claim (sparsecoord.experiments.paper does the work)."""
 from __future__ import annotations
 
 import argparse
+import importlib
+import threading
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, Optional, Sequence, Tuple
@@ -83,30 +85,66 @@ def command_line(out: Path, report: Optional[str], protocol: Protocol, presets: 
 
 
 def handle(args: argparse.Namespace) -> int:
-    from sparsecoord.experiments.plot import _pyplot
-    from sparsecoord.experiments.stats import _scipy_stats
+    from contextlib import nullcontext
+
+    from sparsecoord.experiments.figure_pool import open_drawer
     from sparsecoord.watch import check_interval
 
     protocol = protocol_from_args(args)
     progress = check_interval(args.progress)
-    _scipy_stats()  # a missing extra fails before any run
-    if not args.no_figures:
-        _pyplot()
+    require_extras(figures=not args.no_figures)  # a missing extra fails before any run
     out = Path(args.out)
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
     presets = args.preset
-    if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress, timing=timing,
-                           presets=presets):
-        print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
-        return 130
-    written = write_paper_report(out, protocol, report, timing, command_line(out, args.report, protocol, presets),
-                                 presets, with_figures=not args.no_figures)
+    # the figures' helper starts first (a copy of this process, where it can be: before any
+    # other thread), then the claims' tests are imported in a thread while the runs go
+    with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+        scipy_import = import_in_background("scipy.stats")
+        try:
+            if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,
+                                   timing=timing, presets=presets):
+                print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
+                return 130
+            written = write_paper_report(out, protocol, report, timing,
+                                         command_line(out, args.report, protocol, presets), presets,
+                                         with_figures=not args.no_figures, drawer=drawer)
+        finally:
+            scipy_import.join()
     print_verdicts(written, presets)
     if protocol.runs < 10 or protocol.episodes < 10_000:
         print("caution: a smaller budget than the paper's; the verdicts say little about the paper")
     print("wrote " + ", ".join(str(p) for p in written["paths"]))
     return 0
+
+
+def import_in_background(module: str) -> threading.Thread:
+    """Imports ``module`` in a thread of its own, started here: a first use elsewhere waits
+    for it on Python's import lock. A failure is left to that use to raise."""
+    def load() -> None:
+        try:
+            importlib.import_module(module)
+        except Exception:  # noqa: BLE001 - the first use raises it where it is needed
+            pass
+
+    thread = threading.Thread(target=load, name=f"import {module}", daemon=True)
+    thread.start()
+    return thread
+
+
+def require_extras(figures: bool) -> None:
+    """ImportError (as the first use would raise it) when scipy, or with ``figures``
+    matplotlib, is not installed: found without importing them (a second of start-up), which
+    happens where they are used."""
+    from importlib.util import find_spec
+
+    from sparsecoord.experiments.plot import _matplotlib
+    from sparsecoord.experiments.stats import _scipy_stats
+
+    if find_spec("scipy") is None:
+        _scipy_stats()
+    if figures and find_spec("matplotlib") is None:
+        _matplotlib()
 
 
 def print_verdicts(written: dict, presets: Sequence[str]) -> None:
