@@ -97,3 +97,11 @@ def test_figures_are_drawn_here_when_the_helper_dies(tmp_path):
 def test_a_negative_helper_count_is_refused():
     with pytest.raises(ValueError, match="helpers must be an integer >= 0, got -1"):
         FigureDrawer(-1)
+
+
+def test_the_command_draws_with_no_more_processes_than_it_may_use():
+    """--workers bounds the figures' helpers too: one worker draws everything in this process."""
+    assert figure_pool.drawing_helpers(1) == 0
+    assert figure_pool.drawing_helpers(2) == min(2, figure_pool.cpu_count()) - 1
+    assert figure_pool.drawing_helpers(None) == figure_pool.cpu_count() - 1
+    assert figure_pool.drawing_helpers(10_000) == figure_pool.cpu_count() - 1

@@ -87,7 +87,7 @@ def command_line(out: Path, report: Optional[str], protocol: Protocol, presets: 
 def handle(args: argparse.Namespace) -> int:
     from contextlib import nullcontext
 
-    from sparsecoord.experiments.figure_pool import open_drawer
+    from sparsecoord.experiments.figure_pool import drawing_helpers, open_drawer
     from sparsecoord.watch import check_interval
 
     protocol = protocol_from_args(args)
@@ -99,7 +99,7 @@ def handle(args: argparse.Namespace) -> int:
     presets = args.preset
     # the figures' helper starts first (a copy of this process, where it can be: before any
     # other thread), then the claims' tests are imported in a thread while the runs go
-    with (nullcontext() if args.no_figures else open_drawer()) as drawer:
+    with (nullcontext() if args.no_figures else open_drawer(drawing_helpers(args.workers))) as drawer:
         scipy_import = import_in_background("scipy.stats")
         try:
             if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,

@@ -93,9 +93,10 @@ class FigureDrawer:
         self._executor = None
 
 
-def drawing_helpers() -> int:
-    """How many helper processes draw beside this one: one fewer than the CPUs (0 on one CPU)."""
-    return cpu_count() - 1
+def drawing_helpers(workers: Optional[int] = None) -> int:
+    """How many helper processes draw beside this one: one fewer than the processes the
+    command may use (``workers``, default the CPUs; 0 with one)."""
+    return max(0, min(cpu_count(), workers or cpu_count()) - 1)
 
 
 @contextmanager
