@@ -134,7 +134,8 @@ def seconds(values: List[float]) -> str:
     return median if len(values) == 1 else f"{median} ({min(values):.1f}-{max(values):.1f})"
 
 
-def table(results: Dict[Tuple[str, str], Dict[str, List[float]]], baseline: bool, repeat: int) -> str:
+def table(results: Dict[Tuple[str, str], Dict[str, List[float]]], baseline: bool, repeat: int,
+          fresh: bool = False) -> str:
     header = ["command", "what is timed", "this version"] + (["previous release", "previous / this"] if baseline else [])
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     for (case, what), times in results.items():
@@ -146,7 +147,8 @@ def table(results: Dict[Tuple[str, str], Dict[str, List[float]]], baseline: bool
         lines.append("| " + " | ".join(row) + " |")
     rounds = ("once each, alternating" if repeat == 1 else f"{repeat} times each, alternating (median, range)"
               ) if baseline else ("once each" if repeat == 1 else f"{repeat} times each (median, range)")
-    lines += ["", f"Measured by `python benchmarks/bench_paper.py` on this {os.cpu_count()}-core machine, {rounds}: "
+    installed = " (this version from a new installation of the source tree, `--fresh-install`)" if fresh else ""
+    lines += ["", f"Measured by `python benchmarks/bench_paper.py` on this {os.cpu_count()}-core machine{installed}, {rounds}: "
                   "each command from the start of its process to its end (CPU: with its worker processes); "
                   "the \"claims and figures\" rows are the report's own timing of that part."]
     return "\n".join(lines)
@@ -221,7 +223,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         stored = args.stored or made
         rebuilt = "paper" if args.stored or args.full else "paper --quick"
         cases[f"{rebuilt} (report from stored runs)"] = rebuild(lambda: stored, [] if rebuilt == "paper" else ["--quick"])
-        block = table(measure(pythons, cases, args.repeat), baseline=bool(args.baseline_python), repeat=args.repeat)
+        block = table(measure(pythons, cases, args.repeat), baseline=bool(args.baseline_python), repeat=args.repeat,
+                      fresh=args.fresh_install)
         if args.stored or args.full:
             block += "\n\n" + learning_steps(stored)
         if args.keep is not None and made.is_dir():
