@@ -15,17 +15,8 @@ import argparse
 
 import numpy as np
 
-from sparsecoord.experiments.bench import RunSpec, derive_seed, execute_run
 from sparsecoord.experiments.protocol import SCENARIOS
-
-
-def one_run(learner: str, game: str, scenario: str, run: int) -> dict:
-    spec = RunSpec(learner=learner, game=game, game_source=game, scenario=SCENARIOS[scenario], run=run,
-                   seed=derive_seed(0, game, scenario, run), episodes=10_000, eval_episodes=1_000, max_steps=50_000)
-    record = execute_run(spec)["record"]
-    if record["status"] != "ok":
-        raise RuntimeError(f"{spec.label}: {record['error']['message']}")
-    return record
+from sweep_runs import sweep_run
 
 
 def main() -> None:
@@ -42,7 +33,8 @@ def main() -> None:
           f"{'ni sampling':>11} {'ni learning':>11}")
     for _ in range(args.repeats):
         for run in range(args.runs):
-            records = {learner: one_run(learner, args.game, args.scenario, run) for learner in ("ddl", "ddl-ni")}
+            records = {learner: sweep_run(learner, args.game, args.scenario, run)["record"]
+                       for learner in ("ddl", "ddl-ni")}
             for learner, record in records.items():
                 wall[learner].append(record["wall_seconds"])
                 cpu[learner].append(record["cpu_seconds"])

@@ -7,7 +7,7 @@ starting at 0 (the paper's Algorithm 2, line 16) and at the agent's own Q.
 Runs run k of DDL, MTGA and MTGA with ``augmented_init=local`` one after the other (k = 0, 1,
 ...), with the seeds, budgets (10,000 learning and 1,000 greedy episodes, 50,000-step limit)
 and presets of `sparsecoord paper`, so that all three share whatever else the machine is
-doing. Prints, per preset and learner, the process CPU per run and its ratio to DDL's (the
+doing. Prints, per preset and learner, each run's CPU time (its record's) and its ratio to DDL's (the
 baseline, measured in the same run), the learning agent-steps (exact, from the learning
 curves) and the greedy steps per agent.
 """
@@ -15,13 +15,12 @@ curves) and the greedy steps per agent.
 from __future__ import annotations
 
 import argparse
-import time
 from typing import Dict, List, Tuple
 
 import numpy as np
 
-from sparsecoord.experiments.bench import RunSpec, derive_seed, execute_run
 from sparsecoord.experiments.protocol import SCENARIOS
+from sweep_runs import sweep_run
 
 VARIANTS: Tuple[Tuple[str, str, Tuple[Tuple[str, str], ...]], ...] = (
     ("ddl", "ddl", ()),
@@ -32,18 +31,11 @@ VARIANTS: Tuple[Tuple[str, str, Tuple[Tuple[str, str], ...]], ...] = (
 
 def one_run(learner: str, overrides: Tuple[Tuple[str, str], ...], preset: str, game: str, scenario: str,
             run: int) -> Tuple[float, float, float]:
-    """(process CPU seconds, learning agent-steps, greedy steps per agent) of one run."""
-    spec = RunSpec(learner=learner, game=game, game_source=game, scenario=SCENARIOS[scenario], run=run,
-                   seed=derive_seed(0, game, scenario, run), episodes=10_000, eval_episodes=1_000, max_steps=50_000,
-                   overrides=overrides, preset=preset)
-    start = time.process_time()
-    result = execute_run(spec)
-    cpu = time.process_time() - start
+    """(CPU seconds of the run, learning agent-steps, greedy steps per agent) of one run."""
+    result = sweep_run(learner, game, scenario, run, preset, overrides)
     record = result["record"]
-    if record["status"] != "ok":
-        raise RuntimeError(f"{spec.key}: {record['error']['message']}")
     learning_steps = float(np.asarray(result["curves"]["steps"]).sum())
-    return cpu, learning_steps, float(np.mean(record["summary"]["steps"]))
+    return record["cpu_seconds"], learning_steps, float(np.mean(record["summary"]["steps"]))
 
 
 def main() -> None:

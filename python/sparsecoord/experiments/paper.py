@@ -423,9 +423,7 @@ class StoredCurveFigure:
                 series[learner] = curves
         if not series:
             return False
-        figure = curve_figure(series, self.path, title=self.title, window=self.window, agent=self.agent)
-        if not figure.kept():
-            figure.draw()
+        _draw_unless_kept(curve_figure(series, self.path, title=self.title, window=self.window, agent=self.agent))
         return True
 
 
