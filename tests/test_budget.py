@@ -343,11 +343,11 @@ def test_the_cli_prints_the_grouped_samples_of_a_learner_that_samples(capsys):
 # -- every set-up phase obeys the time limit ---------------------------------------------------
 @pytest.fixture(scope="module")
 def long_snake():
-    """A corridor 20,000 cells long: value iteration needs about as many sweeps as there are
-    cells (about 20 s here), so a set-up that never polls overruns a 0.3 s limit by far."""
+    """A corridor 62,500 cells long: value iteration takes about 8 s on it, so a set-up that
+    never polls overruns a 0.3 s limit by far."""
     from conftest import layout_text, snake_rows
 
-    return sparsecoord.parse_layout(layout_text(snake_rows(200, 100)), "snake.txt")
+    return sparsecoord.parse_layout(layout_text(snake_rows(250, 250)), "snake.txt")
 
 
 @pytest.mark.parametrize("learner, params", [
@@ -360,7 +360,7 @@ def test_value_iteration_stops_at_the_time_limit(long_snake, learner, params):
     started = time.monotonic()
     with pytest.raises(TimeLimitExceeded, match="stopped at its time limit of 0.3 s"):
         sparsecoord.train(learner, sparsecoord.make_game(long_snake, rho=0.8), episodes=1, time_limit=0.3, **params)
-    assert time.monotonic() - started < 5  # a liveness bound: without polling it runs about 20 s
+    assert time.monotonic() - started < 5  # a liveness bound: without polling it runs about 8 s
 
 
 @pytest.mark.parametrize("learner, params", [

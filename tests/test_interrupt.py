@@ -64,11 +64,13 @@ except KeyboardInterrupt:
 
 @pytest.fixture(scope="module")
 def snake_file(tmp_path_factory):
-    """A corridor 20,000 cells long: value iteration at gamma 0.9999 takes over 10 s on it."""
+    """A corridor 62,500 cells long: value iteration at gamma 0.9999 takes about 8 s on it
+    (20,000 cells took only 1.4 s once it recomputed only what changed: a Ctrl-C after 1.5 s
+    could come after the phase)."""
     from conftest import layout_text, snake_rows
 
     path = tmp_path_factory.mktemp("snake") / "snake.txt"
-    path.write_text(layout_text(snake_rows(200, 100)))
+    path.write_text(layout_text(snake_rows(250, 250)))
     return str(path)
 
 
