@@ -22,21 +22,6 @@ bool PairwiseCoordination::add(int agent, int state, int partner, int partner_st
   return true;
 }
 
-bool PairwiseCoordination::augmented(int agent, const std::vector<int>& states,
-                                     const std::vector<std::uint8_t>& absorbed, AugmentedState& key) const {
-  const auto& list = table_[agent][states[agent]];
-  if (list.empty()) return false;
-  bool found = false;
-  key = AugmentedState{};
-  key.own = states[agent];
-  for (const auto& [partner, partner_state] : list)
-    if (!absorbed[partner] && states[partner] == partner_state) {
-      key.set_partner(partner, partner_state);
-      found = true;
-    }
-  return found;
-}
-
 PairwiseCoordination coordinated_states(const std::vector<DegreeEntry>& degrees, int n_agents, int n_states,
                                         double tau, ThresholdScope scope) {
   if (!(tau >= 0.0 && tau <= 1.0)) throw InputError("tau must be in [0, 1], got " + std::to_string(tau));

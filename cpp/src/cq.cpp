@@ -26,21 +26,9 @@ RewardWindow::RewardWindow(int capacity) : capacity_(capacity) {
   if (capacity < 0) throw InputError("window must be >= 0, got " + std::to_string(capacity));
 }
 
-void RewardWindow::push(double value) {
-  if (capacity_ == 0) return;
-  if (size() < capacity_) {
-    values_.push_back(value);
-    cached_ = false;
-    return;
-  }
-  double& slot = values_[static_cast<std::size_t>(next_)];
-  // Overwriting a value with an equal one leaves every slot as it was (most windows of a
-  // solo cell hold one reward throughout): the sums stay what they were.
-  if (!(slot == value)) {
-    slot = value;
-    cached_ = false;
-  }
-  if (++next_ == capacity_) next_ = 0;
+void RewardWindow::append(double value) {
+  values_.push_back(value);
+  cached_ = false;
 }
 
 // One sweep sums the values (in slot order) and checks whether they are all equal; a second
@@ -88,22 +76,9 @@ bool RewardWindow::constant() const { return moments().constant; }
 
 double RewardWindow::variance() const { return moments().variance; }
 
-namespace {
-bool same_bits(double a, double b) {
-  std::uint64_t x = 0, y = 0;
-  std::memcpy(&x, &a, sizeof x);
-  std::memcpy(&y, &b, sizeof y);
-  return x == y;
-}
-}  // namespace
-
-// CQ tests a window at every visit once it is full, most often against the same expectation
-// with the same values: the last statistic is kept with what it was computed from.
-double RewardWindow::t_statistic(double expected, double variance_floor) const {
+double RewardWindow::new_t_statistic(double expected, double variance_floor) const {
   if (size() < 2) return std::numeric_limits<double>::quiet_NaN();
   const Moments& m = moments();
-  if (last_t_.valid && same_bits(last_t_.expected, expected) && same_bits(last_t_.floor, variance_floor))
-    return last_t_.t;
   last_t_ = {true, expected, variance_floor, t_of(m, expected, variance_floor)};
   return last_t_.t;
 }
@@ -174,6 +149,7 @@ bool CqDetector::observe(const std::vector<int>& states_before, const std::vecto
   return false;
 }
 
+// Steps 1-2 at every step; step 3 only where the window rejects (or has, AfterDetection).
 void CqDetector::observe_agent(int k, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
                                int action, double reward) {
   const int s = states[k];
@@ -187,7 +163,13 @@ void CqDetector::observe_agent(int k, const std::vector<int>& states, const std:
     ++rejections_[k];
     changed_[k][sa] = 1;
   }
-  if (!rejected && !(joint_sampling_ == JointSampling::AfterDetection && changed_[k][sa])) return;
+  if (rejected || (joint_sampling_ == JointSampling::AfterDetection && changed_[k][sa]))
+    feed_joint_windows(k, states, absorbed, action, reward, expected, floor);
+}
+
+void CqDetector::feed_joint_windows(int k, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
+                                    int action, double reward, double expected, double floor) {
+  const int s = states[k];
   for (int l = 0; l < static_cast<int>(expected_.size()); ++l) {
     if (l == k || absorbed[l]) continue;  // an absorbed agent influences nothing
     if (coordination_.contains(k, s, l, states[l])) continue;

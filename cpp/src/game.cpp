@@ -35,6 +35,7 @@ Game::Game(std::shared_ptr<const Layout> layout, GameOptions options)
   failed_.resize(n);
   absorbed_.resize(n);
   arriving_.resize(n);
+  rules_ = rules();
   reset(0);
 }
 
@@ -60,7 +61,7 @@ void Game::step(const ActionIndex* actions) {
     if (!absorbed_[i] && (actions[i] < 0 || actions[i] >= kNumActions))
       throw InputError("action of agent " + std::to_string(i) + " must be in 0..3 (up, down, left, right), got " +
                        std::to_string(actions[i]));
-  advance(rules(), actions);
+  advance(rules_, actions);
 }
 
 }  // namespace sparsecoord

@@ -1,12 +1,12 @@
 // One step of a Game, without its checks (Game::advance): inline, in this private header of
-// the core, so that VectorGame's loop over its environments compiles the step into itself
-// (game.cpp and vector_game.cpp include it; it is not installed).
+// the core, so that the loops that step a game (learning, sampling, VectorGame's loop over its
+// environments) compile the step into themselves (it is not installed).
 //
-// What the step reads of the layout and the options is gathered once in a Rules (all of a
-// VectorGame's environments share it: it is made once per VectorGame::step, not per
-// environment), and the step's loops go through local pointers and constants: their stores of
-// std::uint8_t may alias anything, which would otherwise make the compiler reload every
-// vector's data pointer, the options and the random state after each of them.
+// What the step reads of the layout and the options is gathered once per Game, in its Rules
+// (made by the constructor: both are fixed), and the step's loops go through local pointers
+// and constants: their stores of std::uint8_t may alias anything, which would otherwise make
+// the compiler reload every vector's data pointer, the options and the random state after
+// each of them.
 #pragma once
 
 #include "sparsecoord/game.hpp"
@@ -15,23 +15,6 @@
 #include <cstdint>
 
 namespace sparsecoord {
-
-struct Game::Rules {
-  int n = 0;  // agents
-  const std::array<int, kNumActions>* neighbour = nullptr;
-  const int* goals = nullptr;
-  const int* starts = nullptr;
-  const unsigned char* shaded = nullptr;
-  double rho = 1.0;
-  double sigma = 0.0;
-  double reward_noise = 0.0;
-  RewardRule rewards;
-  bool anywhere = true;
-  bool standing = false;
-  bool swaps = true;
-  bool unilateral = false;
-  bool reset_previous = true;
-};
 
 inline Game::Rules Game::rules() const {
   Rules r;
@@ -137,5 +120,11 @@ inline void Game::advance(const Rules& rules, const ActionIndex* actions) {
   rng_ = rng;
   ++steps_;
 }
+
+// Game::step without its checks, for the core's own loops: their actions are in 0..3 (a
+// choice of the learner's, 0 for an absorbed agent) and their episode is not over.
+struct UncheckedStep {
+  static void step(Game& game, const ActionIndex* actions) { game.advance(game.rules_, actions); }
+};
 
 }  // namespace sparsecoord

@@ -1,3 +1,4 @@
+#include "game_step.hpp"
 #include "sparsecoord/learner.hpp"
 
 #include <algorithm>
@@ -42,7 +43,8 @@ class EpisodeRunner {
  public:
   EpisodeRunner(Game& game, AgentTables& tables, const Coordination& coordination, StepObserver* observer,
                 const LearningConfig& config, const InterruptCheck& interrupted, QAverage* average = nullptr)
-      : game_(game), tables_(tables), coordination_(coordination), observer_(observer), config_(config),
+      : game_(game), tables_(tables), coordination_(coordination),
+        pairwise_(dynamic_cast<const PairwiseCoordination*>(&coordination)), observer_(observer), config_(config),
         interrupted_(interrupted), average_(average),
         n_(game.n_agents()), view_(n_), next_view_(n_), actions_(n_), states_before_(n_), absorbed_before_(n_) {
     for (const AugmentedTable& table : tables_.augmented) entries_ += static_cast<std::int64_t>(table.size());
@@ -54,32 +56,31 @@ class EpisodeRunner {
     game_.reset(game_seed);
     Rng policy(policy_seed);
     episode_ = records.episodes;
-    const std::size_t row = static_cast<std::size_t>(records.episodes) * n_;
-    records.length.push_back(0);
-    records.steps.resize(row + n_, 0);
-    records.reward.resize(row + n_, 0.0);
-    records.collisions.resize(row + n_, 0);
-    records.bumps.resize(row + n_, 0);
-    records.failed_moves.resize(row + n_, 0);
-    records.reached.resize(row + n_, 0);
+    tally_.assign(static_cast<std::size_t>(n_), AgentTally{});
+    std::int64_t played = 0;  // agent-steps
     observe(view_, learning);
     if (trace) start_trace(*trace);
     cycle_.start(!learning && !trace && deterministic(game_), n_);
     bool cycled = false;
+    // Locals, not members, in the loops: every store of a std::uint8_t may alias any member,
+    // which would make the compiler reload them all after each one.
+    const int n = n_;
+    const double epsilon = learning ? config_.epsilon : 0.0;
     while (!game_.over()) {
       poll_interrupt_at_step(interrupted_, game_.steps());
       game_.copy_joint_state(states_before_, absorbed_before_);
       if (const std::int64_t first = cycle_.first_seen(states_before_, absorbed_before_); first >= 0) {
-        play_out_cycle(first, records, row);
+        play_out_cycle(first);
         cycled = true;
         break;
       }
       tied_ = false;
-      for (int i = 0; i < n_; ++i)
-        actions_[i] = absorbed_before_[i] ? 0 : choose(i, learning ? config_.epsilon : 0.0, learning, policy);
+      const std::uint8_t* absorbed_before = absorbed_before_.data();
+      ActionIndex* actions = actions_.data();
+      for (int i = 0; i < n; ++i) actions[i] = absorbed_before[i] ? 0 : choose(i, epsilon, learning, policy);
       if (config_.give_way == GiveWay::ToLowerIndex) give_way_to_lower_indices();
       const std::int64_t step = game_.steps();
-      game_.step(actions_.data());
+      UncheckedStep::step(game_, actions);
       if (tied_) cycle_.forget();
       else cycle_.record(states_before_, absorbed_before_, step, game_.rewards(), game_.collided(), game_.bumped(),
                          game_.failed());
@@ -87,22 +88,27 @@ class EpisodeRunner {
           observer_->observe(states_before_, absorbed_before_, actions_, game_, tables_.local, tables_.augmented))
         observe_before_step();
       observe(next_view_, learning);
-      for (int i = 0; i < n_; ++i) {
-        if (absorbed_before_[i]) continue;
+      const double* rewards = game_.rewards().data();
+      const std::uint8_t* collided = game_.collided().data();
+      const std::uint8_t* bumped = game_.bumped().data();
+      const std::uint8_t* failed = game_.failed().data();
+      AgentTally* tallies = tally_.data();
+      for (int i = 0; i < n; ++i) {
+        if (absorbed_before[i]) continue;
         if (learning) update(i);
-        records.steps[row + i] += 1;
-        records.reward[row + i] += game_.rewards()[i];
-        records.collisions[row + i] += game_.collided()[i];
-        records.bumps[row + i] += game_.bumped()[i];
-        records.failed_moves[row + i] += game_.failed()[i];
-        ++agent_steps;
+        AgentTally& tally = tallies[i];
+        ++tally.steps;
+        tally.reward += rewards[i];
+        tally.collisions += collided[i];
+        tally.bumps += bumped[i];
+        tally.failed_moves += failed[i];
+        ++played;
       }
       if (trace) extend_trace(*trace);
       std::swap(view_, next_view_);
     }
-    for (int i = 0; i < n_; ++i) records.reached[row + i] = game_.absorbed()[i];
-    records.length.back() = cycled ? game_.options().max_steps : game_.steps();
-    ++records.episodes;
+    agent_steps += played;
+    record_episode(records, cycled ? game_.options().max_steps : game_.steps());
   }
 
  private:
@@ -113,17 +119,32 @@ class EpisodeRunner {
 
   // The episode cycles from here to its step limit through the steps recorded since `first`:
   // account for them as playing them would (cycle.hpp). Who is absorbed cannot change in a cycle.
-  void play_out_cycle(std::int64_t first, EpisodeRecords& records, std::size_t row) {
+  void play_out_cycle(std::int64_t first) {
     const std::int64_t left = game_.options().max_steps - game_.steps();
     for (int i = 0; i < n_; ++i) {
       if (absorbed_before_[i]) continue;
-      const CycleWatch::Tally tally = cycle_.tally(first, i, left, records.reward[row + i]);
-      records.steps[row + i] += left;
-      records.reward[row + i] = tally.reward;
-      records.collisions[row + i] += tally.collisions;
-      records.bumps[row + i] += tally.bumps;
-      records.failed_moves[row + i] += tally.failed;
+      AgentTally& played = tally_[static_cast<std::size_t>(i)];
+      const CycleWatch::Tally cycles = cycle_.tally(first, i, left, played.reward);
+      played.steps += left;
+      played.reward = cycles.reward;
+      played.collisions += cycles.collisions;
+      played.bumps += cycles.bumps;
+      played.failed_moves += cycles.failed;
     }
+  }
+
+  void record_episode(EpisodeRecords& records, std::int64_t length) const {
+    for (int i = 0; i < n_; ++i) {
+      const AgentTally& played = tally_[static_cast<std::size_t>(i)];
+      records.steps.push_back(played.steps);
+      records.reward.push_back(played.reward);
+      records.collisions.push_back(played.collisions);
+      records.bumps.push_back(played.bumps);
+      records.failed_moves.push_back(played.failed_moves);
+      records.reached.push_back(game_.absorbed()[i]);
+    }
+    records.length.push_back(length);
+    ++records.episodes;
   }
 
   void start_trace(Trajectory& trace) const {
@@ -155,8 +176,8 @@ class EpisodeRunner {
   void observe(std::vector<AgentView>& view, bool create) {
     const auto& states = game_.states();
     const auto& absorbed = game_.absorbed();
-    for (int i = 0; i < n_; ++i) {
-      view[i].coordinated = !absorbed[i] && coordination_.augmented(i, states, absorbed, view[i].key);
+    for (int i = 0, n = n_; i < n; ++i) {
+      view[i].coordinated = !absorbed[i] && augmented(i, states, absorbed, view[i].key);
       view[i].values = view[i].coordinated ? (create ? &entry(i, view[i].key) : find(i, view[i].key)) : nullptr;
     }
   }
@@ -165,10 +186,16 @@ class EpisodeRunner {
   // updates go where the coordination now puts that state.
   void observe_before_step() {
     for (int i = 0; i < n_; ++i) {
-      view_[i].coordinated =
-          !absorbed_before_[i] && coordination_.augmented(i, states_before_, absorbed_before_, view_[i].key);
+      view_[i].coordinated = !absorbed_before_[i] && augmented(i, states_before_, absorbed_before_, view_[i].key);
       view_[i].values = view_[i].coordinated ? &entry(i, view_[i].key) : nullptr;
     }
+  }
+
+  // Through the final class when it is one: a direct call, inlined (the common case).
+  bool augmented(int agent, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
+                 AugmentedState& key) const {
+    return pairwise_ ? pairwise_->augmented(agent, states, absorbed, key)
+                     : coordination_.augmented(agent, states, absorbed, key);
   }
 
   ActionValues& entry(int agent, const AugmentedState& key) {
@@ -311,6 +338,7 @@ class EpisodeRunner {
   Game& game_;
   AgentTables& tables_;
   const Coordination& coordination_;
+  const PairwiseCoordination* pairwise_;  // coordination_, when it is one
   StepObserver* observer_;
   const LearningConfig& config_;
   const InterruptCheck& interrupted_;
@@ -323,6 +351,12 @@ class EpisodeRunner {
   std::vector<ActionIndex> actions_;
   std::vector<int> states_before_;
   std::vector<std::uint8_t> absorbed_before_;
+  // What the episode being played adds up per agent, written to its records when it ends.
+  struct AgentTally {
+    std::int64_t steps = 0, collisions = 0, bumps = 0, failed_moves = 0;
+    double reward = 0.0;
+  };
+  std::vector<AgentTally> tally_;
   CycleWatch cycle_;
   bool tied_ = false;  // a greedy choice of this step broke a tie
 };

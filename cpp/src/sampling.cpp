@@ -1,3 +1,4 @@
+#include "game_step.hpp"
 #include "sparsecoord/sampling.hpp"
 
 #include "sparsecoord/errors.hpp"
@@ -113,7 +114,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
       game.copy_joint_state(before, absorbed_before);
       for (int i = 0; i < n; ++i)
         actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, config.tie_scale, policy);
-      game.step(actions.data());
+      UncheckedStep::step(game, actions.data());
       record_step(set, game, before, absorbed_before, actions);
       if (config.learn)
         for (int i = 0; i < n; ++i) {

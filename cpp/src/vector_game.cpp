@@ -53,7 +53,7 @@ void VectorGame::step(const ActionIndex* actions, VectorStep& out) {
   std::uint8_t* done = out.done.data();
   std::uint8_t* truncated = out.truncated.data();
   Game* games = envs_.data();
-  const Game::Rules rules = games[0].rules();  // the same layout and options everywhere
+  const Game::Rules& rules = games[0].rules_;  // the same layout and options everywhere
   for (std::size_t e = 0; e < n_env; ++e) {
     Game& game = games[e];
     if (!game.over()) game.advance(rules, actions + e * n);

@@ -44,8 +44,21 @@ class PairwiseCoordination final : public Coordination {
   int n_agents() const { return static_cast<int>(table_.size()); }
   int n_states() const { return table_.empty() ? 0 : static_cast<int>(table_.front().size()); }
 
+  // Inline: the learning loops call it for every agent at every step, through this final class.
   bool augmented(int agent, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
-                 AugmentedState& key) const override;
+                 AugmentedState& key) const override {
+    const auto& list = table_[agent][states[agent]];
+    if (list.empty()) return false;
+    bool found = false;
+    key = AugmentedState{};
+    key.own = states[agent];
+    for (const auto& [partner, partner_state] : list)
+      if (!absorbed[partner] && states[partner] == partner_state) {
+        key.set_partner(partner, partner_state);
+        found = true;
+      }
+    return found;
+  }
   std::int64_t identified(int agent) const override { return count_[agent]; }
 
  private:

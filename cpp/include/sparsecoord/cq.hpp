@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
 #include <vector>
@@ -41,7 +42,21 @@ class RewardWindow {
  public:
   explicit RewardWindow(int capacity = 0);
 
-  void push(double value);
+  // Inline: CQ pushes at every step, and most pushes overwrite a value with an equal one,
+  // which leaves every slot (and so the sums) as it was.
+  void push(double value) {
+    if (capacity_ == 0) return;
+    if (size() < capacity_) {
+      append(value);
+      return;
+    }
+    double& slot = values_[static_cast<std::size_t>(next_)];
+    if (!(slot == value)) {
+      slot = value;
+      cached_ = false;
+    }
+    if (++next_ == capacity_) next_ = 0;
+  }
   int size() const { return static_cast<int>(values_.size()); }
   int capacity() const { return capacity_; }
   bool full() const { return size() == capacity_; }
@@ -51,7 +66,13 @@ class RewardWindow {
   bool constant() const;    // all values equal (and at least one)
   // (mean - expected) / sqrt(max(variance, variance_floor) / n). With no variance at all the
   // value alone decides: t = 0 when it equals `expected`, else +-inf.
-  double t_statistic(double expected, double variance_floor = 0.0) const;
+  // The last statistic is kept with what it was computed from (CQ tests a window at every
+  // visit, most often with the same values against the same expectation).
+  double t_statistic(double expected, double variance_floor = 0.0) const {
+    if (cached_ && last_t_.valid && same_bits(last_t_.expected, expected) && same_bits(last_t_.floor, variance_floor))
+      return last_t_.t;
+    return new_t_statistic(expected, variance_floor);
+  }
 
  private:
   struct Moments {
@@ -63,6 +84,14 @@ class RewardWindow {
     bool valid = false;
     double expected = 0.0, floor = 0.0, t = 0.0;
   };
+  static bool same_bits(double a, double b) {
+    std::uint64_t x = 0, y = 0;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    return x == y;
+  }
+  void append(double value);
+  double new_t_statistic(double expected, double variance_floor) const;
   const Moments& moments() const;
   Moments sweep() const;
   double t_of(const Moments& m, double expected, double variance_floor) const;
@@ -147,8 +176,12 @@ class CqDetector final : public StepObserver {
   const std::vector<std::int64_t>& rejections() const { return rejections_; }
 
  private:
-  void observe_agent(int agent, const std::vector<int>& states, const std::vector<std::uint8_t>& absorbed,
-                     int action, double reward);
+  [[gnu::always_inline]] inline void observe_agent(int agent, const std::vector<int>& states,
+                                                  const std::vector<std::uint8_t>& absorbed, int action,
+                                                  double reward);
+  [[gnu::noinline]] void feed_joint_windows(int agent, const std::vector<int>& states,
+                                            const std::vector<std::uint8_t>& absorbed, int action, double reward,
+                                            double expected, double floor);
   RewardWindow& window_at(std::unordered_map<std::uint64_t, RewardWindow>& windows, std::uint64_t key);
 
   PairwiseCoordination& coordination_;

@@ -18,6 +18,7 @@
 #include "sparsecoord/reward.hpp"
 #include "sparsecoord/rng.hpp"
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -96,18 +97,36 @@ class Game {
 
  private:
   friend class VectorGame;  // steps its games with advance(), having checked every action itself
+  friend struct UncheckedStep;  // the core's own loops (game_step.hpp), whose actions are valid
 
   // What a step reads of the layout and the options, and step() without its checks (the
   // episode is not over, every acting agent's action is in 0..kNumActions-1): defined in the
   // core's private cpp/src/game_step.hpp.
-  struct Rules;
+  // What a step reads of the layout and the options, gathered once (game_step.hpp).
+  struct Rules {
+    int n = 0;  // agents
+    const std::array<int, kNumActions>* neighbour = nullptr;
+    const int* goals = nullptr;
+    const int* starts = nullptr;
+    const unsigned char* shaded = nullptr;
+    double rho = 1.0;
+    double sigma = 0.0;
+    double reward_noise = 0.0;
+    RewardRule rewards;
+    bool anywhere = true;
+    bool standing = false;
+    bool swaps = true;
+    bool unilateral = false;
+    bool reset_previous = true;
+  };
   inline Rules rules() const;
-  inline void advance(const Rules& rules, const ActionIndex* actions);
+  [[gnu::always_inline]] inline void advance(const Rules& rules, const ActionIndex* actions);
 
   std::shared_ptr<const Layout> layout_;
   GameOptions options_;
   RewardRule rewards_;
   CollisionScope scope_;
+  Rules rules_;  // of layout_ (shared, so a copy's pointers stay valid) and options_ (fixed)
   Rng rng_;
   std::vector<int> position_, previous_, proposed_;
   std::vector<double> reward_;
