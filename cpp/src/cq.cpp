@@ -144,8 +144,9 @@ bool CqDetector::observe(const std::vector<int>& states_before, const std::vecto
                          std::vector<AugmentedTable>&) {
   ++step_;
   if (game.steps() == 1) ++episode_;
-  for (int k = 0; k < static_cast<int>(expected_.size()); ++k)
-    if (!absorbed_before[k]) observe_agent(k, states_before, absorbed_before, actions[k], game.rewards()[k]);
+  const double* rewards = game.rewards().data();
+  for (int k = 0, n = static_cast<int>(expected_.size()); k < n; ++k)
+    if (!absorbed_before[k]) observe_agent(k, states_before, absorbed_before, actions[k], rewards[k]);
   return false;
 }
 

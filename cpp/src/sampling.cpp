@@ -32,6 +32,21 @@ TransitionStats& grouped_at(SampleSet& set, AgentSamples& agent, std::uint64_t k
   return agent.grouped.insert(key);
 }
 
+// Q-learning of the step's acting agents (DDL-NI learns its individual Q while sampling).
+void learn_step(std::vector<MatrixRM>& q, const Game& game, const std::vector<int>& before,
+                const std::vector<std::uint8_t>& absorbed_before, const std::vector<ActionIndex>& actions,
+                const SamplingConfig& config) {
+  const double* rewards = game.rewards().data();
+  const int* after = game.states().data();
+  const std::uint8_t* terminal = game.absorbed().data();
+  for (int i = 0, n = static_cast<int>(q.size()); i < n; ++i) {
+    if (absorbed_before[i]) continue;
+    const double target = learning_target(q[i], rewards[i], after[i], terminal[i], config.gamma);
+    double& value = q[i](before[i], actions[i]);
+    value += config.alpha * (target - value);
+  }
+}
+
 }  // namespace
 
 void record_step(SampleSet& set, const Game& game, const std::vector<int>& before,
@@ -116,13 +131,7 @@ SampleSet sample(Game& game, std::vector<MatrixRM>& q, const SamplingConfig& con
         actions[i] = absorbed_before[i] ? 0 : epsilon_greedy(q[i].row(before[i]).data(), epsilon, config.tie_scale, policy);
       UncheckedStep::step(game, actions.data());
       record_step(set, game, before, absorbed_before, actions);
-      if (config.learn)
-        for (int i = 0; i < n; ++i) {
-          if (absorbed_before[i]) continue;
-          const double target = learning_target(q[i], game.rewards()[i], game.states()[i], game.absorbed()[i], config.gamma);
-          double& value = q[i](before[i], actions[i]);
-          value += config.alpha * (target - value);
-        }
+      if (config.learn) learn_step(q, game, before, absorbed_before, actions, config);
       ++set.steps;
     }
     ++set.episodes;

@@ -4,12 +4,6 @@
 
 namespace sparsecoord {
 
-void TransitionStats::add(double reward, int next_state) {
-  ++count;
-  reward_sum += reward;
-  next.add(next_state);
-}
-
 NextStates::NextStates(const NextStates& other)
     : in_place_size_(other.in_place_size_),
       heap_(other.heap_ ? std::make_unique<std::vector<Entry>>(*other.heap_) : nullptr) {
@@ -22,7 +16,7 @@ NextStates& NextStates::operator=(const NextStates& other) {
   return *this;
 }
 
-void NextStates::add(int state) {
+void NextStates::add_new_or_spilled(int state) {
   if (heap_) {
     for (Entry& entry : *heap_)
       if (entry.first == state) {
@@ -32,11 +26,6 @@ void NextStates::add(int state) {
     heap_->emplace_back(state, 1);
     return;
   }
-  for (std::uint32_t k = 0; k < in_place_size_; ++k)
-    if (in_place_state_[k] == state) {
-      ++in_place_count_[k];
-      return;
-    }
   if (in_place_size_ < kInPlace) {
     in_place_state_[in_place_size_] = state;
     in_place_count_[in_place_size_++] = 1;

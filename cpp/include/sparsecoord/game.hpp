@@ -82,11 +82,16 @@ class Game {
   // they differ), element by element: at a few agents, cheaper per step than assigning vectors
   // (the learning and sampling loops).
   void copy_joint_state(std::vector<int>& states, std::vector<std::uint8_t>& absorbed) const {
-    states.resize(position_.size());
-    absorbed.resize(absorbed_.size());
-    for (std::size_t i = 0; i < position_.size(); ++i) {
-      states[i] = position_[i];
-      absorbed[i] = absorbed_[i];
+    const std::size_t n = position_.size();
+    states.resize(n);
+    absorbed.resize(n);
+    const int* from_states = position_.data();
+    const std::uint8_t* from_absorbed = absorbed_.data();
+    int* to_states = states.data();
+    std::uint8_t* to_absorbed = absorbed.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      to_states[i] = from_states[i];
+      to_absorbed[i] = from_absorbed[i];
     }
   }
   bool done() const { return n_active_ == 0; }

@@ -39,7 +39,17 @@ class NextStates {
   NextStates(NextStates&&) noexcept = default;
   NextStates& operator=(NextStates&&) noexcept = default;
 
-  void add(int state);  // one more observation of `state`
+  // One more observation of `state`. Inline where it is already counted in place (most
+  // samples: a move's next state is one of two, where it goes and where it stays).
+  void add(int state) {
+    if (!heap_)
+      for (std::uint32_t k = 0; k < in_place_size_; ++k)
+        if (in_place_state_[k] == state) {
+          ++in_place_count_[k];
+          return;
+        }
+    add_new_or_spilled(state);
+  }
   std::size_t size() const { return heap_ ? heap_->size() : in_place_size_; }
   Entry operator[](std::size_t k) const {
     return heap_ ? (*heap_)[k] : Entry(in_place_state_[k], in_place_count_[k]);
@@ -51,6 +61,7 @@ class NextStates {
   // Counts and states in separate arrays: 40 bytes in all, so that a grouped statistic with
   // its key fills one 64-byte cache line.
   static constexpr std::uint32_t kInPlace = 2;
+  void add_new_or_spilled(int state);
   std::int64_t in_place_count_[kInPlace] = {};
   int in_place_state_[kInPlace] = {};
   std::uint32_t in_place_size_ = 0;
@@ -64,7 +75,11 @@ struct TransitionStats {
   double reward_sum = 0.0;
   NextStates next;
 
-  void add(double reward, int next_state);
+  void add(double reward, int next_state) {
+    ++count;
+    reward_sum += reward;
+    next.add(next_state);
+  }
   double mean_reward() const { return count ? reward_sum / static_cast<double>(count) : 0.0; }
 };
 
