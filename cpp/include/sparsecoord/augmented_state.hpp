@@ -100,20 +100,18 @@ class AugmentedState {
 };
 
 struct AugmentedStateHash {
-  // Mixes every partner slot up to the key's width (at least 8), absent ones as 0: the hash
-  // the dense 8-slot keys had, so tables up to 8 agents keep their layout exactly.
+  // Mixes the own state and each partner present (its index and state), in key order: a key
+  // with one partner costs one round, whatever the number of agents. (Nothing depends on a
+  // table's iteration order: tables are exported sorted by key.)
   std::size_t operator()(const AugmentedState& k) const {
     std::uint64_t h = static_cast<std::uint64_t>(k.own) * 0x9E3779B97F4A7C15ULL;
-    const PartnerState* p = k.begin();
-    const int width = std::max(k.width(), kDenseHashWidth);
-    for (int j = 0; j < width; ++j) {
-      int s = -1;
-      if (p != k.end() && p->agent == j) s = (p++)->state;
-      h = (h ^ static_cast<std::uint64_t>(s + 1)) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
+    for (const PartnerState& p : k) {
+      const std::uint64_t partner = static_cast<std::uint64_t>(static_cast<std::uint32_t>(p.agent)) << 32 |
+                                    static_cast<std::uint32_t>(p.state + 1);
+      h = (h ^ partner) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
     }
     return static_cast<std::size_t>(h);
   }
-  static constexpr int kDenseHashWidth = 8;
 };
 
 }  // namespace sparsecoord
