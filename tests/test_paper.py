@@ -343,3 +343,46 @@ def test_a_figure_without_a_readable_curve_is_left_out_of_the_report(tiny_paper,
     text = (out / "report.md").read_text()
     assert "figure4_TTG_paper.png" not in text and "(report-figures/figure4_TTG.png)" in text
     assert f"run {damaged[0]['key']}: no readable arps curve" in capfd.readouterr().err  # told by the helper
+
+
+def test_the_evidence_inflates_only_the_curves_a_measure_or_figure_reads(tiny_paper, monkeypatch):
+    """ARPS (the figures') with whatever a measure asks for, once per run: the collisions only
+    for the measure of them."""
+    from sparsecoord.experiments.paper import RunEvidence, stand_ins
+    from sparsecoord.experiments.store import ResultsStore
+
+    store = ResultsStore(tiny_paper)
+    asked = []
+    loaded = store.load_curves
+    monkeypatch.setattr(store, "load_curves", lambda record, names=None: asked.append(tuple(names)) or loaded(record, names))
+    evidence = RunEvidence(store, {}, stand_ins(), "default")
+    runs = len(evidence.runs("stochastic", "TTG", "ddl"))
+    assert runs and evidence.values("stochastic", "TTG", "ddl", "early_arps").size == runs
+    assert evidence.values("stochastic", "TTG", "ddl", "curve_spread").size == runs
+    assert len(evidence.arps_curves("stochastic", "TTG", "ddl")) == runs
+    assert asked == [("arps",)] * runs  # one read per run, of its ARPS alone
+    asked.clear()
+    assert evidence.values("stochastic", "NJU", "ddl", "learning_collisions").size == runs
+    assert len(evidence.arps_curves("stochastic", "NJU", "ddl")) == runs
+    assert asked == [("arps", "collisions")] * runs
+
+
+def test_a_report_after_runs_that_made_nothing_reads_the_records_once(tiny_paper, tmp_path, monkeypatch):
+    """The command checks the stored runs and judges them from one read of runs.jsonl; a run
+    it makes (a changed file) is read again."""
+    import shutil
+
+    from sparsecoord.experiments.store import ResultsStore
+
+    out = tmp_path / "results"
+    shutil.copytree(tiny_paper, out, ignore=shutil.ignore_patterns("report*"))
+    reads = []
+    read = ResultsStore._read_records
+    monkeypatch.setattr(ResultsStore, "_read_records", lambda self: reads.append(self.root) or read(self))
+    assert main(["paper", "--out", str(out), *TINY, "--no-figures"]) == 0
+    assert reads == [out]
+    kept = [line for line in (out / "runs.jsonl").read_text().splitlines() if '"ddl/TTG/stochastic/1"' not in line]
+    (out / "runs.jsonl").write_text("\n".join(kept) + "\n")  # one run to make again
+    reads.clear()
+    assert main(["paper", "--out", str(out), *TINY, "--no-figures"]) == 0
+    assert reads == [out, out]

@@ -117,3 +117,35 @@ def test_a_band_smoothed_at_every_kth_episode_holds_the_numbers_of_every_episode
     smoothed = plot.moving_average(np.stack([np.asarray(r)[: len(points)].mean(axis=1) if agent is None
                                              else np.asarray(r)[: len(points), agent] for r in runs]), window)
     assert np.array_equal(mean, smoothed.mean(axis=0))
+
+
+@pytest.mark.parametrize("inches", [(6.4, 4.0), (5.35, 3.05), (4.1, 2.5), (7.77, 3.333)])
+def test_a_figure_is_saved_with_the_pixels_of_matplotlibs_own_png_whatever_its_size(tmp_path, inches):
+    """Sizes that are not whole pixels at 120 dpi: the PNG holds what matplotlib renders."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=inches)
+    ax.imshow(np.arange(12.0).reshape(3, 4))
+    ax.set_title("a title")
+    fig.savefig(tmp_path / "matplotlib.png", dpi=120)
+    plot._save(plt, fig, tmp_path / "ours.png", digest="d" * 64)
+    assert np.array_equal(_pixels(tmp_path / "ours.png"), _pixels(tmp_path / "matplotlib.png"))
+    with Image.open(tmp_path / "ours.png") as image:
+        assert image.info[plot.DIGEST_KEY] == "d" * 64
+
+
+def test_a_matplotlib_that_writes_its_pixels_as_bytes_saves_through_pillow_the_same_pixels(tmp_path, monkeypatch):
+    import matplotlib.pyplot as plt
+
+    def flat(self, data):
+        self.rgba = np.frombuffer(bytes(data), dtype=np.uint8)
+        return self.rgba.nbytes
+
+    monkeypatch.setattr(plot._RenderedPixels, "write", flat)
+    fig, ax = plt.subplots(figsize=(3.0, 2.0))
+    ax.plot([0, 1], [1, 0])
+    fig.savefig(tmp_path / "matplotlib.png", dpi=120)
+    plot._save(plt, fig, tmp_path / "ours.png", digest="e" * 64)
+    assert np.array_equal(_pixels(tmp_path / "ours.png"), _pixels(tmp_path / "matplotlib.png"))
+    with Image.open(tmp_path / "ours.png") as image:
+        assert image.info[plot.DIGEST_KEY] == "e" * 64

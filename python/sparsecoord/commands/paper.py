@@ -88,6 +88,7 @@ def handle(args: argparse.Namespace) -> int:
     from contextlib import nullcontext
 
     from sparsecoord.experiments.figure_pool import drawing_helpers, open_drawer
+    from sparsecoord.experiments.store import ResultsStore
     from sparsecoord.watch import check_interval
 
     protocol = protocol_from_args(args)
@@ -97,18 +98,19 @@ def handle(args: argparse.Namespace) -> int:
     report = Path(args.report) if args.report else out / "report.md"
     timing = Timing()
     presets = args.preset
+    store = ResultsStore(out)  # the runs' and the report's: its records are read once if no run is made
     # the figures' helper starts first (a copy of this process, where it can be: before any
     # other thread), then the claims' tests are imported in a thread while the runs go
     with (nullcontext() if args.no_figures else open_drawer(drawing_helpers(args.workers))) as drawer:
         scipy_import = import_in_background("scipy.stats")
         try:
             if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,
-                                   timing=timing, presets=presets):
+                                   timing=timing, presets=presets, store=store):
                 print(f"interrupted: finished runs are kept in {out}; re-run the same command to resume", flush=True)
                 return 130
             written = write_paper_report(out, protocol, report, timing,
                                          command_line(out, args.report, protocol, presets), presets,
-                                         with_figures=not args.no_figures, drawer=drawer)
+                                         with_figures=not args.no_figures, drawer=drawer, store=store)
         finally:
             scipy_import.join()
     print_verdicts(written, presets)

@@ -103,9 +103,11 @@ class Timing:
 
 # -- running ----------------------------------------------------------------------------------
 def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = None, dask: Optional[str] = None,
-                    progress: float = 0.0, timing: Timing, presets: Sequence[str] = PRESETS) -> bool:
+                    progress: float = 0.0, timing: Timing, presets: Sequence[str] = PRESETS,
+                    store: Optional[Any] = None) -> bool:
     """Runs what the results directory ``out`` lacks under each preset; False when
-    interrupted (what finished is kept)."""
+    interrupted (what finished is kept). ``store``: the ResultsStore of ``out`` to write
+    through (default: a new one), e.g. one the report then reads its records from again."""
     from sparsecoord.experiments.executors import open_pool
     from sparsecoord.experiments.progress import Progress
     from sparsecoord._files import prepare_directory
@@ -117,7 +119,7 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
     chosen = [e for e in EXPERIMENTS if e.presets(presets)]
     sweeps = [experiment_sweep(e, learners, protocol, progress, presets) for e in chosen]
     prepare_directory(out, "--out")
-    with ResultsStore(out).writing() as store:
+    with (ResultsStore(out) if store is None else store).writing() as store:
         store.check_protocol(protocol.identity())
         todo = [pending_runs(sweep.runs(), store.finished(), out) for sweep in sweeps]
         total = sum(len(t) for t in todo)
@@ -235,7 +237,7 @@ class RunEvidence:
 
     def _read_curves(self, record: Mapping[str, Any], name: str) -> None:
         """``name`` and every curve of EVIDENCE_CURVES from one read of the record's curves
-        file (``read_run_curves``)."""
+        file (``read_run_curves``): a curve no claim or figure reads is not inflated."""
         names = tuple(dict.fromkeys((*EVIDENCE_CURVES, name)))
         for each, value in read_run_curves(self.store, record, names).items():
             self._curves.setdefault((record["key"], each), value)
@@ -270,8 +272,9 @@ def readable_arps(store: Any, record: Mapping[str, Any], value: Any) -> Optional
 
 #: measures of the learning curves, and the curve each is read from
 CURVE_MEASURES = {"early_arps": "arps", "curve_spread": "arps", "learning_collisions": "collisions"}
-#: the curves the evidence reads (the figures' ARPS and the measures'), all at once from a run's file
-EVIDENCE_CURVES: Tuple[str, ...] = ("arps", "collisions")
+#: the curves the evidence reads with any other a measure asks for, at once from a run's file: the
+#: figures' ARPS (the collisions only where a measure asks for them: half the reading time)
+EVIDENCE_CURVES: Tuple[str, ...] = ("arps",)
 
 
 def curve_statistic(measure: str, curve: np.ndarray) -> float:
@@ -808,12 +811,14 @@ def stand_ins() -> Dict[str, bool]:
 
 def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timing,
                        command: str = "sparsecoord paper", presets: Sequence[str] = SHOWN,
-                       with_figures: bool = True, drawer: Optional[Any] = None) -> Dict[str, Any]:
+                       with_figures: bool = True, drawer: Optional[Any] = None,
+                       store: Optional[Any] = None) -> Dict[str, Any]:
     """Judges every claim under both presets against the runs in ``out`` and writes ``report``
     (Markdown), the HTML beside it and (``with_figures``) the figures in ``<report
     stem>-figures``; returns the verdict counts per preset. The figures are drawn by
     ``drawer`` (a figure_pool.FigureDrawer; default: one opened here) while the claims are
-    judged."""
+    judged. ``store``: the ResultsStore of ``out`` (default: a new one); the one the runs were
+    written through has their records read already, unless the file has changed since."""
     from contextlib import nullcontext
 
     from sparsecoord.experiments.figure_pool import open_drawer
@@ -825,7 +830,7 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     peaks["similarity_peak"] = similarity_peaks(protocol)
     timing.add("Figure 3 (degrees and similarities)", time.perf_counter() - start)
     start = time.perf_counter()
-    store, maps = ResultsStore(out), stand_ins()
+    store, maps = ResultsStore(out) if store is None else store, stand_ins()
     evidence = {preset: RunEvidence(store, peaks, maps, preset) for preset in presets}
     figures_dir = report.parent / f"{report.stem}-figures"
     window = max(1, min(100, protocol.episodes // 20))

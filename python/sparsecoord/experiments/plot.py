@@ -36,20 +36,59 @@ def _matplotlib():
 
 def _save(plt, fig, path: Union[str, PathLike], digest: Optional[str] = None, close: bool = True) -> None:
     """Writes the figure (the format from the suffix); OSError ``cannot write PATH: REASON``.
-    A PNG is deflated at zlib level 1 (the same pixels as the default level, in ~60% of its
-    time, files ~5% larger) and carries ``digest`` (see ``figure_digest``) as a text chunk."""
+    A PNG is rendered by matplotlib as for any other file and written by ``png.write_png``
+    (unfiltered, deflated at zlib level 1: a third of Pillow's time for the same pixels), with
+    ``digest`` (see ``figure_digest``) as a text chunk."""
     from sparsecoord._files import write_error
 
-    png = Path(path).suffix.lower() == ".png"
-    extra = {"pil_kwargs": {"compress_level": 1},
-             "metadata": {DIGEST_KEY: digest} if digest else None} if png else {}
     try:
-        fig.savefig(path, dpi=120, **extra)  # rendered once; no palette pass (it cost more than the drawing)
+        if Path(path).suffix.lower() == ".png":
+            _save_png(fig, path, digest)
+        else:
+            fig.savefig(path, dpi=DPI)
     except OSError as exc:
         raise write_error(path, exc) from exc
     finally:
         if close:
             plt.close(fig)
+
+
+DPI = 120  # of every figure file
+
+
+def _save_png(fig, path: Union[str, PathLike], digest: Optional[str]) -> None:
+    from sparsecoord.experiments.png import write_png
+
+    matplotlib = _matplotlib()
+    text = {"Software": f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/"}
+    if digest:
+        text[DIGEST_KEY] = digest
+    pixels = _RenderedPixels()
+    fig.savefig(pixels, format="rgba", dpi=DPI)  # the rendering a PNG gets, without Pillow's encoding
+    if pixels.rgba is None or pixels.rgba.ndim != 3:  # a matplotlib that writes them as bytes: Pillow's way
+        fig.savefig(path, dpi=DPI, metadata=text, pil_kwargs={"compress_level": 1})
+        return
+    write_png(path, pixels.rgba, DPI, text)
+
+
+class _RenderedPixels:
+    """Where ``savefig(format="rgba")`` writes the renderer's buffer, kept as an array of its
+    shape (height, width, 4): a file object to matplotlib, which asks for one that has seek."""
+
+    def __init__(self) -> None:
+        self.rgba: Optional[np.ndarray] = None
+
+    def write(self, data: Any) -> int:
+        self.rgba = np.array(data, dtype=np.uint8)  # a copy: the renderer's buffer is drawn over next time
+        return self.rgba.nbytes
+
+    def seekable(self) -> bool:
+        return False
+
+    def seek(self, *_: Any) -> int:
+        import io
+
+        raise io.UnsupportedOperation("the rendered pixels are written once, from the start")
 
 
 #: the PNG text chunk holding what a figure was drawn from (``figure_digest``)
