@@ -195,3 +195,37 @@ def test_compare_gives_the_p_values_of_scipys_public_tests_bit_for_bit(a, b):
         mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
     assert got.welch_p == (1.0 if math.isnan(welch) else welch)
     assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 30), st.integers(1, 30), st.sampled_from([0, 2, 5, 1000]))
+def test_the_tests_at_the_papers_sample_sizes_are_scipys_bit_for_bit(seed, n1, n2, levels):
+    """Ten runs a cell (up to 30 here), values continuous or on a few levels (ties, as for
+    steps and collisions): both p-values are those of scipy's public tests, exactly."""
+    rng = np.random.default_rng(seed)
+    draw = (lambda n: rng.normal(rng.normal(), 10.0 ** rng.integers(-3, 4), n)) if not levels else (
+        lambda n: rng.integers(0, levels, n) * 0.25)
+    x, y = draw(n1), draw(n2)
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        return
+    got = compare(x, y)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
+        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
+    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
+    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)
+
+
+def test_comparing_runs_needs_no_scipy_stats_unless_a_small_sample_has_no_ties():
+    """scipy.stats takes a second to import: only the exact distribution of U comes from it."""
+    import subprocess
+    import sys
+
+    script = ("import sys, numpy as np; from sparsecoord.experiments.stats import compare, equivalence, bootstrap_ci;"
+              "r = np.random.default_rng(0); compare(r.normal(size=10), r.normal(size=10));"
+              "compare([1.0, 2.0, 2.0], [3.0, 4.0]); equivalence(r.normal(size=10), 0.5, 0.1, 10, 0.1);"
+              "bootstrap_ci(r.normal(size=10)); print('scipy.stats' in sys.modules);"
+              "compare([1.0, 2.0, 3.0], [4.0, 5.0]); print('scipy.stats' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["False", "True"]

@@ -100,9 +100,10 @@ def handle(args: argparse.Namespace) -> int:
     presets = args.preset
     store = ResultsStore(out)  # the runs' and the report's: its records are read once if no run is made
     # the figures' helper starts first (a copy of this process, where it can be: before any
-    # other thread), then the claims' tests are imported in a thread while the runs go
+    # other thread), then the distributions of the claims' tests (scipy.special) are imported
+    # in a thread while the runs go
     with (nullcontext() if args.no_figures else open_drawer(drawing_helpers(args.workers))) as drawer:
-        scipy_import = import_in_background("scipy.stats")
+        scipy_import = import_in_background("scipy.special")
         try:
             if not run_experiments(out, protocol, workers=args.workers, dask=args.dask, progress=progress,
                                    timing=timing, presets=presets, store=store):

@@ -5,12 +5,13 @@ interquartile mean of normalised scores over games with a stratified bootstrap i
 aggregate rliable recommends for few runs per task).
 
 Every resampling draws from ``numpy.random.default_rng(seed)``: the same seed gives the same
-intervals. The tests come from scipy (extra ``paper``).
+intervals. The tests' distributions come from scipy.special (extra ``paper``); Welch's and
+Mann-Whitney's statistics are computed here by the operations of scipy.stats' tests, which a
+property test holds them to bit for bit.
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any, Mapping, Sequence, Tuple
@@ -129,16 +130,58 @@ class Comparison:
 def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
     """Welch's t-test and the Mann-Whitney U test of A against B, both two-sided. Samples
     without spread: p = 1 when they are equal, 0 when they differ (scipy gives NaN)."""
-    scipy_stats = _scipy_stats()
     x, y = _values(a, "a"), _values(b, "b")
     if np.ptp(x) == 0 and np.ptp(y) == 0:
         p = 1.0 if x[0] == y[0] else 0.0
         return Comparison(float(x.mean()), float(y.mean()), p, p)
-    with warnings.catch_warnings():  # nearly equal samples: scipy warns of precision loss, the p-value stands
-        warnings.simplefilter("ignore", RuntimeWarning)
-        welch = _unwrapped(scipy_stats.ttest_ind)(x, y, equal_var=False).pvalue
-        mann_whitney = _unwrapped(scipy_stats.mannwhitneyu)(x, y, alternative="two-sided").pvalue
-    return Comparison(float(x.mean()), float(y.mean()), _p(welch), _p(mann_whitney))
+    return Comparison(float(x.mean()), float(y.mean()), _p(_welch_p(x, y)), _p(_mann_whitney_p(x, y)))
+
+
+def _welch_p(x: np.ndarray, y: np.ndarray) -> float:
+    """The two-sided p-value of Welch's t-test, by the operations of
+    ``scipy.stats.ttest_ind(x, y, equal_var=False)`` (a property test holds the two bit for
+    bit): two samples need neither its array-API dispatch nor scipy.stats itself, whose import
+    took a second of the report."""
+    with np.errstate(divide="ignore", invalid="ignore"):  # one value: a variance of 0/0, p NaN as scipy's
+        vn1, vn2 = _sample_variance(x) / x.size, _sample_variance(y) / y.size
+        dof = (vn1 + vn2) ** 2 / (vn1 ** 2 / (x.size - 1) + vn2 ** 2 / (y.size - 1))
+        t = np.divide(np.mean(x) - np.mean(y), np.sqrt(vn1 + vn2))
+    return 2 * _t_sf(float(np.abs(t)), 1.0 if np.isnan(dof) else float(dof))
+
+
+def _sample_variance(x: np.ndarray) -> np.float64:
+    """The variance with ddof 1, as scipy's tests take it: the mean square deviation times
+    n / (n - 1)."""
+    n = np.float64(x.size)
+    return np.mean((x - np.mean(x, keepdims=True)) ** 2) * (n / (n - 1))
+
+
+#: samples at most this large without ties get the exact distribution of U (scipy's 'auto')
+EXACT_U = 8
+
+
+def _mann_whitney_p(x: np.ndarray, y: np.ndarray) -> float:
+    """The two-sided p-value of the Mann-Whitney U test as ``scipy.stats.mannwhitneyu`` gives
+    it: the normal approximation with the tie and continuity corrections, computed here by its
+    operations (the ranks and U are exact half-integers); for a sample of at most EXACT_U runs
+    without ties, the exact distribution, from scipy."""
+    n1, n2 = x.size, y.size
+    values, inverse, counts = np.unique(np.concatenate([x, y]), return_inverse=True, return_counts=True)
+    if (n1 <= EXACT_U or n2 <= EXACT_U) and counts.max() == 1:
+        return float(_unwrapped(_scipy_stats().mannwhitneyu)(x, y, alternative="two-sided").pvalue)
+    ranks = (np.cumsum(counts) - counts) + (counts + 1) / 2.0  # the average rank of each value
+    u1 = np.sum(ranks[inverse[:n1]]) - n1 * (n1 + 1) / 2
+    u = np.maximum(u1, n1 * n2 - u1)
+    ties = np.sum(counts.astype(np.float64) ** 3 - counts)
+    n = n1 + n2
+    spread = np.sqrt(n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1))))
+    z = (u - n1 * n2 / 2 - 0.5) / spread
+    return float(np.clip(2 * _normal_sf(float(z)), 0.0, 1.0))
+
+
+def _normal_sf(z: float) -> float:
+    """The standard normal survival function, as scipy's test takes it (``ndtr(-z)``)."""
+    return float(_scipy_special().ndtr(-z))
 
 
 @dataclass(frozen=True)
@@ -219,7 +262,7 @@ def _t_sf(x: float, dof: float) -> float:
 
 def _t_cdf(x: float, dof: float) -> float:
     """Student's t distribution function, as ``scipy.stats.t.cdf(x, dof)`` computes it."""
-    _scipy_stats()  # the same ImportError as the tests' when scipy is missing
+    _scipy_special()  # the same ImportError as the tests' when scipy is missing
     from scipy.special import stdtr
 
     return float(stdtr(dof, x))
@@ -234,6 +277,17 @@ def _scipy_stats() -> Any:
     try:
         from scipy import stats
     except ImportError as exc:
-        raise ImportError("the paper's statistics need scipy: pip install 'sparsecoord[paper]'") from exc
+        raise ImportError(SCIPY_MISSING) from exc
     return stats
+
+
+def _scipy_special() -> Any:
+    try:
+        from scipy import special
+    except ImportError as exc:
+        raise ImportError(SCIPY_MISSING) from exc
+    return special
+
+
+SCIPY_MISSING = "the paper's statistics need scipy: pip install 'sparsecoord[paper]'"
 
