@@ -149,12 +149,3 @@ def test_a_matplotlib_that_writes_its_pixels_as_bytes_saves_through_pillow_the_s
     assert np.array_equal(_pixels(tmp_path / "ours.png"), _pixels(tmp_path / "matplotlib.png"))
     with Image.open(tmp_path / "ours.png") as image:
         assert image.info[plot.DIGEST_KEY] == "e" * 64
-
-
-@pytest.mark.parametrize("agents", range(1, 11))
-def test_the_mean_over_agents_is_numpys_bit_for_bit(agents):
-    """Whatever the magnitudes and signs, and past the few agents added column by column."""
-    rng = np.random.default_rng(agents)
-    arps = rng.normal(size=(5_000, agents)) * 10.0 ** rng.integers(-6, 7, size=(5_000, agents))
-    for curve in (arps, np.asfortranarray(arps), arps[::3]):
-        assert np.array_equal(plot.mean_over_agents(curve), curve.mean(axis=1))

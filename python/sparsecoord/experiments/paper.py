@@ -281,9 +281,11 @@ def curve_statistic(measure: str, curve: np.ndarray) -> float:
     """A learning curve (episodes x agents) summed up as ``measure`` says (claims.MEASURES)."""
     if measure == "early_arps":
         return float(curve[: max(1, int(len(curve) * EARLY))].mean())
+    from sparsecoord.experiments.reductions import row_sums, stds_down
+
     if measure == "curve_spread":
-        return float(curve[len(curve) // 2:].std(axis=0).mean())
-    return float(curve.sum(axis=1).mean())  # learning_collisions
+        return float(stds_down(curve[len(curve) // 2:]).mean())  # numpy's std over axis 0, faster
+    return float(row_sums(curve).mean())  # learning_collisions
 
 
 def similarity_peaks(protocol: Protocol, games: Sequence[str] = FIGURE_GAMES) -> Dict[str, List[float]]:

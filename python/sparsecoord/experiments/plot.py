@@ -346,6 +346,8 @@ def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] 
     ``every``-th episode only (the first, then every ``every``-th after it), where a figure
     with fewer pixels than episodes plots them: the same numbers as computed at every episode
     and then picked, for a fraction of the work."""
+    from sparsecoord.experiments.reductions import row_means
+
     if not runs:
         raise ValueError("no runs to plot")
     length = min(len(r) for r in runs)
@@ -354,29 +356,11 @@ def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] 
         arps = np.asarray(arps, dtype=np.float64)[:length]
         if agent is not None and not 0 <= agent < arps.shape[1]:
             raise ValueError(f"--agent must be in 1..{arps.shape[1]}, got {agent + 1}")
-        per_run.append(mean_over_agents(arps) if agent is None else arps[:, agent])
+        per_run.append(row_means(arps) if agent is None else arps[:, agent])  # numpy's mean, faster
     picked = np.arange(0, length, max(1, int(every)))
     smoothed = _moving_average_at(np.stack(per_run), window, picked)
     std = smoothed.std(axis=0, ddof=1) if len(per_run) > 1 else np.zeros(len(picked))
     return picked + 1, smoothed.mean(axis=0), std
-
-
-#: numpy adds up fewer values than this one after the other (more: in running sums, pairwise)
-SEQUENTIAL_SUM = 8
-
-
-def mean_over_agents(arps: np.ndarray) -> np.ndarray:
-    """``arps.mean(axis=1)`` of a curve (episodes, agents), bit for bit: the few agents'
-    columns added one after the other, as numpy adds fewer than SEQUENTIAL_SUM values, a
-    whole column at a time (reducing 10,000 rows of two took 20 times longer, half of a
-    figure's smoothing)."""
-    agents = arps.shape[1]
-    if not 0 < agents < SEQUENTIAL_SUM:
-        return arps.mean(axis=1)
-    total = arps[:, 0].copy()
-    for k in range(1, agents):
-        total += arps[:, k]
-    return total / agents
 
 
 def _moving_average_at(values: np.ndarray, window: int, picked: np.ndarray) -> np.ndarray:

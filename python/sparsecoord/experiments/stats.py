@@ -18,6 +18,8 @@ from typing import Any, Mapping, Sequence, Tuple
 
 import numpy as np
 
+from sparsecoord.experiments.reductions import sums_of_columns
+
 LEVEL = 0.95  # of every confidence interval
 RESAMPLES = 10_000  # bootstrap resamples
 
@@ -41,7 +43,9 @@ def bootstrap_ci(values: Sequence[float], *, level: float = LEVEL, resamples: in
     """Percentile bootstrap interval of the mean of ``values`` (a single value: itself)."""
     array = _values(values)
     _check_level(level)
-    means = array[_resample_index(array.size, resamples, seed)].mean(axis=1)
+    # the mean of each resample (a column of the index): numpy's mean over each row of
+    # array[index.T], bit for bit (reductions.sums_of_columns), a third of its time
+    means = sums_of_columns(array[_resample_index(array.size, resamples, seed)]) / array.size
     tail = (1.0 - level) / 2.0
     low, high = np.quantile(means, [tail, 1.0 - tail])
     return float(low), float(high)
@@ -49,10 +53,11 @@ def bootstrap_ci(values: Sequence[float], *, level: float = LEVEL, resamples: in
 
 @lru_cache(maxsize=8)
 def _resample_index(size: int, resamples: int, seed: int) -> np.ndarray:
-    """The (resamples, size) matrix of indices a bootstrap of ``size`` values draws from
-    ``default_rng(seed)``: the same for every sample of that size, so drawn once (a report
-    takes hundreds of intervals of 10 runs each). Read-only, as it is shared."""
-    index = np.random.default_rng(seed).integers(0, size, size=(resamples, size))
+    """The indices a bootstrap of ``size`` values draws from ``default_rng(seed)``, one
+    resample a column: the transpose (size, resamples) of the (resamples, size) matrix drawn.
+    The same for every sample of that size, so drawn once (a report takes hundreds of
+    intervals of 10 runs each). Read-only, as it is shared."""
+    index = np.ascontiguousarray(np.random.default_rng(seed).integers(0, size, size=(resamples, size)).T)
     index.flags.writeable = False
     return index
 
