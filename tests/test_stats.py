@@ -181,6 +181,17 @@ def test_the_t_tails_are_scipys_bit_for_bit(x, dof):
 ranked = st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.0, 3.5, 7.0]) | finite, min_size=1, max_size=14)
 
 
+def _assert_scipys_p_values(got, x, y):
+    """``got`` (compare's result) holds the p-values of scipy's public tests on x and y, exactly
+    (a NaN of scipy's, from constant samples, reads as 1)."""
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
+        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
+    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
+    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)
+
+
 @settings(max_examples=300, deadline=None)
 @given(ranked, ranked)
 def test_compare_gives_the_p_values_of_scipys_public_tests_bit_for_bit(a, b):
@@ -189,12 +200,7 @@ def test_compare_gives_the_p_values_of_scipys_public_tests_bit_for_bit(a, b):
     x, y = np.asarray(a), np.asarray(b)
     if np.ptp(x) == 0 and np.ptp(y) == 0:
         return  # decided without a test
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
-        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
-    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
-    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)
+    _assert_scipys_p_values(got, x, y)
 
 
 @settings(max_examples=300, deadline=None)
@@ -209,12 +215,7 @@ def test_the_tests_at_the_papers_sample_sizes_are_scipys_bit_for_bit(seed, n1, n
     if np.ptp(x) == 0 and np.ptp(y) == 0:
         return
     got = compare(x, y)
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        welch = float(scipy_stats.ttest_ind(x, y, equal_var=False).pvalue)
-        mann_whitney = float(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
-    assert got.welch_p == (1.0 if math.isnan(welch) else welch)
-    assert got.mann_whitney_p == (1.0 if math.isnan(mann_whitney) else mann_whitney)
+    _assert_scipys_p_values(got, x, y)
 
 
 def test_comparing_runs_needs_no_scipy_stats_unless_a_small_sample_has_no_ties():
