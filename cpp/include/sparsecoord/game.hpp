@@ -104,10 +104,9 @@ class Game {
   friend class VectorGame;  // steps its games with advance(), having checked every action itself
   friend struct UncheckedStep;  // the core's own loops (game_step.hpp), whose actions are valid
 
-  // What a step reads of the layout and the options, and step() without its checks (the
-  // episode is not over, every acting agent's action is in 0..kNumActions-1): defined in the
-  // core's private cpp/src/game_step.hpp.
-  // What a step reads of the layout and the options, gathered once (game_step.hpp).
+  // What a step reads of the layout and the options, gathered once by the constructor; rules()
+  // and advance(), step() without its checks (the episode is not over, every acting agent's
+  // action is in 0..kNumActions-1), are defined in the core's private cpp/src/game_step.hpp.
   struct Rules {
     int n = 0;  // agents
     const std::array<int, kNumActions>* neighbour = nullptr;
