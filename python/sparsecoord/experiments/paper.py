@@ -351,11 +351,11 @@ def draw_figures(evidence: RunEvidence, tables: Mapping[str, Any], figures: Path
     (on disk after its ``finish``, which says which could not be drawn); without, each is
     drawn here. A figure whose curves no claim reads is handed over unread
     (``StoredCurveFigure``): read where it is drawn."""
-    from sparsecoord.experiments.plot import curve_figure, heatmap_figure
+    from sparsecoord.experiments.plot import curve_figure, draw_unless_kept, heatmap_figure
     from sparsecoord._files import prepare_directory
 
     prepare_directory(figures, "figures directory")
-    draw = drawer.submit if drawer is not None else _draw_unless_kept
+    draw = drawer.submit if drawer is not None else draw_unless_kept
     drawn: Dict[str, List[Tuple[Path, str]]] = {}
     for name, table in tables.items():
         path = figures / f"figure3_{name}.png"
@@ -416,7 +416,7 @@ class StoredCurveFigure:
         return False  # its digest needs its curves: found out in draw
 
     def draw(self) -> bool:
-        from sparsecoord.experiments.plot import curve_figure
+        from sparsecoord.experiments.plot import curve_figure, draw_unless_kept
         from sparsecoord.experiments.store import ResultsStore
 
         store = ResultsStore(self.root)
@@ -428,13 +428,8 @@ class StoredCurveFigure:
                 series[learner] = curves
         if not series:
             return False
-        _draw_unless_kept(curve_figure(series, self.path, title=self.title, window=self.window, agent=self.agent))
+        draw_unless_kept(curve_figure(series, self.path, title=self.title, window=self.window, agent=self.agent))
         return True
-
-
-def _draw_unless_kept(figure: Any) -> None:
-    if not figure.kept():
-        figure.draw()
 
 
 # -- the report -------------------------------------------------------------------------------

@@ -156,9 +156,7 @@ def degree_heatmaps(panels: Sequence[Tuple[Game, np.ndarray, str]], path: Union[
     """Several degree heatmaps side by side in one figure (as the paper's Figure 3): each
     panel is (game, grid of the game's map shape, subtitle), with its own colour scale.
     A PNG already at ``path`` drawn from the same inputs is kept as it is (``already_drawn``)."""
-    figure = heatmap_figure(panels, path, title)
-    if not figure.kept():
-        figure.draw()
+    draw_unless_kept(heatmap_figure(panels, path, title))
 
 
 @dataclass(frozen=True)
@@ -330,12 +328,7 @@ def moving_average(values: np.ndarray, window: int) -> np.ndarray:
     """Trailing moving average along the last axis, same length (the first points average
     what there is so far)."""
     values = np.asarray(values, dtype=np.float64)
-    window = max(1, min(int(window), values.shape[-1] or 1))
-    total = np.cumsum(values, axis=-1)
-    shifted = np.zeros_like(total)
-    shifted[..., window:] = total[..., :-window]
-    counts = np.minimum(np.arange(1, values.shape[-1] + 1), window)
-    return (total - shifted) / counts
+    return _moving_average_at(values, window, np.arange(values.shape[-1]))
 
 
 def smoothed_band(runs: Sequence[np.ndarray], window: int, agent: Optional[int] = None, every: int = 1
@@ -388,10 +381,8 @@ def arps_learning_curves(series: Mapping[str, Sequence[np.ndarray]], path: Union
     label) shades [-width, 0]: what came before the curve (e.g. sampling episodes).
 
     A PNG already at ``path`` drawn from the same inputs is kept as it is (``already_drawn``)."""
-    figure = curve_figure(series, path, title=title, window=window, agent=agent, xs=xs, x_label=x_label,
-                          y_label=y_label, prefix=prefix)
-    if not figure.kept():
-        figure.draw()
+    draw_unless_kept(curve_figure(series, path, title=title, window=window, agent=agent, xs=xs, x_label=x_label,
+                                  y_label=y_label, prefix=prefix))
 
 
 @dataclass(frozen=True)
@@ -429,6 +420,12 @@ def curve_figure(series: Mapping[str, Sequence[np.ndarray]], path: Union[str, Pa
 
 #: a figure ready to draw in any process
 DrawableFigure = Union[CurveFigure, HeatmapFigure]
+
+
+def draw_unless_kept(figure: Any) -> Any:
+    """Draws ``figure`` (anything with ``kept()`` and ``draw()``) unless a PNG drawn from the
+    same inputs is at its path already; returns what ``draw`` returned (None when kept)."""
+    return None if figure.kept() else figure.draw()
 
 
 def curve_bands(series: Mapping[str, Sequence[np.ndarray]], window: int, agent: Optional[int] = None,
