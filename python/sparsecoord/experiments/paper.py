@@ -229,10 +229,7 @@ class RunEvidence:
         key = (record["key"], name)
         if key not in self._curves:
             self._read_curves(record, name)
-        value = self._curves[key]
-        if isinstance(value, str):  # why the curve is unreadable: told once, when first asked for
-            self.store.warn(f"run {record['key']}: no readable {name} curve ({value})")
-            self._curves[key] = value = None
+        value = self._curves[key] = readable_curve(self.store, record, name, self._curves[key])
         return value
 
     def _read_curves(self, record: Mapping[str, Any], name: str) -> None:
@@ -261,11 +258,11 @@ def read_run_curves(store: Any, record: Mapping[str, Any], names: Sequence[str])
     return values
 
 
-def readable_arps(store: Any, record: Mapping[str, Any], value: Any) -> Optional[np.ndarray]:
-    """A run's ARPS curve as ``read_run_curves`` gave it, or None: why it is unreadable is told
-    once per store."""
+def readable_curve(store: Any, record: Mapping[str, Any], name: str, value: Any) -> Optional[np.ndarray]:
+    """A run's curve ``name`` as ``read_run_curves`` gave it, or None: why it is unreadable is
+    told (once per store)."""
     if isinstance(value, str):
-        store.warn(f"run {record['key']}: no readable arps curve ({value})")
+        store.warn(f"run {record['key']}: no readable {name} curve ({value})")
         return None
     return value
 
@@ -422,7 +419,7 @@ class StoredCurveFigure:
         store = ResultsStore(self.root)
         series = {}
         for learner, records in self.runs:
-            curves = [readable_arps(store, r, read_run_curves(store, r, ("arps",))["arps"]) for r in records]
+            curves = [readable_curve(store, r, "arps", read_run_curves(store, r, ("arps",))["arps"]) for r in records]
             curves = [c for c in curves if c is not None]
             if curves:
                 series[learner] = curves
