@@ -40,8 +40,6 @@ import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-import numpy as np
-
 from sparsecoord.experiments.paper import EXPERIMENTS
 
 #: the report's parts that study the paper's literal rules (one preset), by scenario
@@ -158,13 +156,14 @@ def learning_steps(results: Path) -> str:
     """Where the learning is: per part and learner, the runs and their learning agent-steps,
     exactly (each run's learning curve holds every agent's steps per episode). These do not
     depend on the machine: they are what any implementation of the same runs must play."""
+    from sparsecoord.experiments.store import ResultsStore
+
+    store = ResultsStore(results)
     counts: Dict[Tuple[str, str], List[int]] = {}
-    for line in (results / "runs.jsonl").read_text().splitlines():
-        record = json.loads(line)
-        if record.get("status") != "ok" or not record.get("curves"):
+    for record in store.finished().values():
+        if not record.get("curves"):
             continue
-        with np.load(results / record["curves"]) as curves:
-            steps = int(curves["steps"].sum())
+        steps = int(store.load_curve(record, "steps").sum())
         learner = record["learner"] + ("@paper" if record.get("preset") == "paper" else "")
         entry = counts.setdefault((part_of(record["scenario"]), learner), [0, 0])
         entry[0] += 1
