@@ -50,8 +50,7 @@ inline constexpr double kExactTieScale = kValueFloor;
 // The actions within the tolerance are gathered as bits first, without a branch per action:
 // most choices have a single best action, and those draw nothing and return its index.
 inline int greedy_action(const double* q, double tie_scale, Rng& rng, bool* tied = nullptr) {
-  double best = q[0];
-  for (int a = 1; a < kNumActions; ++a) best = std::max(best, q[a]);
+  const double best = max_value(q);
   const double floor = best - kTieTolerance * std::max(std::abs(best), tie_scale);
   unsigned candidates = 0;
   for (int a = 0; a < kNumActions; ++a) candidates |= static_cast<unsigned>(!(q[a] < floor)) << a;
