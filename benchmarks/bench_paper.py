@@ -8,8 +8,8 @@ start-up and the report count):
 
 - ``paper --quick`` into an empty directory;
 - with --full, ``paper`` (both presets, the whole protocol) into an empty directory;
-- for both, the report's own split of the runs' wall time: §4's experiments, and the two
-  studies of the paper's literal rules (CQ-learning's own setting, imperfect priors);
+- for both, the report's own wall time of the runs (every experiment's, §4's and the two
+  studies of the paper's literal rules, in one schedule);
 - with --full or --stored, where the learning is: per part and learner, the learning
   agent-steps of the runs (exact, from their learning curves);
 - the report rebuilt from stored runs (``paper --out COPY`` on a copy of a complete results
@@ -40,7 +40,7 @@ import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-from sparsecoord.experiments.paper import EXPERIMENTS
+from sparsecoord.experiments.paper import EXPERIMENTS, FIGURE3_PART
 
 #: the report's parts that study the paper's literal rules (one preset), by scenario
 STUDIES = {e.scenario.name: e.serves for e in EXPERIMENTS if e.only_one_preset}
@@ -49,6 +49,8 @@ START = "<!-- timings: benchmarks/bench_paper.py -->"
 END = "<!-- /timings -->"
 ROOT = Path(__file__).resolve().parent.parent
 PART = "claims and figures"  # the part of the report's own timing table this measures
+#: the parts of the report's own timing table that make no run
+NOT_RUNS = (PART, FIGURE3_PART, "total")
 RUN_PAPER = "import sys; from sparsecoord.cli import main; sys.exit(main())"
 
 #: one measurement: (python) -> {measure: seconds}
@@ -71,8 +73,8 @@ def _children_cpu() -> float:
 
 
 def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None, keep_of: Optional[str] = None) -> Case:
-    """``paper ARGUMENTS`` into an empty directory, and the report's own split of its runs'
-    wall time (§4's experiments, the two studies); the results of the python ``keep_of`` (this
+    """``paper ARGUMENTS`` into an empty directory, and the report's own wall time of its
+    runs; the results of the python ``keep_of`` (this
     version) are moved to ``keep`` (the last measurement's) for the rebuild cases."""
     def case(python: str) -> Dict[str, float]:
         with tempfile.TemporaryDirectory() as scratch:
@@ -87,15 +89,11 @@ def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None, keep_of:
 
 
 def runs_split(timing: Dict[str, float]) -> Dict[str, float]:
-    """The report's wall seconds of the runs of §4's experiments (1,280 with both presets)
-    and of the two studies of the paper's literal rules (CQ-learning's own setting, imperfect
-    priors: 350 runs), from its timing table."""
-    studies = set(STUDIES.values()) & set(timing)
-    if not studies:
-        return {}
-    section4 = [part for part in timing if part not in studies and part not in (PART, "total")]
-    return {"runs of §4's experiments (wall)": sum(timing[part] for part in section4),
-            "runs of the two studies (wall)": sum(timing[part] for part in studies)}
+    """The report's wall seconds of the runs (every experiment's, §4's and the two studies'),
+    from its timing table: one part since the experiments share one schedule, the sum of the
+    experiments' parts in a release that ran them one after another."""
+    runs = [part for part in timing if part not in NOT_RUNS]
+    return {"runs of every experiment (wall)": sum(timing[part] for part in runs)} if runs else {}
 
 
 def rebuild(stored: Callable[[], Path], arguments: Sequence[str]) -> Case:

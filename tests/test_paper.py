@@ -279,6 +279,23 @@ def test_bench_runs_are_shared_and_a_second_call_runs_nothing(tiny_paper, capsys
     assert "326 runs in 9 experiments, 0 to run" in capsys.readouterr().out
 
 
+def test_every_experiments_runs_share_one_schedule_largest_games_first():
+    """No experiment waits for the one before it to finish: the runs of all of them form one
+    queue, ordered by game size alone, so a long run of the last experiment starts before
+    the short ones of the first."""
+    from sparsecoord.experiments.paper import EXPERIMENTS, QUICK, experiment_sweep, one_schedule
+    from sparsecoord.params import PRESETS
+
+    sweeps = [experiment_sweep(e, ["ddl", "ddl-ni", "cq", "mtga"], QUICK, 0.0, PRESETS) for e in EXPERIMENTS]
+    todo = [sweep.runs() for sweep in sweeps]
+    queue = one_schedule(todo, sweeps)
+    assert sorted(spec.key for spec in queue) == sorted(spec.key for specs in todo for spec in specs)
+    size = {game.name: game.size for sweep in sweeps for game in sweep.games}
+    assert [size[spec.game] for spec in queue] == sorted((size[spec.game] for spec in queue), reverse=True)
+    position = {spec.key: k for k, spec in enumerate(queue)}
+    assert position["cq@paper/CMU/solo-prior-5/0"] < position["ddl/TTG/no-penalty/0"]
+
+
 def test_bad_options_are_one_line_errors(tmp_path, capsys):
     assert main(["paper", "--out", str(tmp_path), "--runs", "0"]) == 2
     assert "--runs must be an integer in [1, 1000000000], got 0" in capsys.readouterr().err

@@ -24,8 +24,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from sparsecoord.experiments.bench import (Sweep, Tally, build_manifest, derive_seed, pending_runs, run_sweep,
-                                           select_games, select_learners)
+from sparsecoord.experiments.bench import (RunSpec, Sweep, Tally, build_manifest, derive_seed, pending_runs,
+                                           run_sweep, select_games, select_learners)
 from sparsecoord.experiments.claims import (CQ_ORIGINAL_SCENARIO, MEASURES, PRIOR_LEVELS, PRIOR_SCENARIO, STUDY_PARTS,
                                             VERDICTS,
                                             Claim, ConvergenceClaim, Outcome, ValueClaim, correct_orders, describe,
@@ -132,15 +132,25 @@ def run_experiments(out: Path, protocol: Protocol, *, workers: Optional[int] = N
         with open_pool(workers=workers, dask=dask, runs=total) as pool:
             print(f"executor: {pool.description}", flush=True)
             for experiment, specs in zip(chosen, todo):
-                if not specs:
-                    continue
-                print(f"-- {experiment.serves}: {experiment.scenario.describe()}, {len(specs)} runs", flush=True)
-                start = time.perf_counter()
-                tally: Tally = run_sweep(specs, store, pool, Progress(len(specs)))
-                timing.add(experiment.serves, time.perf_counter() - start, tally.finished + tally.failed)
-                if tally.interrupted:
-                    return False
-    return True
+                if specs:
+                    print(f"-- {experiment.serves}: {experiment.scenario.describe()}, {len(specs)} runs", flush=True)
+            start = time.perf_counter()
+            tally: Tally = run_sweep(one_schedule(todo, sweeps), store, pool, Progress(total))
+            timing.add(RUNS_PART, time.perf_counter() - start, tally.finished + tally.failed)
+            return not tally.interrupted
+
+
+#: the parts of an invocation's timing: the runs of every experiment, Figure 3's identification
+RUNS_PART = "runs of every experiment (one schedule)"
+FIGURE3_PART = "Figure 3 (degrees and similarities)"
+
+
+def one_schedule(todo: Sequence[Sequence[RunSpec]], sweeps: Sequence[Sweep]) -> List[RunSpec]:
+    """The experiments' pending runs in one queue, largest games first across all of them
+    (experiment order among equals): run sweep by sweep, each sweep's last long run kept a
+    worker busy while the others waited for the next sweep."""
+    size = {game.name: game.size for sweep in sweeps for game in sweep.games}
+    return sorted((spec for specs in todo for spec in specs), key=lambda spec: -size[spec.game])
 
 
 def experiment_sweep(experiment: Experiment, registered: Sequence[str], protocol: Protocol, progress: float,
@@ -822,7 +832,7 @@ def write_paper_report(out: Path, protocol: Protocol, report: Path, timing: Timi
     start = time.perf_counter()
     peaks, tables = figure3_peaks(protocol)
     peaks["similarity_peak"] = similarity_peaks(protocol)
-    timing.add("Figure 3 (degrees and similarities)", time.perf_counter() - start)
+    timing.add(FIGURE3_PART, time.perf_counter() - start)
     start = time.perf_counter()
     store, maps = ResultsStore(out) if store is None else store, stand_ins()
     evidence = {preset: RunEvidence(store, peaks, maps, preset) for preset in presets}
