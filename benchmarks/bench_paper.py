@@ -74,8 +74,8 @@ def _children_cpu() -> float:
 
 def from_scratch(arguments: Sequence[str], keep: Optional[Path] = None, keep_of: Optional[str] = None) -> Case:
     """``paper ARGUMENTS`` into an empty directory, and the report's own wall time of its
-    runs; the results of the python ``keep_of`` (this
-    version) are moved to ``keep`` (the last measurement's) for the rebuild cases."""
+    runs; the results of the python ``keep_of`` (this version) are moved to ``keep`` (the
+    last measurement's) for the rebuild cases."""
     def case(python: str) -> Dict[str, float]:
         with tempfile.TemporaryDirectory() as scratch:
             out = Path(scratch) / "results"

@@ -2,7 +2,8 @@
 that puts each table, figure and quoted number next to ours with a verdict.
 
 The experiments are ``bench`` sweeps into one results directory (so the command resumes
-after Ctrl-C and reuses runs of earlier ``bench`` calls with the same protocol and seeds):
+after Ctrl-C and reuses runs of earlier ``bench`` calls with the same protocol and seeds),
+their pending runs in one queue:
 
 - no collision penalty (rho 1, sigma 0) on TTG, TR, HG, CMU: Figure 4;
 - unilateral influence (rho 1, sigma -10 for agent 1 only) on the same games: Figure 5;
