@@ -267,10 +267,7 @@ def _t_sf(x: float, dof: float) -> float:
 
 def _t_cdf(x: float, dof: float) -> float:
     """Student's t distribution function, as ``scipy.stats.t.cdf(x, dof)`` computes it."""
-    _scipy_special()  # the same ImportError as the tests' when scipy is missing
-    from scipy.special import stdtr
-
-    return float(stdtr(dof, x))
+    return float(_scipy_special().stdtr(dof, x))
 
 
 def _p(value: Any) -> float:
